@@ -1,0 +1,1 @@
+//! Pattern analysis on contact-point records (see issue 4).
