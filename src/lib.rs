@@ -7,11 +7,21 @@
 //! All simulations are dimensionless with `rho = mu = g = 1` (see [`units`]).
 //! The flow of one time step: [`thread`] holds the state, the terms of [`model`]
 //! fill the banded matrix and right-hand side, [`linalg::banded`] solves, and
-//! [`stepper`] advances, with the boundary conditions of [`bc`].
+//! [`stepper`] advances, with the boundary conditions of [`bc`] and the splits of
+//! [`adapt`]. [`experiments`] holds the exactly solvable set-ups used to validate it.
 
+pub mod adapt;
 pub mod analysis;
+pub mod bc;
 pub mod cli;
 pub mod error;
+pub mod experiments;
+pub mod linalg;
+pub mod math;
+pub mod model;
 pub mod plot;
+pub mod stepper;
+pub mod thread;
+pub mod units;
 
 pub use error::StitchError;

@@ -1,0 +1,292 @@
+//! Symmetric banded matrices and their Cholesky factorisation.
+//!
+//! Storage: for a matrix of order `n` and half-bandwidth `w`, row `i` keeps the
+//! entries `A[i, i-w ..= i]` contiguously, so entry `A[i, j]` (with `i - w <= j <= i`)
+//! lives at `data[i * (w + 1) + (j + w - i)]`. Entries left of column 0 are stored as
+//! zeros. The factor `L` of `A = L L^T` has the same band and overwrites `A`:
+//!
+//! ```text
+//! L[j,j] = sqrt(A[j,j] - sum_{k=j-w}^{j-1} L[j,k]^2)
+//! L[i,j] = (A[i,j] - sum_{k=i-w}^{j-1} L[i,k] L[j,k]) / L[j,j],  j < i <= j + w
+//! ```
+//!
+//! Cost `O(n w^2)` to factor and `O(n w)` to solve; nothing allocates after
+//! construction.
+
+use crate::error::{Result, StitchError};
+
+/// A symmetric banded matrix (lower band stored), factorable in place.
+#[derive(Clone, Debug)]
+pub struct SymBanded {
+    n: usize,
+    w: usize,
+    data: Vec<f64>,
+    factored: bool,
+}
+
+impl SymBanded {
+    /// Zero matrix of order `n` and half-bandwidth `w`.
+    pub fn new(n: usize, w: usize) -> Self {
+        SymBanded {
+            n,
+            w,
+            data: vec![0.0; n * (w + 1)],
+            factored: false,
+        }
+    }
+
+    /// Order of the matrix.
+    pub fn order(&self) -> usize {
+        self.n
+    }
+
+    /// Half-bandwidth.
+    pub fn bandwidth(&self) -> usize {
+        self.w
+    }
+
+    /// Resize to order `n` (keeping the bandwidth) and zero every entry.
+    pub fn reset(&mut self, n: usize) {
+        self.n = n;
+        self.data.clear();
+        self.data.resize(n * (self.w + 1), 0.0);
+        self.factored = false;
+    }
+
+    #[inline]
+    fn idx(&self, i: usize, j: usize) -> usize {
+        debug_assert!(j <= i && i - j <= self.w && i < self.n);
+        i * (self.w + 1) + (j + self.w - i)
+    }
+
+    /// Entry `A[i, j]` (symmetric: either order); zero outside the band.
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        if i - j > self.w {
+            0.0
+        } else {
+            self.data[self.idx(i, j)]
+        }
+    }
+
+    /// `A[i, j] += v` (and by symmetry `A[j, i]`). Panics (debug) outside the band.
+    #[inline]
+    pub fn add(&mut self, i: usize, j: usize, v: f64) {
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        let k = self.idx(i, j);
+        self.data[k] += v;
+    }
+
+    /// Add a dense symmetric block `blk` (row-major, `m x m`) at rows/columns
+    /// `start .. start + m`. Only its lower triangle is read.
+    pub fn add_block(&mut self, start: usize, m: usize, blk: &[f64]) {
+        for a in 0..m {
+            for b in 0..=a {
+                self.add(start + a, start + b, blk[a * m + b]);
+            }
+        }
+    }
+
+    /// `y = A x` (before factorisation).
+    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
+        assert!(!self.factored, "mul_vec on a factored matrix");
+        y.iter_mut().for_each(|v| *v = 0.0);
+        for i in 0..self.n {
+            let lo = i.saturating_sub(self.w);
+            for j in lo..=i {
+                let a = self.data[self.idx(i, j)];
+                y[i] += a * x[j];
+                if j != i {
+                    y[j] += a * x[i];
+                }
+            }
+        }
+    }
+
+    /// Replace row and column `p` by those of the identity, moving the known value
+    /// `value` of unknown `p` to the right-hand side: `b -= A[:, p] value`, `b[p] = value`.
+    pub fn prescribe(&mut self, p: usize, value: f64, b: &mut [f64]) {
+        let lo = p.saturating_sub(self.w);
+        let hi = (p + self.w).min(self.n - 1);
+        for i in lo..=hi {
+            if i == p {
+                continue;
+            }
+            let k = if i > p {
+                self.idx(i, p)
+            } else {
+                self.idx(p, i)
+            };
+            b[i] -= self.data[k] * value;
+            self.data[k] = 0.0;
+        }
+        let k = self.idx(p, p);
+        self.data[k] = 1.0;
+        b[p] = value;
+    }
+
+    /// In-place Cholesky factorisation `A = L L^T`.
+    ///
+    /// Returns [`StitchError::NonPositivePivot`] with the row index if the matrix is
+    /// not (numerically) positive definite.
+    pub fn factor(&mut self) -> Result<()> {
+        let w = self.w;
+        let s = w + 1;
+        for j in 0..self.n {
+            let lo_j = j.saturating_sub(w);
+            // Diagonal.
+            let rj = j * s;
+            let mut d = self.data[rj + w];
+            for k in lo_j..j {
+                let l = self.data[rj + (k + w - j)];
+                d -= l * l;
+            }
+            if !(d > 0.0) || !d.is_finite() {
+                return Err(StitchError::NonPositivePivot { index: j, value: d });
+            }
+            let djj = d.sqrt();
+            self.data[rj + w] = djj;
+            let inv = 1.0 / djj;
+            // Column j below the diagonal.
+            let hi = (j + w).min(self.n - 1);
+            for i in (j + 1)..=hi {
+                let ri = i * s;
+                let lo = i.saturating_sub(w);
+                let mut v = self.data[ri + (j + w - i)];
+                // sum_{k=lo}^{j-1} L[i,k] L[j,k], both contiguous.
+                let a = &self.data[ri + (lo + w - i)..ri + (j + w - i)];
+                let b = &self.data[rj + (lo + w - j)..rj + w];
+                v -= dot(a, b);
+                self.data[ri + (j + w - i)] = v * inv;
+            }
+        }
+        self.factored = true;
+        Ok(())
+    }
+
+    /// Solve `A x = b` in place (`b` becomes `x`) after [`factor`](Self::factor).
+    pub fn solve_in_place(&self, b: &mut [f64]) {
+        assert!(self.factored, "solve before factor");
+        let w = self.w;
+        let s = w + 1;
+        // Forward: L y = b.
+        for i in 0..self.n {
+            let lo = i.saturating_sub(w);
+            let ri = i * s;
+            let row = &self.data[ri + (lo + w - i)..ri + w];
+            let v = b[i] - dot(row, &b[lo..i]);
+            b[i] = v / self.data[ri + w];
+        }
+        // Backward: L^T x = y.
+        for i in (0..self.n).rev() {
+            let ri = i * s;
+            let xi = b[i] / self.data[ri + w];
+            b[i] = xi;
+            let lo = i.saturating_sub(w);
+            for k in lo..i {
+                b[k] -= self.data[ri + (k + w - i)] * xi;
+            }
+        }
+    }
+}
+
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Random banded SPD matrix: random band plus a dominant diagonal.
+    fn random_spd(n: usize, w: usize, seed: u64) -> SymBanded {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut a = SymBanded::new(n, w);
+        for i in 0..n {
+            for j in i.saturating_sub(w)..i {
+                a.add(i, j, rng.random_range(-1.0..1.0));
+            }
+        }
+        for i in 0..n {
+            // Gershgorin: row sum of |off-diagonals| is below 2w.
+            a.add(i, i, 2.0 * w as f64 + rng.random_range(0.1..1.0));
+        }
+        a
+    }
+
+    #[test]
+    fn matches_dense_solver_for_many_sizes() {
+        for (s, &n) in [10usize, 37, 200, 1000, 2000].iter().enumerate() {
+            let w = 10;
+            let a = random_spd(n, w, 7 + s as u64);
+            let mut rng = ChaCha8Rng::seed_from_u64(99 + s as u64);
+            let b: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let mut x = b.clone();
+            let mut f = a.clone();
+            f.factor().unwrap();
+            f.solve_in_place(&mut x);
+            // Residual of our solution.
+            let mut ax = vec![0.0; n];
+            a.mul_vec(&x, &mut ax);
+            let res: f64 = ax
+                .iter()
+                .zip(&b)
+                .map(|(p, q)| (p - q).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            let bn: f64 = b.iter().map(|v| v * v).sum::<f64>().sqrt();
+            assert!(res / bn < 1e-10, "n={n}: residual {}", res / bn);
+            // Against nalgebra's dense Cholesky.
+            if n <= 1000 {
+                let dense = nalgebra::DMatrix::from_fn(n, n, |i, j| a.get(i, j));
+                let chol = dense.cholesky().expect("dense SPD");
+                let xd = chol.solve(&nalgebra::DVector::from_vec(b.clone()));
+                let err: f64 = xd
+                    .iter()
+                    .zip(&x)
+                    .map(|(p, q)| (p - q).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                let xn: f64 = xd.iter().map(|v| v * v).sum::<f64>().sqrt();
+                assert!(
+                    err / xn < 1e-10,
+                    "n={n}: differs from dense by {}",
+                    err / xn
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn non_positive_pivot_is_a_typed_error() {
+        let mut a = SymBanded::new(5, 2);
+        for i in 0..5 {
+            a.add(i, i, 1.0);
+        }
+        a.add(3, 3, -2.0);
+        match a.factor() {
+            Err(StitchError::NonPositivePivot { index, .. }) => assert_eq!(index, 3),
+            other => panic!("expected NonPositivePivot, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn prescribe_imposes_value_and_keeps_symmetry() {
+        let a0 = random_spd(30, 4, 3);
+        let mut a = a0.clone();
+        let mut b = vec![1.0; 30];
+        a.prescribe(12, 0.5, &mut b);
+        a.factor().unwrap();
+        a.solve_in_place(&mut b);
+        assert!((b[12] - 0.5).abs() < 1e-14);
+        // The other rows of the original system hold.
+        let mut ax = vec![0.0; 30];
+        a0.mul_vec(&b, &mut ax);
+        for i in (0..30).filter(|&i| i != 12) {
+            assert!((ax[i] - 1.0).abs() < 1e-10, "row {i}");
+        }
+    }
+}

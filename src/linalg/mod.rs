@@ -1,0 +1,5 @@
+//! Linear algebra kernels: the banded symmetric positive definite solver.
+
+pub mod banded;
+
+pub use banded::SymBanded;

@@ -1,0 +1,108 @@
+//! Small fixed-size vector algebra used by the kernels (no allocation).
+
+use serde::{Deserialize, Serialize};
+use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
+
+/// A 3-vector of `f64`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Vec3(pub [f64; 3]);
+
+impl Vec3 {
+    pub const ZERO: Vec3 = Vec3([0.0; 3]);
+    pub const EX: Vec3 = Vec3([1.0, 0.0, 0.0]);
+    pub const EY: Vec3 = Vec3([0.0, 1.0, 0.0]);
+    pub const EZ: Vec3 = Vec3([0.0, 0.0, 1.0]);
+
+    #[inline]
+    pub fn new(x: f64, y: f64, z: f64) -> Self {
+        Vec3([x, y, z])
+    }
+    #[inline]
+    pub fn x(self) -> f64 {
+        self.0[0]
+    }
+    #[inline]
+    pub fn y(self) -> f64 {
+        self.0[1]
+    }
+    #[inline]
+    pub fn z(self) -> f64 {
+        self.0[2]
+    }
+    #[inline]
+    pub fn dot(self, o: Vec3) -> f64 {
+        self.0[0] * o.0[0] + self.0[1] * o.0[1] + self.0[2] * o.0[2]
+    }
+    #[inline]
+    pub fn cross(self, o: Vec3) -> Vec3 {
+        let [a, b, c] = self.0;
+        let [d, e, f] = o.0;
+        Vec3([b * f - c * e, c * d - a * f, a * e - b * d])
+    }
+    #[inline]
+    pub fn norm2(self) -> f64 {
+        self.dot(self)
+    }
+    #[inline]
+    pub fn norm(self) -> f64 {
+        self.norm2().sqrt()
+    }
+    /// Unit vector along `self`; the zero vector stays zero.
+    #[inline]
+    pub fn normalized(self) -> Vec3 {
+        let n = self.norm();
+        if n > 0.0 { self * (1.0 / n) } else { self }
+    }
+    #[inline]
+    pub fn is_finite(self) -> bool {
+        self.0.iter().all(|v| v.is_finite())
+    }
+}
+
+impl Add for Vec3 {
+    type Output = Vec3;
+    #[inline]
+    fn add(self, o: Vec3) -> Vec3 {
+        Vec3([self.0[0] + o.0[0], self.0[1] + o.0[1], self.0[2] + o.0[2]])
+    }
+}
+impl Sub for Vec3 {
+    type Output = Vec3;
+    #[inline]
+    fn sub(self, o: Vec3) -> Vec3 {
+        Vec3([self.0[0] - o.0[0], self.0[1] - o.0[1], self.0[2] - o.0[2]])
+    }
+}
+impl Neg for Vec3 {
+    type Output = Vec3;
+    #[inline]
+    fn neg(self) -> Vec3 {
+        Vec3([-self.0[0], -self.0[1], -self.0[2]])
+    }
+}
+impl Mul<f64> for Vec3 {
+    type Output = Vec3;
+    #[inline]
+    fn mul(self, s: f64) -> Vec3 {
+        Vec3([self.0[0] * s, self.0[1] * s, self.0[2] * s])
+    }
+}
+impl AddAssign for Vec3 {
+    #[inline]
+    fn add_assign(&mut self, o: Vec3) {
+        *self = *self + o;
+    }
+}
+impl SubAssign for Vec3 {
+    #[inline]
+    fn sub_assign(&mut self, o: Vec3) {
+        *self = *self - o;
+    }
+}
+
+/// Matrix of the cross product: `skew(a) v = a x v`.
+#[inline]
+pub fn skew(a: Vec3) -> [[f64; 3]; 3] {
+    let [x, y, z] = a.0;
+    [[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]]
+}

@@ -1,0 +1,52 @@
+//! Viscous stretching (Trouton): `D_s = 1/2 sum_j 3 mu V^j s_j^2`.
+//!
+//! With `s_j = a_j . q`, `a_j = (-t^j/l^j on u_j, +t^j/l^j on u_{j+1})`, the matrix
+//! contribution is `H += 3 mu V^j a_j a_j^T` on the 7 unknowns from `u_j` to `u_{j+1}`.
+
+use super::rates::stretch_rate;
+use crate::linalg::SymBanded;
+use crate::thread::{Geometry, Thread};
+
+/// `D_s(q)` from the stretching rates.
+pub fn dissipation(mu: f64, th: &Thread, g: &Geometry, q: &[f64]) -> f64 {
+    let d = th.dofs();
+    (0..th.n_edges())
+        .map(|j| {
+            let s = stretch_rate(&d, g, q, j);
+            0.5 * 3.0 * mu * th.vol[j] * s * s
+        })
+        .sum()
+}
+
+/// Per-edge dissipation density (per unit length) of stretching, for output.
+pub fn density(mu: f64, th: &Thread, g: &Geometry, q: &[f64], out: &mut Vec<f64>) {
+    let d = th.dofs();
+    out.clear();
+    out.extend((0..th.n_edges()).map(|j| {
+        let s = stretch_rate(&d, g, q, j);
+        0.5 * 3.0 * mu * g.area[j] * s * s
+    }));
+}
+
+/// Add the stretching matrix into `band`.
+pub fn assemble(mu: f64, th: &Thread, g: &Geometry, band: &mut SymBanded) {
+    let d = th.dofs();
+    let mut a = [0.0; 7];
+    let mut blk = [0.0; 49];
+    for j in 0..th.n_edges() {
+        let t = g.tan[j];
+        let il = 1.0 / g.len[j];
+        for k in 0..3 {
+            a[k] = -t.0[k] * il;
+            a[4 + k] = t.0[k] * il;
+        }
+        a[3] = 0.0;
+        let c = 3.0 * mu * th.vol[j];
+        for r in 0..7 {
+            for s in 0..=r {
+                blk[r * 7 + s] = c * a[r] * a[s];
+            }
+        }
+        band.add_block(d.u(j, 0), 7, &blk);
+    }
+}

@@ -1,0 +1,189 @@
+//! Linearised implicit Euler step (model.md §6), the paper's "semi-implicit" scheme:
+//!
+//! ```text
+//! (M/h + H(r^n) + h K_gamma) q^{n+1} = (M/h) q^n + F_ext(r^n)
+//! r^{n+1} = r^n + h u^{n+1}
+//! ```
+//!
+//! with `M` the lumped masses on velocity rows (zero on spin rows) and `K_gamma` the
+//! implicitly treated capillary stiffness. Prescribed unknowns (nozzle, belt) replace
+//! their rows by identity rows, which keeps the band. In quasi-static mode
+//! (`inertia = false`) the `M/h` terms are dropped (weight kept): `H q = F_ext`.
+//!
+//! [`Stepper::solve`] computes the new velocities; the caller advances positions,
+//! so that boundary conditions can prescribe how their own vertices move.
+
+use crate::error::{Result, StitchError};
+use crate::linalg::SymBanded;
+use crate::model::{ModeSplit, Model};
+use crate::thread::{DofMap, Geometry, Thread};
+
+/// Prescribed values of some unknowns for one step (indices from [`DofMap`]).
+#[derive(Clone, Debug, Default)]
+pub struct Constraints {
+    pub fixed: Vec<(usize, f64)>,
+}
+
+impl Constraints {
+    pub fn clear(&mut self) {
+        self.fixed.clear();
+    }
+    /// Prescribe the velocity of vertex `i`.
+    pub fn vertex(&mut self, d: &DofMap, i: usize, u: crate::math::Vec3) {
+        for k in 0..3 {
+            self.fixed.push((d.u(i, k), u.0[k]));
+        }
+    }
+    /// Prescribe the spin of edge `j`.
+    pub fn spin(&mut self, d: &DofMap, j: usize, w: f64) {
+        self.fixed.push((d.w(j), w));
+    }
+}
+
+/// What one linear solve did, with the terms of the energy balance
+/// `h F.u^{n+1} = dKE + 2 h D(q^{n+1}) + (1/2) |u^{n+1} - u^n|_M^2`.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct SolveReport {
+    /// Time step used.
+    pub h: f64,
+    /// Number of vertices.
+    pub vertices: usize,
+    /// Dissipation `D(q^{n+1})` at the frozen geometry, by mode.
+    pub dissipation: ModeSplit,
+    /// Power of the external forces on the free unknowns, `F_ext . u^{n+1}`.
+    pub external_power: f64,
+    /// Kinetic energy before and after (free vertices).
+    pub kinetic_before: f64,
+    pub kinetic_after: f64,
+    /// `(1/2) |u^{n+1} - u^n|_M^2`, the numerical damping of implicit Euler.
+    pub numerical_damping: f64,
+    /// Largest `|u^{n+1} - u^n| / h` over vertices.
+    pub max_acceleration: f64,
+}
+
+/// Scratch buffers for the step; sized on first use, reused afterwards.
+#[derive(Debug)]
+pub struct Stepper {
+    band: SymBanded,
+    rhs: Vec<f64>,
+    force: Vec<f64>,
+    q_old: Vec<f64>,
+    mass: Vec<f64>,
+    free: Vec<bool>,
+    pub geom: Geometry,
+}
+
+impl Default for Stepper {
+    fn default() -> Self {
+        Stepper {
+            band: SymBanded::new(0, DofMap::BANDWIDTH),
+            rhs: Vec::new(),
+            force: Vec::new(),
+            q_old: Vec::new(),
+            mass: Vec::new(),
+            free: Vec::new(),
+            geom: Geometry::default(),
+        }
+    }
+}
+
+impl Stepper {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Solve for `q^{n+1}` and store it in `th.vel`, `th.spin`; positions untouched.
+    pub fn solve(
+        &mut self,
+        model: &Model,
+        th: &mut Thread,
+        cons: &Constraints,
+        h: f64,
+        inertia: bool,
+    ) -> Result<SolveReport> {
+        let d = th.dofs();
+        let n = d.len();
+        self.geom.update(th);
+        let g = &self.geom;
+        self.band.reset(n);
+        model.assemble_viscous(th, g, &mut self.band);
+        model.add_implicit_stiffness(th, g, h, &mut self.band);
+        model.masses(th, &mut self.mass);
+        th.pack_q(&mut self.q_old);
+        self.force.clear();
+        self.force.resize(n, 0.0);
+        model.add_external_force(th, g, &mut self.force);
+        self.rhs.clear();
+        self.rhs.extend_from_slice(&self.force);
+        if inertia {
+            for i in 0..th.n_vertices() {
+                let mh = self.mass[i] / h;
+                for k in 0..3 {
+                    let p = d.u(i, k);
+                    self.band.add(p, p, mh);
+                    self.rhs[p] += mh * self.q_old[p];
+                }
+            }
+        }
+        self.free.clear();
+        self.free.resize(n, true);
+        for &(p, v) in &cons.fixed {
+            self.band.prescribe(p, v, &mut self.rhs);
+            self.free[p] = false;
+        }
+        self.band.factor()?;
+        self.band.solve_in_place(&mut self.rhs);
+        if self.rhs.iter().any(|v| !v.is_finite()) {
+            return Err(StitchError::StepFailed {
+                time: f64::NAN,
+                cause: "non-finite velocity after the linear solve".into(),
+            });
+        }
+        let q = &self.rhs;
+        let mut rep = SolveReport {
+            h,
+            vertices: th.n_vertices(),
+            dissipation: model.dissipation(th, g, q),
+            ..Default::default()
+        };
+        for p in 0..n {
+            if self.free[p] {
+                rep.external_power += self.force[p] * q[p];
+            }
+        }
+        for i in 0..th.n_vertices() {
+            let mut dv2 = 0.0;
+            let mut free_vertex = true;
+            for k in 0..3 {
+                let p = d.u(i, k);
+                free_vertex &= self.free[p];
+                let dv = q[p] - self.q_old[p];
+                dv2 += dv * dv;
+                if self.free[p] && inertia {
+                    let m = self.mass[i];
+                    rep.kinetic_before += 0.5 * m * self.q_old[p] * self.q_old[p];
+                    rep.kinetic_after += 0.5 * m * q[p] * q[p];
+                    rep.numerical_damping += 0.5 * m * dv * dv;
+                }
+            }
+            if free_vertex {
+                rep.max_acceleration = rep.max_acceleration.max(dv2.sqrt() / h);
+            }
+        }
+        th.unpack_q(q);
+        Ok(rep)
+    }
+
+    /// Generalised velocity at the start of the last step.
+    pub fn q_old(&self) -> &[f64] {
+        &self.q_old
+    }
+}
+
+/// `r_i += h u_i` for every vertex in `range`.
+pub fn advance_positions(th: &mut Thread, h: f64, range: std::ops::Range<usize>) {
+    for i in range {
+        let u = th.vel[i];
+        th.pos[i] += u * h;
+    }
+}

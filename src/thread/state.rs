@@ -1,0 +1,158 @@
+//! State of a discrete viscous thread (model.md §2).
+//!
+//! Vertices `r_0 .. r_{N-1}` with velocities `u_i`; edges `j = 0 .. N-2` joining
+//! `r_j` to `r_{j+1}`, each with a fluid volume `V^j` and a spin velocity `w^j`.
+//! Vertex 0 is the top (inside the nozzle), indices grow downstream.
+
+use crate::math::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// Ordering of the generalised velocity `q = (u_0, w^0, u_1, w^1, ..., u_{N-1})`:
+/// vertex by vertex, three velocity components then the spin of the edge below.
+/// Every index computation in the crate goes through this type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DofMap {
+    /// Number of vertices.
+    pub n_vertices: usize,
+}
+
+impl DofMap {
+    /// Unknowns per vertex block (3 velocity + 1 spin).
+    pub const BLOCK: usize = 4;
+    /// Half-bandwidth of the step matrix: the bending/twisting stencil at vertex i
+    /// spans `u_{i-1} .. u_{i+1}`, i.e. 11 consecutive unknowns.
+    pub const BANDWIDTH: usize = 10;
+
+    pub fn new(n_vertices: usize) -> Self {
+        DofMap { n_vertices }
+    }
+    /// Total number of unknowns, `4 N - 1`.
+    #[inline]
+    pub fn len(&self) -> usize {
+        (Self::BLOCK * self.n_vertices).saturating_sub(1)
+    }
+    /// Whether there is no unknown at all.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.n_vertices == 0
+    }
+    /// Index of component `k` (0..3) of `u_i`.
+    #[inline]
+    pub fn u(&self, i: usize, k: usize) -> usize {
+        Self::BLOCK * i + k
+    }
+    /// Index of the spin `w^j` of edge `j`.
+    #[inline]
+    pub fn w(&self, j: usize) -> usize {
+        Self::BLOCK * j + 3
+    }
+    /// First index of the bending/twisting stencil of vertex `i` (11 unknowns:
+    /// `u_{i-1}, w^{i-1}, u_i, w^i, u_{i+1}`).
+    #[inline]
+    pub fn stencil(&self, i: usize) -> usize {
+        Self::BLOCK * (i - 1)
+    }
+}
+
+/// The thread's state.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Thread {
+    /// Vertex positions `r_i`.
+    pub pos: Vec<Vec3>,
+    /// Vertex velocities `u_i`.
+    pub vel: Vec<Vec3>,
+    /// Edge volumes `V^j` (one fewer than vertices).
+    pub vol: Vec<f64>,
+    /// Edge spin velocities `w^j`.
+    pub spin: Vec<f64>,
+    /// Lagrangian coordinate of each vertex (emitted volume upstream of it, so
+    /// that it increases downstream and is constant along a material point).
+    pub lag: Vec<f64>,
+    /// Step index at which each edge was last created by a split (for the rule
+    /// "no edge split twice within two steps").
+    pub born: Vec<u64>,
+}
+
+impl Thread {
+    /// A thread through the given vertices, at rest, with volume `area * l^j` per edge.
+    pub fn from_polyline(pos: Vec<Vec3>, area: f64) -> Self {
+        let n = pos.len();
+        let vol: Vec<f64> = pos
+            .windows(2)
+            .map(|p| area * (p[1] - p[0]).norm())
+            .collect();
+        let mut lag = vec![0.0; n];
+        for j in 0..n.saturating_sub(1) {
+            lag[j + 1] = lag[j] + vol[j];
+        }
+        Thread {
+            vel: vec![Vec3::ZERO; n],
+            spin: vec![0.0; n.saturating_sub(1)],
+            born: vec![0; n.saturating_sub(1)],
+            vol,
+            lag,
+            pos,
+        }
+    }
+
+    /// Number of vertices.
+    pub fn n_vertices(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// Number of edges.
+    pub fn n_edges(&self) -> usize {
+        self.vol.len()
+    }
+
+    /// The unknowns' ordering for this thread.
+    pub fn dofs(&self) -> DofMap {
+        DofMap::new(self.n_vertices())
+    }
+
+    /// Total fluid volume in the thread.
+    pub fn total_volume(&self) -> f64 {
+        self.vol.iter().sum()
+    }
+
+    /// Pack `(u, w)` into a generalised velocity vector.
+    pub fn pack_q(&self, q: &mut Vec<f64>) {
+        let d = self.dofs();
+        q.clear();
+        q.resize(d.len(), 0.0);
+        for (i, u) in self.vel.iter().enumerate() {
+            for k in 0..3 {
+                q[d.u(i, k)] = u.0[k];
+            }
+        }
+        for (j, w) in self.spin.iter().enumerate() {
+            q[d.w(j)] = *w;
+        }
+    }
+
+    /// Unpack a generalised velocity vector into `(u, w)`.
+    pub fn unpack_q(&mut self, q: &[f64]) {
+        let d = self.dofs();
+        for (i, u) in self.vel.iter_mut().enumerate() {
+            *u = Vec3([q[d.u(i, 0)], q[d.u(i, 1)], q[d.u(i, 2)]]);
+        }
+        for (j, w) in self.spin.iter_mut().enumerate() {
+            *w = q[d.w(j)];
+        }
+    }
+
+    /// Check that every stored number is finite and every volume positive.
+    pub fn check(&self) -> std::result::Result<(), String> {
+        for (i, (p, u)) in self.pos.iter().zip(&self.vel).enumerate() {
+            if !p.is_finite() || !u.is_finite() {
+                return Err(format!("non-finite position or velocity at vertex {i}"));
+            }
+        }
+        for (j, (v, w)) in self.vol.iter().zip(&self.spin).enumerate() {
+            if !(*v > 0.0) || !w.is_finite() {
+                return Err(format!("bad volume {v:e} or spin {w:e} at edge {j}"));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,58 @@
+//! Shared helpers of the integration tests: seeded random threads.
+#![allow(dead_code)]
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use stitch::math::Vec3;
+use stitch::thread::Thread;
+
+pub fn rng(seed: u64) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(seed)
+}
+
+/// A random, smoothly curved thread of `n` vertices with random edge volumes.
+pub fn random_thread(n: usize, seed: u64) -> Thread {
+    let mut r = rng(seed);
+    let mut pos = vec![Vec3::new(r.random_range(-1.0..1.0), 0.3, 2.0)];
+    let mut t = Vec3::new(0.2, -0.1, -1.0).normalized();
+    for _ in 1..n {
+        let l = r.random_range(0.05..0.15);
+        let kick = Vec3::new(
+            r.random_range(-0.6..0.6),
+            r.random_range(-0.6..0.6),
+            r.random_range(-0.6..0.6),
+        );
+        t = (t + kick).normalized();
+        let p = *pos.last().unwrap() + t * l;
+        pos.push(p);
+    }
+    let mut th = Thread::from_polyline(pos, 1e-3);
+    for v in th.vol.iter_mut() {
+        *v *= r.random_range(0.5..2.0);
+    }
+    for (u, w) in th.vel.iter_mut().zip(th.spin.iter_mut()) {
+        *u = Vec3::new(
+            r.random_range(-1.0..1.0),
+            r.random_range(-1.0..1.0),
+            r.random_range(-1.0..1.0),
+        );
+        *w = r.random_range(-1.0..1.0);
+    }
+    th
+}
+
+pub fn random_vec(len: usize, seed: u64) -> Vec<f64> {
+    let mut r = rng(seed);
+    (0..len).map(|_| r.random_range(-1.0..1.0)).collect()
+}
+
+pub fn rel_err(a: &[f64], b: &[f64]) -> f64 {
+    let num: f64 = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let den: f64 = b.iter().map(|y| y * y).sum::<f64>().sqrt().max(1e-300);
+    num / den
+}

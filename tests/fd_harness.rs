@@ -1,0 +1,224 @@
+//! Finite-difference harness: every physical term against the derivatives of its
+//! own potential, on random configurations with N from 3 to 50.
+
+mod common;
+use common::*;
+use stitch::linalg::SymBanded;
+use stitch::model::{bend_twist, gravity, stretch, surface_tension};
+use stitch::thread::{DofMap, Geometry, Thread};
+
+type Dfn<'a> = dyn Fn(&Thread, &Geometry, &[f64]) -> f64 + 'a;
+type Afn<'a> = dyn Fn(&Thread, &Geometry, &mut SymBanded) + 'a;
+
+/// Check one dissipative term: force = -dD/dq (central differences) and the
+/// assembled matrix equals the dense Hessian of D.
+fn check_viscous_term(name: &str, d: &Dfn, assemble: &Afn) {
+    for (case, n) in [3usize, 4, 7, 20, 50].into_iter().enumerate() {
+        let th = random_thread(n, 100 + case as u64);
+        let g = Geometry::new(&th);
+        let dm = th.dofs();
+        let nd = dm.len();
+        let mut band = SymBanded::new(nd, DofMap::BANDWIDTH);
+        assemble(&th, &g, &mut band);
+        let q = random_vec(nd, 7 + case as u64);
+        // Force from the matrix.
+        let mut hq = vec![0.0; nd];
+        band.mul_vec(&q, &mut hq);
+        let f_mat: Vec<f64> = hq.iter().map(|v| -v).collect();
+        // Force by central differences of D.
+        let eps = 1e-6;
+        let mut f_fd = vec![0.0; nd];
+        let mut qq = q.clone();
+        for a in 0..nd {
+            qq[a] = q[a] + eps;
+            let dp = d(&th, &g, &qq);
+            qq[a] = q[a] - eps;
+            let dmn = d(&th, &g, &qq);
+            qq[a] = q[a];
+            f_fd[a] = -(dp - dmn) / (2.0 * eps);
+        }
+        let e = rel_err(&f_mat, &f_fd);
+        assert!(e < 1e-6, "{name} N={n}: force error {e:e}");
+        // Dense Hessian: D is quadratic, so H_ab = D(e_a + e_b) - D(e_a) - D(e_b)
+        // exactly (up to rounding), and H_aa = 2 D(e_a).
+        let mut unit = vec![0.0; nd];
+        let mut da = vec![0.0; nd];
+        for a in 0..nd {
+            unit[a] = 1.0;
+            da[a] = d(&th, &g, &unit);
+            unit[a] = 0.0;
+        }
+        let scale = (0..nd)
+            .map(|a| band.get(a, a).abs())
+            .fold(0.0, f64::max)
+            .max(1e-300);
+        for a in 0..nd {
+            for b in 0..=a {
+                let h_ab = if a == b {
+                    2.0 * da[a]
+                } else {
+                    unit[a] = 1.0;
+                    unit[b] = 1.0;
+                    let v = d(&th, &g, &unit) - da[a] - da[b];
+                    unit[a] = 0.0;
+                    unit[b] = 0.0;
+                    v
+                };
+                let m = band.get(a, b);
+                assert!(
+                    (h_ab - m).abs() <= 1e-9 * scale,
+                    "{name} N={n}: H[{a},{b}] = {m:e}, dense Hessian {h_ab:e}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn stretching_force_and_matrix() {
+    check_viscous_term(
+        "stretching",
+        &|th, g, q| stretch::dissipation(1.3, th, g, q),
+        &|th, g, b| stretch::assemble(1.3, th, g, b),
+    );
+}
+
+#[test]
+fn bending_twisting_force_and_matrix() {
+    for ct in [1.0, 1e-3, 0.0] {
+        check_viscous_term(
+            "bend_twist",
+            &|th, g, q| {
+                let (b, t) = bend_twist::dissipation(0.7, ct, th, g, q);
+                b + t
+            },
+            &|th, g, b| bend_twist::assemble(0.7, ct, th, g, b),
+        );
+    }
+}
+
+/// Positions as a flat vector over the velocity unknowns of the DofMap.
+fn with_positions(th: &Thread, x: &[f64]) -> Thread {
+    let mut t = th.clone();
+    let d = th.dofs();
+    for (i, p) in t.pos.iter_mut().enumerate() {
+        for k in 0..3 {
+            p.0[k] = x[d.u(i, k)];
+        }
+    }
+    t
+}
+
+fn positions(th: &Thread) -> Vec<f64> {
+    let d = th.dofs();
+    let mut x = vec![0.0; d.len()];
+    for (i, p) in th.pos.iter().enumerate() {
+        for k in 0..3 {
+            x[d.u(i, k)] = p.0[k];
+        }
+    }
+    x
+}
+
+#[test]
+fn surface_tension_force_is_minus_energy_gradient_and_stiffness_its_jacobian() {
+    let gamma = 0.8;
+    for (case, n) in [3usize, 5, 20, 50].into_iter().enumerate() {
+        let th = random_thread(n, 300 + case as u64);
+        let d = th.dofs();
+        let nd = d.len();
+        let x0 = positions(&th);
+        let energy = |x: &[f64]| {
+            let t = with_positions(&th, x);
+            surface_tension::energy(gamma, &t, &Geometry::new(&t))
+        };
+        let force = |x: &[f64]| {
+            let t = with_positions(&th, x);
+            let mut f = vec![0.0; nd];
+            surface_tension::add_force(gamma, &t, &Geometry::new(&t), &mut f);
+            f
+        };
+        let f0 = force(&x0);
+        let eps = 1e-6;
+        let mut fd = vec![0.0; nd];
+        let mut x = x0.clone();
+        for i in 0..th.n_vertices() {
+            for k in 0..3 {
+                let a = d.u(i, k);
+                x[a] = x0[a] + eps;
+                let ep = energy(&x);
+                x[a] = x0[a] - eps;
+                let em = energy(&x);
+                x[a] = x0[a];
+                fd[a] = -(ep - em) / (2.0 * eps);
+            }
+        }
+        let e = rel_err(&f0, &fd);
+        assert!(e < 1e-6, "surface tension N={n}: force error {e:e}");
+        // Full stiffness (h = 1) equals -dF/dr.
+        let mut band = SymBanded::new(nd, DofMap::BANDWIDTH);
+        surface_tension::add_stiffness(gamma, &th, &Geometry::new(&th), 1.0, true, &mut band);
+        let scale = (0..nd).map(|a| band.get(a, a).abs()).fold(0.0, f64::max);
+        for i in 0..th.n_vertices() {
+            for k in 0..3 {
+                let b = d.u(i, k);
+                x[b] = x0[b] + eps;
+                let fp = force(&x);
+                x[b] = x0[b] - eps;
+                let fm = force(&x);
+                x[b] = x0[b];
+                for a in 0..nd {
+                    let kab = -(fp[a] - fm[a]) / (2.0 * eps);
+                    let m = band.get(a, b);
+                    assert!(
+                        (kab - m).abs() < 1e-6 * scale,
+                        "stiffness[{a},{b}] {m:e} vs {kab:e}"
+                    );
+                }
+            }
+        }
+        // The transverse part alone is positive semi-definite and is the full
+        // stiffness minus its (negative) axial part: check on random vectors.
+        let mut tb = SymBanded::new(nd, DofMap::BANDWIDTH);
+        surface_tension::add_stiffness(gamma, &th, &Geometry::new(&th), 1.0, false, &mut tb);
+        for s in 0..5 {
+            let v = random_vec(nd, 900 + s);
+            let mut kv = vec![0.0; nd];
+            tb.mul_vec(&v, &mut kv);
+            let quad: f64 = kv.iter().zip(&v).map(|(a, b)| a * b).sum();
+            assert!(
+                quad >= -1e-12,
+                "transverse capillary stiffness not PSD: {quad}"
+            );
+        }
+    }
+}
+
+#[test]
+fn gravity_force_is_minus_energy_gradient() {
+    let th = random_thread(12, 5);
+    let d = th.dofs();
+    let nd = d.len();
+    let gv = stitch::math::Vec3::new(0.1, -0.2, -1.0);
+    let mut f = vec![0.0; nd];
+    gravity::add_force(1.5, gv, &th, &mut f);
+    let x0 = positions(&th);
+    let eps = 1e-6;
+    let mut x = x0.clone();
+    let mut fd = vec![0.0; nd];
+    for i in 0..th.n_vertices() {
+        for k in 0..3 {
+            let a = d.u(i, k);
+            x[a] = x0[a] + eps;
+            let ep = gravity::energy(1.5, gv, &with_positions(&th, &x));
+            x[a] = x0[a] - eps;
+            let em = gravity::energy(1.5, gv, &with_positions(&th, &x));
+            x[a] = x0[a];
+            fd[a] = -(ep - em) / (2.0 * eps);
+        }
+    }
+    assert!(rel_err(&f, &fd) < 1e-6);
+    // Total weight equals rho g times the total volume.
+    let fz: f64 = (0..th.n_vertices()).map(|i| f[d.u(i, 2)]).sum();
+    assert!((fz - 1.5 * -1.0 * th.total_volume()).abs() < 1e-12);
+}
