@@ -85,14 +85,14 @@ fn stretching_force_and_matrix() {
 
 #[test]
 fn bending_twisting_force_and_matrix() {
-    for ct in [1.0, 1e-3, 0.0] {
+    for (ct, eps) in [(1.0, 0.0), (1e-3, 0.0), (0.0, 0.0), (0.0, 1e-3), (0.5, 0.2)] {
         check_viscous_term(
             "bend_twist",
             &|th, g, q| {
-                let (b, t) = bend_twist::dissipation(0.7, ct, th, g, q);
+                let (b, t) = bend_twist::dissipation(0.7, ct, eps, th, g, q);
                 b + t
             },
-            &|th, g, b| bend_twist::assemble(0.7, ct, th, g, b),
+            &|th, g, b| bend_twist::assemble(0.7, ct, eps, th, g, b),
         );
     }
 }

@@ -45,8 +45,7 @@ impl TakeUp {
     /// After a step: keep the last vertex on the plane, drain the outflow edge, merge
     /// it away when the vertex above reaches the plane.
     pub fn after_step(&mut self, th: &mut Thread, h: f64) {
-        let n = th.n_vertices();
-        let last = n - 1;
+        let last = th.n_vertices() - 1;
         th.pos[last] = Vec3::new(th.pos[last].x(), th.pos[last].y(), self.z);
         let j = th.n_edges() - 1;
         let l = (th.pos[last] - th.pos[last - 1]).norm();
@@ -54,18 +53,22 @@ impl TakeUp {
         let out = out.min(0.5 * th.vol[j]);
         th.vol[j] -= out;
         self.taken += out;
-        // Merge when the vertex above has (nearly) reached the plane.
-        if n > 4 {
+        // Merge while the vertex above has (nearly) reached the plane.
+        while th.n_vertices() > 4 {
+            let last = th.n_vertices() - 1;
+            let j = th.n_edges() - 1;
+            let l = (th.pos[last] - th.pos[last - 1]).norm();
             let l_up = (th.pos[last - 1] - th.pos[last - 2]).norm();
-            if l < self.merge_fraction * l_up || th.pos[last - 1].z() <= self.z {
-                let v = th.vol.remove(j);
-                th.vol[j - 1] += v;
-                th.spin.remove(j);
-                th.born.remove(j);
-                th.pos.remove(last - 1);
-                th.vel.remove(last - 1);
-                th.lag.remove(last - 1);
+            if !(l < self.merge_fraction * l_up || th.pos[last - 1].z() <= self.z) {
+                break;
             }
+            let v = th.vol.remove(j);
+            th.vol[j - 1] += v;
+            th.spin.remove(j);
+            th.born.remove(j);
+            th.pos.remove(last - 1);
+            th.vel.remove(last - 1);
+            th.lag.remove(last - 1);
         }
     }
 }

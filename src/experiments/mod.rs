@@ -1,1 +1,2 @@
 //! Validation set-ups with known answers.
+pub mod drawn;

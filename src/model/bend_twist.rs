@@ -1,6 +1,10 @@
 //! Viscous bending and twisting:
 //! `D_bt = 1/2 sum_i lbar_i (3 mu Ibar_i |b_i|^2 + 2 mu c_t Ibar_i theta_i^2)`,
-//! `c_t` the twist factor (1 physical, small for the twist-compliant model).
+//! `c_t` the twist factor (1 physical, 0 for the twist-compliant model), plus an
+//! optional spin regulariser `1/2 sum_i eps (2 mu Ibar_i / lbar_i) (w^i - w^{i-1})^2`
+//! that only ties neighbouring spins (no coupling to the centre-line): with `c_t = 0`
+//! it lifts the one spin mode the bending rates cannot see (alternating spins, whose
+//! angular velocity jumps along `tau`), leaving the rest to the bending term.
 //!
 //! With `dw_i = J_i q` (`J_i` is 3 x 11 over `u_{i-1}, w^{i-1}, u_i, w^i, u_{i+1}`):
 //!
@@ -16,7 +20,7 @@ use crate::math::skew;
 use crate::thread::{Geometry, Thread};
 
 /// `(D_bending, D_twisting)` from the rates.
-pub fn dissipation(mu: f64, ct: f64, th: &Thread, g: &Geometry, q: &[f64]) -> (f64, f64) {
+pub fn dissipation(mu: f64, ct: f64, eps: f64, th: &Thread, g: &Geometry, q: &[f64]) -> (f64, f64) {
     let d = th.dofs();
     let mut db = 0.0;
     let mut dt = 0.0;
@@ -25,6 +29,8 @@ pub fn dissipation(mu: f64, ct: f64, th: &Thread, g: &Geometry, q: &[f64]) -> (f
         let ib = g.ibar(i);
         db += 0.5 * g.vor[i] * 3.0 * mu * ib * b.norm2();
         dt += 0.5 * g.vor[i] * 2.0 * mu * ct * ib * th_rate * th_rate;
+        let dspin = q[d.w(i)] - q[d.w(i - 1)];
+        dt += 0.5 * eps * 2.0 * mu * ib / g.vor[i] * dspin * dspin;
     }
     (db, dt)
 }
@@ -56,7 +62,7 @@ pub fn density(
 }
 
 /// Add the bending/twisting matrix into `band`.
-pub fn assemble(mu: f64, ct: f64, th: &Thread, g: &Geometry, band: &mut SymBanded) {
+pub fn assemble(mu: f64, ct: f64, eps: f64, th: &Thread, g: &Geometry, band: &mut SymBanded) {
     let d = th.dofs();
     let mut jac = [[0.0f64; 11]; 3];
     let mut kj = [[0.0f64; 11]; 3];
@@ -101,5 +107,12 @@ pub fn assemble(mu: f64, ct: f64, th: &Thread, g: &Geometry, band: &mut SymBande
             }
         }
         band.add_block(d.stencil(i), 11, &blk);
+        if eps != 0.0 {
+            let c = eps * 2.0 * mu * ib / g.vor[i];
+            let (wa, wb) = (d.w(i - 1), d.w(i));
+            band.add(wa, wa, c);
+            band.add(wb, wb, c);
+            band.add(wb, wa, -c);
+        }
     }
 }

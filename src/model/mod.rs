@@ -47,6 +47,9 @@ pub struct Model {
     /// twist-compliant model of the paper uses 0, regularised here by a small
     /// positive factor, 1e-3 by default, see model.md §4).
     pub twist_factor: f64,
+    /// Spin regulariser `eps` (see [`bend_twist`]): ties neighbouring spins without
+    /// touching the centre-line; used with `twist_factor = 0`.
+    pub spin_penalty: f64,
     /// Treatment of the capillary force in the step.
     pub capillary: CapillaryMode,
 }
@@ -59,6 +62,7 @@ impl Default for Model {
             gamma: 0.0,
             gravity: Vec3::new(0.0, 0.0, -1.0),
             twist_factor: 1.0,
+            spin_penalty: 0.0,
             capillary: CapillaryMode::default(),
         }
     }
@@ -68,16 +72,27 @@ impl Default for Model {
 pub type ModeSplit = [f64; 3];
 
 impl Model {
+    /// The twist-compliant model of the paper: no twisting modulus, spins tied by the
+    /// regulariser `eps` (see [`bend_twist`]).
+    pub fn twist_compliant(eps: f64) -> Self {
+        Model {
+            twist_factor: 0.0,
+            spin_penalty: eps,
+            ..Model::default()
+        }
+    }
+
     /// Add the viscous matrix `H` (all dissipative terms) into `band`.
     pub fn assemble_viscous(&self, th: &Thread, g: &Geometry, band: &mut SymBanded) {
         stretch::assemble(self.mu, th, g, band);
-        bend_twist::assemble(self.mu, self.twist_factor, th, g, band);
+        bend_twist::assemble(self.mu, self.twist_factor, self.spin_penalty, th, g, band);
     }
 
     /// `D(q)` split by mode, evaluated from the strain rates.
     pub fn dissipation(&self, th: &Thread, g: &Geometry, q: &[f64]) -> ModeSplit {
         let s = stretch::dissipation(self.mu, th, g, q);
-        let (b, t) = bend_twist::dissipation(self.mu, self.twist_factor, th, g, q);
+        let (b, t) =
+            bend_twist::dissipation(self.mu, self.twist_factor, self.spin_penalty, th, g, q);
         [s, b, t]
     }
 

@@ -1,0 +1,219 @@
+//! The exactly solvable drawn thread (issue 2).
+//!
+//! Inertia off, gravity on, no surface tension; the nozzle emits at `U0` and a
+//! take-up plane at depth `H` draws the thread at `U_H = U0 (1 + H/L)^2`, with
+//! `L = sqrt(6 nu U0 / g)`. The steady axial velocity is then exactly
+//! `U(z) = U0 (1 + z/L)^2`, `z` measured down from the nozzle: the balance
+//! `3 nu (U'/U)' = -g/U` of a Trouton thread under its own weight.
+
+use crate::adapt::{self, RefineProfile};
+use crate::bc::{Nozzle, TakeUp};
+use crate::error::{Result, StitchError};
+use crate::math::Vec3;
+use crate::model::Model;
+use crate::stepper::{Constraints, Stepper, advance_positions};
+use serde::Serialize;
+
+/// Parameters of the drawn-thread run.
+#[derive(Clone, Debug, Serialize)]
+pub struct DrawnConfig {
+    /// Ejection speed `U0`.
+    pub u0: f64,
+    /// Depth of the take-up plane in units of `L`.
+    pub height_over_l: f64,
+    /// Target number of vertices in the steady thread (sets the emission length).
+    pub vertices: usize,
+    /// Nozzle diameter in units of `L` (no effect on the exact solution).
+    pub diameter_over_l: f64,
+    /// Time step in units of the emission period `l_e / U0`.
+    pub h_over_emission_period: f64,
+    /// Duration in transit times.
+    pub transits: f64,
+}
+
+impl Default for DrawnConfig {
+    fn default() -> Self {
+        DrawnConfig {
+            u0: 1.0,
+            height_over_l: 2.0,
+            vertices: 100,
+            diameter_over_l: 0.05,
+            h_over_emission_period: 0.05,
+            transits: 6.0,
+        }
+    }
+}
+
+/// Result of the drawn-thread run: the final profile and its error.
+#[derive(Clone, Debug, Serialize)]
+pub struct DrawnResult {
+    pub u0: f64,
+    pub length_l: f64,
+    pub height: f64,
+    pub emission_length: f64,
+    pub h: f64,
+    pub vertices: usize,
+    pub steps: u64,
+    /// Largest relative error of the vertex speeds over the last transit time.
+    pub max_rel_error: f64,
+    /// Time mean, over the last transit, of the largest relative error.
+    pub mean_max_rel_error: f64,
+    /// RMS relative error of the final profile.
+    pub rms_rel_error: f64,
+    /// Mass balance: emitted - (in thread + taken up - initial), relative to emitted.
+    pub mass_defect: f64,
+    /// Depth below the nozzle of each free vertex, with simulated and exact speed.
+    pub z: Vec<f64>,
+    pub u_sim: Vec<f64>,
+    pub u_exact: Vec<f64>,
+}
+
+impl DrawnConfig {
+    pub fn validate(&self) -> Result<()> {
+        let pos = |f: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(StitchError::invalid(
+                    f,
+                    format!("must be positive, got {v}"),
+                ))
+            }
+        };
+        pos("u0", self.u0)?;
+        pos("height_over_l", self.height_over_l)?;
+        pos("diameter_over_l", self.diameter_over_l)?;
+        pos("h_over_emission_period", self.h_over_emission_period)?;
+        pos("transits", self.transits)?;
+        if self.vertices < 8 || self.vertices > 1_000_000 {
+            return Err(StitchError::invalid(
+                "vertices",
+                format!("must be in 8..=1000000, got {}", self.vertices),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Run the drawn thread to a steady state and compare with the exact profile.
+pub fn run(cfg: &DrawnConfig) -> Result<DrawnResult> {
+    cfg.validate()?;
+    let model = Model {
+        gamma: 0.0,
+        ..Model::default()
+    };
+    let g = -model.gravity.z();
+    let nu = model.mu / model.rho;
+    let u0 = cfg.u0;
+    let big_l = (6.0 * nu * u0 / g).sqrt();
+    let height = cfg.height_over_l * big_l;
+    let u_h = u0 * (1.0 + height / big_l).powi(2);
+    let exact = |z: f64| u0 * (1.0 + z / big_l).powi(2);
+    // Steady count: edges live between l_e and 2 l_e, about 1.45 l_e on average.
+    let l_e = height / (1.45 * cfg.vertices as f64);
+    let mut nozzle = Nozzle {
+        exit: Vec3::ZERO,
+        velocity: Vec3::ZERO,
+        diameter: cfg.diameter_over_l * big_l,
+        u0,
+        emission_length: l_e,
+        emitted: 0.0,
+        emissions: 0,
+    };
+    let n0 = (height / (1.5 * l_e)).ceil() as usize;
+    let mut th = nozzle.vertical_thread(height, n0, nozzle.area());
+    // Start from the exact steady area A(z) = Q / U(z): each edge holds the volume
+    // Q * (transit time across it), so that the run measures the discrete steady
+    // state rather than a slowly relaxing start-up transient.
+    let time_to = |z: f64| (big_l / u0) * (1.0 - 1.0 / (1.0 + z / big_l));
+    for j in 1..th.n_edges() {
+        let (za, zb) = (-th.pos[j].z(), -th.pos[j + 1].z());
+        th.vol[j] = nozzle.flow_rate() * (time_to(zb) - time_to(za));
+    }
+    for j in 1..th.n_edges() {
+        th.lag[j + 1] = th.lag[j] - th.vol[j];
+    }
+    let mut take = TakeUp::new(-height, u_h);
+    let profile = RefineProfile::uniform(2.0 * l_e);
+    let transit = (big_l / u0) * (1.0 - 1.0 / (1.0 + height / big_l));
+    let h = cfg.h_over_emission_period * l_e / u0;
+    let steps = (cfg.transits * transit / h).ceil() as u64;
+    let v_init = th.total_volume();
+    let mut stepper = Stepper::new();
+    let mut cons = Constraints::default();
+    let sample_from = steps.saturating_sub((transit / h).ceil() as u64);
+    let mut sampled = Vec::new();
+    for step in 1..=steps {
+        cons.clear();
+        nozzle.constrain(&th, &mut cons);
+        take.constrain(&th, &mut cons);
+        stepper
+            .solve(&model, &mut th, &cons, h, false)
+            .map_err(|e| StitchError::StepFailed {
+                time: step as f64 * h,
+                cause: e.to_string(),
+            })?;
+        let n = th.n_vertices();
+        advance_positions(&mut th, h, 2..n - 1);
+        nozzle.after_step(&mut th, h, step);
+        take.after_step(&mut th, h);
+        let ne = th.n_edges();
+        adapt::refine(&mut th, &profile, -height, 2..ne - 1, step);
+        th.check().map_err(|c| StitchError::StepFailed {
+            time: step as f64 * h,
+            cause: c,
+        })?;
+        if step > sample_from && step % 8 == 0 {
+            // Error of the velocities solved at the start of this step.
+            let e = (2..th.n_vertices() - 1)
+                .map(|i| {
+                    let zi = nozzle.exit.z() - th.pos[i].z();
+                    (-th.vel[i].z() - exact(zi)).abs() / exact(zi)
+                })
+                .fold(0.0, f64::max);
+            sampled.push(e);
+        }
+    }
+    // Final velocities at the final geometry.
+    cons.clear();
+    nozzle.constrain(&th, &mut cons);
+    take.constrain(&th, &mut cons);
+    stepper.solve(&model, &mut th, &cons, h, false)?;
+    let n = th.n_vertices();
+    let mut z = Vec::new();
+    let mut u_sim = Vec::new();
+    let mut u_ex = Vec::new();
+    for i in 2..n - 1 {
+        let zi = nozzle.exit.z() - th.pos[i].z();
+        z.push(zi);
+        u_sim.push(-th.vel[i].z());
+        u_ex.push(exact(zi));
+    }
+    let errs: Vec<f64> = u_sim
+        .iter()
+        .zip(&u_ex)
+        .map(|(s, e)| (s - e).abs() / e)
+        .collect();
+    let final_max = errs.iter().cloned().fold(0.0, f64::max);
+    sampled.push(final_max);
+    let max_rel_error = sampled.iter().cloned().fold(0.0, f64::max);
+    let mean_max_rel_error = sampled.iter().sum::<f64>() / sampled.len() as f64;
+    let rms_rel_error = (errs.iter().map(|e| e * e).sum::<f64>() / errs.len() as f64).sqrt();
+    let mass_defect = (nozzle.emitted - (th.total_volume() - v_init + take.taken)) / nozzle.emitted;
+    Ok(DrawnResult {
+        u0,
+        length_l: big_l,
+        height,
+        emission_length: l_e,
+        h,
+        vertices: n,
+        steps,
+        max_rel_error,
+        mean_max_rel_error,
+        rms_rel_error,
+        mass_defect,
+        z,
+        u_sim,
+        u_exact: u_ex,
+    })
+}
