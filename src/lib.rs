@@ -16,6 +16,7 @@ pub mod bc;
 pub mod cli;
 pub mod error;
 pub mod experiments;
+pub mod io;
 pub mod linalg;
 pub mod math;
 pub mod model;

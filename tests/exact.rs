@@ -246,10 +246,6 @@ fn drawn_thread_matches_the_exact_profile() {
 }
 
 /// Positions after a short fall of a curved thread, for a given twist factor.
-fn fall_with_twist_factor(ct: f64) -> Vec<Vec3> {
-    fall_steps(ct, 100)
-}
-
 fn fall_steps(ct: f64, steps: usize) -> Vec<Vec3> {
     fall_model(
         Model {

@@ -220,5 +220,5 @@ fn gravity_force_is_minus_energy_gradient() {
     assert!(rel_err(&f, &fd) < 1e-6);
     // Total weight equals rho g times the total volume.
     let fz: f64 = (0..th.n_vertices()).map(|i| f[d.u(i, 2)]).sum();
-    assert!((fz - 1.5 * -1.0 * th.total_volume()).abs() < 1e-12);
+    assert!((fz + 1.5 * th.total_volume()).abs() < 1e-12);
 }

@@ -1,6 +1,9 @@
 //! Command-line interface: thin wrappers that parse arguments, call the library
 //! and report. No physics lives here.
 
+pub mod bench;
+pub mod draw;
+
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
 
@@ -14,7 +17,22 @@ pub struct Cli {
 
 /// Sub-commands of `stitch`.
 #[derive(Debug, Subcommand)]
-pub enum Command {}
+pub enum Command {
+    /// Run the default demonstration job and write its results and plots.
+    Demo(DemoArgs),
+    /// Drawn-thread validation against the exact profile U0 (1 + z/L)^2.
+    Draw(draw::DrawArgs),
+    /// Time steps of a representative free-falling thread (one JSON line).
+    Bench(bench::BenchArgs),
+}
+
+/// Arguments of `stitch demo`.
+#[derive(Debug, clap::Args)]
+pub struct DemoArgs {
+    /// Output directory.
+    #[arg(long, default_value = "out/demo")]
+    pub out: std::path::PathBuf,
+}
 
 /// Parse `args`, run the command, print any error on one line; return the exit code.
 pub fn main_with_args<I, T>(args: I) -> i32
@@ -40,5 +58,17 @@ where
 
 /// Dispatch a parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
-    match cli.command {}
+    match cli.command {
+        Command::Demo(a) => {
+            println!("demo: drawn-thread validation (see README)");
+            draw::run(&draw::DrawArgs {
+                out: a.out,
+                vertices: 100,
+                height: 2.0,
+                transits: 6.0,
+            })
+        }
+        Command::Draw(a) => draw::run(&a),
+        Command::Bench(a) => bench::run(&a),
+    }
 }

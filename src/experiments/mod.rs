@@ -1,2 +1,3 @@
 //! Validation set-ups with known answers.
 pub mod drawn;
+pub mod falling;

@@ -141,7 +141,7 @@ impl SymBanded {
                 let l = self.data[rj + (k + w - j)];
                 d -= l * l;
             }
-            if !(d > 0.0) || !d.is_finite() {
+            if !(d.is_finite() && d > 0.0) {
                 return Err(StitchError::NonPositivePivot { index: j, value: d });
             }
             let djj = d.sqrt();

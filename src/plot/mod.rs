@@ -25,3 +25,4 @@ pub fn plot_err<E: std::fmt::Display>(path: &std::path::Path, e: E) -> crate::St
         reason: format!("plotting failed: {e}"),
     }
 }
+pub mod lines;

@@ -149,7 +149,7 @@ impl Thread {
             }
         }
         for (j, (v, w)) in self.vol.iter().zip(&self.spin).enumerate() {
-            if !(*v > 0.0) || !w.is_finite() {
+            if !(v.is_finite() && *v > 0.0 && w.is_finite()) {
                 return Err(format!("bad volume {v:e} or spin {w:e} at edge {j}"));
             }
         }

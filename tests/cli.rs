@@ -1,0 +1,75 @@
+//! The command line: outputs of `draw`, one-line errors with exit code 2.
+
+use stitch::cli::main_with_args;
+
+fn run(args: &[&str]) -> i32 {
+    let mut v = vec!["stitch"];
+    v.extend_from_slice(args);
+    main_with_args(v)
+}
+
+#[test]
+fn draw_writes_profile_summary_and_plot() {
+    let dir = std::env::temp_dir().join(format!("stitch-draw-{}", std::process::id()));
+    let out = dir.to_str().unwrap();
+    assert_eq!(
+        run(&["draw", "--out", out, "--vertices", "30", "--transits", "2"]),
+        0
+    );
+    let csv = std::fs::read_to_string(dir.join("profile.csv")).unwrap();
+    assert!(csv.starts_with("z,u_sim,u_exact\n"));
+    assert!(csv.lines().count() > 20);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "u0",
+        "length_l",
+        "height",
+        "max_rel_error",
+        "vertices",
+        "steps",
+        "stitch_version",
+        "config",
+    ] {
+        assert!(s.get(key).is_some(), "summary.json lacks {key}");
+    }
+    let png = std::fs::read(dir.join("profile.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_arguments_exit_with_code_2() {
+    assert_eq!(run(&["draw", "--out", "/tmp/x", "--vertices", "3"]), 2);
+    assert_eq!(run(&["draw", "--out", "/tmp/x", "--height", "-1"]), 2);
+    assert_eq!(run(&["draw", "--out", "/tmp/x", "--vertices", "many"]), 2);
+    assert_eq!(run(&["bench", "--vertices", "2"]), 2);
+    assert_eq!(run(&["bench", "--h", "nan"]), 2);
+    assert_eq!(run(&["no-such-command"]), 2);
+}
+
+#[test]
+fn bad_values_name_the_field() {
+    use stitch::experiments::drawn::DrawnConfig;
+    let e = DrawnConfig {
+        height_over_l: -1.0,
+        ..Default::default()
+    }
+    .validate()
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("`height_over_l`"), "{e}");
+    let e = DrawnConfig {
+        vertices: 2,
+        ..Default::default()
+    }
+    .validate()
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("`vertices`"), "{e}");
+}
+
+#[test]
+fn bench_prints_a_json_line() {
+    assert_eq!(run(&["bench", "--vertices", "50", "--steps", "20"]), 0);
+}
