@@ -80,9 +80,17 @@ impl SymBanded {
     /// Add a dense symmetric block `blk` (row-major, `m x m`) at rows/columns
     /// `start .. start + m`. Only its lower triangle is read.
     pub fn add_block(&mut self, start: usize, m: usize, blk: &[f64]) {
+        assert!(
+            m <= self.w + 1 && start + m <= self.n,
+            "block outside the band"
+        );
+        let s = self.w + 1;
         for a in 0..m {
-            for b in 0..=a {
-                self.add(start + a, start + b, blk[a * m + b]);
+            // Row start + a, columns start ..= start + a, at offsets w - a ..= w.
+            let base = (start + a) * s + self.w - a;
+            let row = &mut self.data[base..base + a + 1];
+            for (dst, src) in row.iter_mut().zip(&blk[a * m..a * m + a + 1]) {
+                *dst += src;
             }
         }
     }
@@ -130,6 +138,57 @@ impl SymBanded {
     /// Returns [`StitchError::NonPositivePivot`] with the row index if the matrix is
     /// not (numerically) positive definite.
     pub fn factor(&mut self) -> Result<()> {
+        // The step matrix has half-bandwidth 10: a kernel with compile-time loop
+        // bounds is about twice as fast as the general one.
+        if self.w == 10 {
+            return self.factor_fixed::<10, 11>();
+        }
+        self.factor_general()
+    }
+
+    /// Cholesky with a compile-time bandwidth `W` (`S = W + 1`). Row `i` offset `o`
+    /// holds column `i - W + o`; offsets left of column 0 hold zeros, so every dot
+    /// product runs over the full band without bounds arithmetic:
+    /// `L[i, j] = (A[i, j] - sum_{o < W - d} row_i[o] row_j[o + d]) / L[j, j]`, `d = i - j`.
+    fn factor_fixed<const W: usize, const S: usize>(&mut self) -> Result<()> {
+        debug_assert_eq!(S, W + 1);
+        let n = self.n;
+        for j in 0..n {
+            let (head, tail) = self.data.split_at_mut((j + 1) * S);
+            let row_j: &mut [f64; S] = (&mut head[j * S..]).try_into().unwrap();
+            let mut dsum = row_j[W];
+            for o in 0..W {
+                dsum -= row_j[o] * row_j[o];
+            }
+            if !(dsum.is_finite() && dsum > 0.0) {
+                return Err(StitchError::NonPositivePivot {
+                    index: j,
+                    value: dsum,
+                });
+            }
+            let djj = dsum.sqrt();
+            row_j[W] = djj;
+            let inv = 1.0 / djj;
+            let row_j: &[f64; S] = row_j;
+            for d in 1..=W {
+                let i = j + d;
+                if i >= n {
+                    break;
+                }
+                let ri = (d - 1) * S;
+                let row_i: &mut [f64; S] = (&mut tail[ri..ri + S]).try_into().unwrap();
+                let mut v = row_i[W - d];
+                for o in 0..W - d {
+                    v -= row_i[o] * row_j[o + d];
+                }
+                row_i[W - d] = v * inv;
+            }
+        }
+        self.factored = true;
+        Ok(())
+    }
+
+    fn factor_general(&mut self) -> Result<()> {
         let w = self.w;
         let s = w + 1;
         for j in 0..self.n {
@@ -167,6 +226,55 @@ impl SymBanded {
     /// Solve `A x = b` in place (`b` becomes `x`) after [`factor`](Self::factor).
     pub fn solve_in_place(&self, b: &mut [f64]) {
         assert!(self.factored, "solve before factor");
+        assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
+        if self.w == 10 {
+            return self.solve_fixed::<10, 11>(b);
+        }
+        self.solve_general(b)
+    }
+
+    /// Forward and backward substitution with a compile-time bandwidth; rows below
+    /// `W` (whose band sticks out left of column 0) take the general path.
+    fn solve_fixed<const W: usize, const S: usize>(&self, b: &mut [f64]) {
+        let n = self.n;
+        let head = W.min(n);
+        for i in 0..head {
+            let ri = i * S;
+            let mut v = b[i];
+            for k in 0..i {
+                v -= self.data[ri + (k + W - i)] * b[k];
+            }
+            b[i] = v / self.data[ri + W];
+        }
+        for i in head..n {
+            let row: &[f64; S] = (&self.data[i * S..i * S + S]).try_into().unwrap();
+            let xs: &[f64; W] = (&b[i - W..i]).try_into().unwrap();
+            let mut v = b[i];
+            for o in 0..W {
+                v -= row[o] * xs[o];
+            }
+            b[i] = v / row[W];
+        }
+        for i in (head..n).rev() {
+            let row: &[f64; S] = (&self.data[i * S..i * S + S]).try_into().unwrap();
+            let xi = b[i] / row[W];
+            b[i] = xi;
+            let xs: &mut [f64; W] = (&mut b[i - W..i]).try_into().unwrap();
+            for o in 0..W {
+                xs[o] -= row[o] * xi;
+            }
+        }
+        for i in (0..head).rev() {
+            let ri = i * S;
+            let xi = b[i] / self.data[ri + W];
+            b[i] = xi;
+            for k in 0..i {
+                b[k] -= self.data[ri + (k + W - i)] * xi;
+            }
+        }
+    }
+
+    fn solve_general(&self, b: &mut [f64]) {
         let w = self.w;
         let s = w + 1;
         // Forward: L y = b.
