@@ -112,6 +112,8 @@ pub fn split_edge(
     th.spin.insert(j + 1, w_dn);
     th.born[j] = step;
     th.born.insert(j + 1, step);
+    let on_belt = th.landed[j] && th.landed[j + 1];
+    th.landed.insert(j + 1, on_belt);
 }
 
 /// Nominal edge length as a function of the height `z` above the belt:

@@ -62,7 +62,7 @@ pub struct SolveReport {
 }
 
 /// Scratch buffers for the step; sized on first use, reused afterwards.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct Stepper {
     band: SymBanded,
     rhs: Vec<f64>,

@@ -62,13 +62,8 @@ impl TakeUp {
             if !(l < self.merge_fraction * l_up || th.pos[last - 1].z() <= self.z) {
                 break;
             }
-            let v = th.vol.remove(j);
-            th.vol[j - 1] += v;
-            th.spin.remove(j);
-            th.born.remove(j);
-            th.pos.remove(last - 1);
-            th.vel.remove(last - 1);
-            th.lag.remove(last - 1);
+            debug_assert_eq!(j, last - 1);
+            th.remove_vertex(last - 1);
         }
     }
 }

@@ -71,6 +71,9 @@ pub struct Thread {
     /// Step index at which each edge was last created by a split (for the rule
     /// "no edge split twice within two steps").
     pub born: Vec<u64>,
+    /// Whether each vertex has landed on the belt (it then sticks to it).
+    #[serde(default)]
+    pub landed: Vec<bool>,
 }
 
 impl Thread {
@@ -89,6 +92,7 @@ impl Thread {
             vel: vec![Vec3::ZERO; n],
             spin: vec![0.0; n.saturating_sub(1)],
             born: vec![0; n.saturating_sub(1)],
+            landed: vec![false; n],
             vol,
             lag,
             pos,
@@ -108,6 +112,33 @@ impl Thread {
     /// The unknowns' ordering for this thread.
     pub fn dofs(&self) -> DofMap {
         DofMap::new(self.n_vertices())
+    }
+
+    /// Remove vertex `i` (0 < i < N-1), merging its two edges (volumes added, the
+    /// upper edge's spin and birth kept).
+    pub fn remove_vertex(&mut self, i: usize) {
+        let v = self.vol.remove(i);
+        self.vol[i - 1] += v;
+        self.spin.remove(i);
+        self.born.remove(i);
+        self.pos.remove(i);
+        self.vel.remove(i);
+        self.lag.remove(i);
+        self.landed.remove(i);
+    }
+
+    /// Drop the vertices after index `last` (and their edges); returns the volume
+    /// removed with them.
+    pub fn truncate_after(&mut self, last: usize) -> f64 {
+        let removed: f64 = self.vol[last..].iter().sum();
+        self.pos.truncate(last + 1);
+        self.vel.truncate(last + 1);
+        self.lag.truncate(last + 1);
+        self.landed.truncate(last + 1);
+        self.vol.truncate(last);
+        self.spin.truncate(last);
+        self.born.truncate(last);
+        removed
     }
 
     /// Total fluid volume in the thread.

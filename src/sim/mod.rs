@@ -1,0 +1,248 @@
+//! The sewing machine: nozzle, thread and belt advanced together (model.md §6–9).
+//!
+//! One step of length `h`:
+//! 1. prescribe the nozzle, the landed vertices and the spins of edges on the belt;
+//! 2. solve the linearised implicit Euler step ([`crate::stepper`]);
+//! 3. **capture by roll-back**: if a free vertex would end below the belt, discard the
+//!    solve and redo it with that vertex's vertical velocity prescribed so that it
+//!    arrives exactly on the belt at the end of the step (`u_z = -z / h`); repeat until
+//!    no unexpected penetration remains. If more than `max_captures` vertices would
+//!    land in one step, the step is split in two halves (recursively, up to
+//!    `max_halvings` times): a linearised scheme captures only a few vertices per step
+//!    accurately. The naive alternative ([`Landing::Project`]) projects penetrating
+//!    vertices onto the belt after the step, for comparison;
+//! 4. advance positions; captured vertices become landed;
+//! 5. emission at the nozzle, refinement, truncation of the landed tail.
+
+pub mod contact;
+pub mod start;
+
+use crate::adapt::{self, RefineProfile};
+use crate::bc::{Belt, Nozzle};
+use crate::error::{Result, StitchError};
+use crate::math::Vec3;
+use crate::model::Model;
+use crate::stepper::{Constraints, Stepper, advance_positions};
+use crate::thread::Thread;
+use serde::{Deserialize, Serialize};
+
+/// How vertices are captured by the belt.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Landing {
+    /// Roll-back: redo the step with the landing vertices arriving exactly on the belt.
+    #[default]
+    RollBack,
+    /// Naive: project penetrating vertices onto the belt after the step.
+    Project,
+}
+
+/// Numerical parameters of a run.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Numerics {
+    /// Time step `h` (dimensionless).
+    pub h: f64,
+    /// Capture method.
+    pub landing: Landing,
+    /// Most vertices captured in one (sub)step before the step is halved.
+    pub max_captures: usize,
+    /// Most successive halvings of one step.
+    pub max_halvings: u32,
+    /// Nominal edge lengths against height (`l_far` is twice the emission length).
+    pub refine: RefineProfile,
+    /// Height `z_c` defining the contact point (see [`contact`]).
+    pub contact_height: f64,
+    /// A free vertex faster than this stops the run (runaway).
+    pub max_speed: f64,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            h: 0.1,
+            landing: Landing::RollBack,
+            max_captures: 3,
+            max_halvings: 5,
+            refine: RefineProfile { l_far: 0.01, l_near: 0.005, decay: 0.1 },
+            contact_height: 0.005,
+            max_speed: 1e3,
+        }
+    }
+}
+
+/// What one call to [`Simulation::step`] did.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct StepReport {
+    /// Time at the end of the step.
+    pub time: f64,
+    /// Sub-steps taken (1 unless the step was halved).
+    pub substeps: u32,
+    /// Solves discarded by roll-back.
+    pub rollbacks: u32,
+    /// Vertices captured by the belt.
+    pub captures: u32,
+    /// Edges split by refinement, vertices emitted, vertices dropped.
+    pub splits: u32,
+    pub emissions: u32,
+    pub dropped: u32,
+    /// Vertices at the end of the step.
+    pub vertices: usize,
+    /// Largest acceleration among the lowest free vertices (the 5 nearest the belt).
+    pub max_low_acceleration: f64,
+}
+
+/// The full state of a run: everything needed to continue it bit for bit.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Simulation {
+    pub model: Model,
+    pub nozzle: Nozzle,
+    pub belt: Belt,
+    pub thread: Thread,
+    pub numerics: Numerics,
+    /// Whether inertia is on (off only for tests).
+    pub inertia: bool,
+    pub time: f64,
+    /// Sub-steps taken so far (stamps edge births).
+    pub substep: u64,
+    #[serde(skip)]
+    stepper: Stepper,
+    #[serde(skip)]
+    cons: Constraints,
+}
+
+impl Simulation {
+    /// Assemble a simulation from its parts.
+    pub fn new(model: Model, nozzle: Nozzle, belt: Belt, thread: Thread, numerics: Numerics) -> Self {
+        Simulation {
+            model,
+            nozzle,
+            belt,
+            thread,
+            numerics,
+            inertia: true,
+            time: 0.0,
+            substep: 0,
+            stepper: Stepper::new(),
+            cons: Constraints::default(),
+        }
+    }
+
+    /// Height of the nozzle exit above the belt.
+    pub fn height(&self) -> f64 {
+        self.nozzle.exit.z()
+    }
+
+    /// Total fluid accounted for: in the thread plus deposited on the belt.
+    pub fn fluid_accounted(&self) -> f64 {
+        self.thread.total_volume() + self.belt.deposited
+    }
+
+    /// The contact point (see [`contact`]).
+    pub fn contact(&self) -> Option<contact::Contact> {
+        contact::locate(&self.thread, self.numerics.contact_height)
+    }
+
+    /// Advance by one step of length `numerics.h`.
+    pub fn step(&mut self) -> Result<StepReport> {
+        let mut rep = StepReport::default();
+        self.advance(self.numerics.h, 0, &mut rep)?;
+        rep.time = self.time;
+        rep.vertices = self.thread.n_vertices();
+        Ok(rep)
+    }
+
+    fn fail(&self, cause: impl Into<String>) -> StitchError {
+        StitchError::StepFailed { time: self.time, cause: cause.into() }
+    }
+
+    fn constrain(&mut self, landing: &[(usize, f64)]) {
+        self.cons.clear();
+        self.nozzle.constrain(&self.thread, &mut self.cons);
+        self.belt.constrain(&self.thread, &mut self.cons);
+        let d = self.thread.dofs();
+        for &(i, uz) in landing {
+            self.cons.fixed.push((d.u(i, 2), uz));
+        }
+    }
+
+    fn advance(&mut self, h: f64, depth: u32, rep: &mut StepReport) -> Result<()> {
+        let vel0 = self.thread.vel.clone();
+        let spin0 = self.thread.spin.clone();
+        let mut landing: Vec<(usize, f64)> = Vec::new();
+        loop {
+            self.constrain(&landing);
+            self.stepper
+                .solve(&self.model, &mut self.thread, &self.cons, h, self.inertia)
+                .map_err(|e| self.fail(e.to_string()))?;
+            if self.numerics.landing == Landing::Project {
+                break;
+            }
+            let th = &self.thread;
+            let new: Vec<(usize, f64)> = (2..th.n_vertices())
+                .filter(|&i| !th.landed[i] && !landing.iter().any(|&(k, _)| k == i))
+                .filter(|&i| th.pos[i].z() + h * th.vel[i].z() < 0.0)
+                .map(|i| (i, -th.pos[i].z() / h))
+                .collect();
+            if new.is_empty() {
+                break;
+            }
+            // Discard this solve.
+            self.thread.vel.clone_from(&vel0);
+            self.thread.spin.clone_from(&spin0);
+            rep.rollbacks += 1;
+            if landing.len() + new.len() > self.numerics.max_captures && depth < self.numerics.max_halvings {
+                self.advance(0.5 * h, depth + 1, rep)?;
+                return self.advance(0.5 * h, depth + 1, rep);
+            }
+            landing.extend(new);
+        }
+        self.finish_substep(h, &vel0, &landing, rep)
+    }
+
+    fn finish_substep(&mut self, h: f64, vel0: &[Vec3], landing: &[(usize, f64)], rep: &mut StepReport) -> Result<()> {
+        self.substep += 1;
+        rep.substeps += 1;
+        let th = &mut self.thread;
+        let n = th.n_vertices();
+        // Acceleration of the lowest free vertices (diagnostic of landing artefacts).
+        let low: Vec<usize> = (2..n).rev().filter(|&i| !th.landed[i]).take(5).collect();
+        for &i in &low {
+            let a = (th.vel[i] - vel0[i]).norm() / h;
+            rep.max_low_acceleration = rep.max_low_acceleration.max(a);
+        }
+        for i in 2..n {
+            if !th.landed[i] && th.vel[i].norm() > self.numerics.max_speed {
+                return Err(StitchError::StepFailed {
+                    time: self.time,
+                    cause: format!("runaway velocity {:.3e} at vertex {i}", th.vel[i].norm()),
+                });
+            }
+        }
+        advance_positions(th, h, 2..n);
+        for &(i, _) in landing {
+            th.pos[i] = Vec3::new(th.pos[i].x(), th.pos[i].y(), 0.0);
+            th.landed[i] = true;
+            rep.captures += 1;
+        }
+        if self.numerics.landing == Landing::Project {
+            for i in 2..n {
+                if !th.landed[i] && th.pos[i].z() < 0.0 {
+                    th.pos[i] = Vec3::new(th.pos[i].x(), th.pos[i].y(), 0.0);
+                    th.landed[i] = true;
+                    rep.captures += 1;
+                }
+            }
+        }
+        self.time += h;
+        if self.nozzle.after_step(th, h, self.substep) {
+            rep.emissions += 1;
+        }
+        let ne = th.n_edges();
+        let first_landed_edge = (2..ne).find(|&j| th.landed[j] && th.landed[j + 1]).unwrap_or(ne);
+        rep.splits += adapt::refine(th, &self.numerics.refine, 0.0, 2..first_landed_edge, self.substep) as u32;
+        rep.dropped += self.belt.truncate(th) as u32;
+        th.check().map_err(|c| StitchError::StepFailed { time: self.time, cause: c })?;
+        Ok(())
+    }
+}
