@@ -1,1 +1,32 @@
-//! Pattern analysis on contact-point records (see issue 4).
+//! Pattern analysis on contact-point records (issue 4; `docs/analysis.md`).
+//!
+//! Pure functions on records, so that they run on simulated, synthetic or measured data
+//! alike:
+//!
+//! * [`record`] — the `contact.csv` record (`t,x,y,h,v`) shared with the simulator;
+//! * [`trace`] — unfolding into the pattern on the belt, `X(t, t*) = x(t*) + (t - t*) V`;
+//! * [`spectrum`] — windowed FFT spectra, sub-bin peaks with amplitude and phase;
+//! * [`kinematic`] — the paper's kinematic model and its presets;
+//! * [`signature`] — the table of spectral signatures (data);
+//! * [`classify`] — matching a window against the signatures;
+//! * [`coiling`] — `Omega^_c` as a constant or a `coiling.csv` curve;
+//! * [`report`] — the sliding-window analysis, `analysis.json`, `spectra.csv`;
+//! * [`portrait`] — the frequency portrait along a ramp of `H^` or `V^`.
+
+pub mod classify;
+pub mod coiling;
+pub mod kinematic;
+pub mod portrait;
+pub mod record;
+pub mod report;
+pub mod signature;
+pub mod spectrum;
+pub mod trace;
+
+pub use classify::{Classification, WindowFeatures, classify};
+pub use coiling::{CoilingCurve, OmegaC};
+pub use kinematic::{ModeSet, PRESETS, Preset, preset};
+pub use record::ContactRecord;
+pub use report::{Analysis, AnalysisParams, analyze};
+pub use signature::{Label, Rules, SIGNATURES};
+pub use spectrum::{Peak, SpectrumAnalyzer};

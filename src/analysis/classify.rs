@@ -1,0 +1,304 @@
+//! Window classifier: matches the peaks of one window against the table of
+//! [`SIGNATURES`].
+//!
+//! Decision, in order:
+//!
+//! 1. **catenary** if the contact point is at rest: the standard deviations of x and y
+//!    over the window are both below [`Rules::rest_amplitude`];
+//! 2. otherwise every signature is tried (for every candidate `Omega^_c`, see
+//!    [`classify`]); a signature *matches* when
+//!    * the largest peak on the anchor's axis, taken as the anchor mode, gives
+//!      `omega_0 = omega_peak / ratio_anchor` with `omega_0 / Omega^_c` inside `lock`;
+//!    * for every expected mode the largest peak of its axis within
+//!      `max(freq_tol * ratio * omega_0, min_tol_bins * d_omega)` of `ratio * omega_0`
+//!      has a relative amplitude `a / A_max` in `[min, max]` (no peak counts as 0);
+//!    * no peak with `a / A_max >= extra_max` is left unexplained by the expected modes;
+//!    * if the signature asks for quadrature, the x and y peaks at that ratio (when both
+//!      exist and lie within half a bin of each other) satisfy
+//!      `|sin(phi_x - phi_y)| >= quadrature_min_sin`;
+//!
+//!    among matching signatures the one with the smallest score
+//!    `sum_modes ln((a/A_max + 0.02) / (nominal + 0.02))^2` wins;
+//! 3. otherwise **disorder** if both axes have at least `disorder_min_peaks` peaks of at
+//!    least `disorder_comparable` times the largest peak of that axis;
+//! 4. otherwise **unclassified**.
+
+use super::signature::{Axis, Label, Rules, SIGNATURES, Signature};
+use super::spectrum::Peak;
+
+/// Outcome of the classification of one window.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Classification {
+    /// Label.
+    pub label: Label,
+    /// Score of the winning signature (smaller is closer to the table), if any.
+    pub score: Option<f64>,
+    /// The locked frequency `omega_0` implied by the winning signature, if any.
+    pub omega0: Option<f64>,
+    /// Index into the candidate `Omega^_c` list that gave the label (0 when none).
+    pub omega_c_index: usize,
+}
+
+/// Everything the classifier sees of one window.
+#[derive(Debug, Clone, Copy)]
+pub struct WindowFeatures<'a> {
+    /// Peaks of x (absolute frequencies, phases at the window start).
+    pub x: &'a [Peak],
+    /// Peaks of y.
+    pub y: &'a [Peak],
+    /// Bin width of the spectra.
+    pub d_omega: f64,
+    /// Standard deviation of x over the window.
+    pub std_x: f64,
+    /// Standard deviation of y over the window.
+    pub std_y: f64,
+}
+
+impl WindowFeatures<'_> {
+    fn axis(&self, a: Axis) -> &[Peak] {
+        match a {
+            Axis::X => self.x,
+            Axis::Y => self.y,
+        }
+    }
+
+    fn a_max(&self) -> f64 {
+        self.x
+            .iter()
+            .chain(self.y)
+            .fold(0.0, |m, p| m.max(p.amplitude))
+    }
+}
+
+/// Classify one window. `omega_c` lists the candidate steady-coiling frequencies (one
+/// per branch of the coiling curve at the window's `H^`, or one constant); an empty list
+/// means `Omega^_c` is unknown and the `lock` criterion is skipped. The candidate giving
+/// the best-scoring match is kept.
+pub fn classify(w: &WindowFeatures, omega_c: &[f64], rules: &Rules) -> Classification {
+    let none = Classification {
+        label: Label::Unclassified,
+        score: None,
+        omega0: None,
+        omega_c_index: 0,
+    };
+    if w.std_x < rules.rest_amplitude && w.std_y < rules.rest_amplitude {
+        return Classification {
+            label: Label::Catenary,
+            ..none
+        };
+    }
+    let unknown = [None];
+    let cands: Vec<Option<f64>> = if omega_c.is_empty() {
+        unknown.to_vec()
+    } else {
+        omega_c.iter().map(|&w| Some(w)).collect()
+    };
+    let mut best: Option<Classification> = None;
+    for (ci, &oc) in cands.iter().enumerate() {
+        for sig in SIGNATURES {
+            if let Some((score, omega0)) = match_signature(sig, w, oc, rules) {
+                if best.is_none_or(|b| score < b.score.unwrap_or(f64::INFINITY)) {
+                    best = Some(Classification {
+                        label: sig.label,
+                        score: Some(score),
+                        omega0: Some(omega0),
+                        omega_c_index: ci,
+                    });
+                }
+            }
+        }
+    }
+    if let Some(b) = best {
+        return b;
+    }
+    let comparable = |ps: &[Peak]| {
+        let m = ps.iter().fold(0.0, |m: f64, p| m.max(p.amplitude));
+        ps.iter()
+            .filter(|p| p.amplitude >= rules.disorder_comparable * m)
+            .count()
+    };
+    if comparable(w.x) >= rules.disorder_min_peaks && comparable(w.y) >= rules.disorder_min_peaks {
+        return Classification {
+            label: Label::Disorder,
+            ..none
+        };
+    }
+    none
+}
+
+/// Try one signature; `Some((score, omega_0))` when it matches.
+pub fn match_signature(
+    sig: &Signature,
+    w: &WindowFeatures,
+    omega_c: Option<f64>,
+    rules: &Rules,
+) -> Option<(f64, f64)> {
+    let a_max = w.a_max();
+    if !(a_max > 0.0) {
+        return None;
+    }
+    let anchor = sig.modes.get(sig.anchor)?;
+    let top = w
+        .axis(anchor.axis)
+        .iter()
+        .max_by(|p, q| p.amplitude.total_cmp(&q.amplitude))?;
+    let omega0 = top.omega / anchor.ratio;
+    if let Some(oc) = omega_c {
+        let r = omega0 / oc;
+        if !(r >= sig.lock.0 && r <= sig.lock.1) {
+            return None;
+        }
+    }
+    let tol = |ratio: f64| (rules.freq_tol * ratio * omega0).max(rules.min_tol_bins * w.d_omega);
+    let near = |p: &Peak, axis: Axis, ratio: f64| {
+        let _ = axis;
+        (p.omega - ratio * omega0).abs() <= tol(ratio)
+    };
+    let mut score = 0.0;
+    let mut matched: Vec<Option<Peak>> = Vec::with_capacity(sig.modes.len());
+    for spec in sig.modes {
+        let found = w
+            .axis(spec.axis)
+            .iter()
+            .filter(|p| near(p, spec.axis, spec.ratio))
+            .max_by(|p, q| p.amplitude.total_cmp(&q.amplitude))
+            .copied();
+        let rel = found.map_or(0.0, |p| p.amplitude / a_max);
+        if rel < spec.min || rel > spec.max {
+            return None;
+        }
+        score += ((rel + 0.02) / (spec.nominal + 0.02)).ln().powi(2);
+        matched.push(found);
+    }
+    for axis in [Axis::X, Axis::Y] {
+        for p in w.axis(axis) {
+            if p.amplitude / a_max < rules.extra_max {
+                continue;
+            }
+            let explained = sig
+                .modes
+                .iter()
+                .any(|s| s.axis == axis && near(p, axis, s.ratio));
+            if !explained {
+                return None;
+            }
+        }
+    }
+    if let Some(ratio) = sig.quadrature {
+        let find = |axis: Axis| {
+            sig.modes
+                .iter()
+                .zip(&matched)
+                .find(|(s, _)| s.axis == axis && (s.ratio - ratio).abs() < 1e-9)
+                .and_then(|(_, m)| *m)
+        };
+        if let (Some(px), Some(py)) = (find(Axis::X), find(Axis::Y)) {
+            if (px.omega - py.omega).abs() < 0.5 * w.d_omega
+                && (px.phase - py.phase).sin().abs() < rules.quadrature_min_sin
+            {
+                return None;
+            }
+        }
+    }
+    Some((score, omega0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    fn pk(omega: f64, amplitude: f64, phase: f64) -> Peak {
+        Peak {
+            omega,
+            amplitude,
+            phase,
+        }
+    }
+
+    fn feats<'a>(x: &'a [Peak], y: &'a [Peak]) -> WindowFeatures<'a> {
+        WindowFeatures {
+            x,
+            y,
+            d_omega: 0.02,
+            std_x: 1.0,
+            std_y: 1.0,
+        }
+    }
+
+    #[test]
+    fn ideal_peaks_get_their_labels() {
+        let r = Rules::default();
+        let c = |x: &[Peak], y: &[Peak]| classify(&feats(x, y), &[1.0], &r).label;
+        assert_eq!(
+            c(&[pk(1.0, 1.0, FRAC_PI_2)], &[pk(1.0, 1.0, 0.0)]),
+            Label::TranslatedCoiling
+        );
+        // A segment (x, y in phase) is not a coil.
+        assert_eq!(
+            c(&[pk(1.0, 1.0, 0.0)], &[pk(1.0, 1.0, 0.0)]),
+            Label::Unclassified
+        );
+        assert_eq!(
+            c(&[pk(2.0, 0.2, 0.0)], &[pk(1.0, 1.0, 0.0)]),
+            Label::Meanders
+        );
+        assert_eq!(
+            c(
+                &[pk(2.0 / 3.0, 1.0, 0.0)],
+                &[pk(1.0 / 3.0, 0.5, 0.0), pk(1.0, 0.5, 0.0)]
+            ),
+            Label::AlternatingLoops
+        );
+        assert_eq!(
+            c(
+                &[pk(1.0, 1.5, FRAC_PI_2), pk(0.5, 0.5, 0.0)],
+                &[pk(1.0, 1.5, 0.0), pk(0.5, 0.1, 0.0)]
+            ),
+            Label::DoubleCoiling
+        );
+        assert_eq!(
+            c(&[pk(0.5, 1.0, 0.0)], &[pk(1.0, 1.5, 0.0)]),
+            Label::DoubleMeanders
+        );
+        assert_eq!(
+            c(
+                &[pk(0.5, 1.0, 0.0), pk(1.0, 0.1, 0.0)],
+                &[pk(0.5, 0.5, 0.0), pk(1.0, 0.1, 0.0)]
+            ),
+            Label::StretchedCoiling
+        );
+        assert_eq!(
+            c(
+                &[pk(0.5, 1.0, 0.0), pk(1.0, 0.2, 0.0)],
+                &[pk(0.5, 0.2, 0.0), pk(1.0, 0.5, 0.0)]
+            ),
+            Label::WPattern
+        );
+        let six: Vec<Peak> = (0..6)
+            .map(|i| pk(0.3 + 0.37 * i as f64, 1.0, 0.0))
+            .collect();
+        assert_eq!(c(&six, &six), Label::Disorder);
+        let rest = WindowFeatures {
+            std_x: 1e-7,
+            std_y: 1e-7,
+            ..feats(&[], &[])
+        };
+        assert_eq!(classify(&rest, &[1.0], &r).label, Label::Catenary);
+        assert_eq!(c(&[], &[]), Label::Unclassified);
+    }
+
+    #[test]
+    fn lock_and_branches() {
+        let r = Rules::default();
+        let x = [pk(2.0, 1.0, FRAC_PI_2)];
+        let y = [pk(2.0, 1.0, 0.0)];
+        let f = feats(&x, &y);
+        // Coiling at 2.0 is not locked to Omega_c = 1 ...
+        assert_eq!(classify(&f, &[1.0], &r).label, Label::Unclassified);
+        // ... but is with the upper branch, or with Omega_c unknown.
+        let c = classify(&f, &[1.0, 2.1], &r);
+        assert_eq!((c.label, c.omega_c_index), (Label::TranslatedCoiling, 1));
+        assert_eq!(classify(&f, &[], &r).label, Label::TranslatedCoiling);
+    }
+}

@@ -1,0 +1,207 @@
+//! The steady-coiling frequency `Omega^_c`: a constant, or a curve `coiling.csv`.
+//!
+//! `coiling.csv` has a header naming at least the columns `h` and `omega` (the columns
+//! `radius`, `a1`, `direction` of the simulator's file are read if present; only
+//! `direction` is used). Rows are grouped into *branches* by the value of `direction`
+//! (e.g. `up` and `down` for H^ increasing and decreasing; a file without that column is
+//! one branch). Each branch is sorted by `h` and interpolated linearly.
+//!
+//! **Rule for several branches.** At a given `H^`, every branch whose `h` range covers
+//! it gives a candidate `Omega^_c` (in file order of first appearance); if no branch
+//! covers it, the branch whose range is nearest gives its end value (clamped, no
+//! extrapolation). The classifier tries every candidate and keeps the one that yields
+//! the best-matching signature (in the hysteretic range the thread is on *one* of the
+//! branches; averaging them would give a frequency on neither). When no candidate gives
+//! a recognised pattern, the first candidate is reported.
+
+use crate::error::{Result, StitchError};
+use std::io::BufRead;
+use std::path::Path;
+
+/// One branch of the coiling curve: `(h, omega)` sorted by `h`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Branch {
+    /// Value of the `direction` column (empty if absent).
+    pub direction: String,
+    /// Points `(h, omega)` sorted by increasing `h`.
+    pub points: Vec<(f64, f64)>,
+}
+
+impl Branch {
+    fn range(&self) -> (f64, f64) {
+        (self.points[0].0, self.points[self.points.len() - 1].0)
+    }
+
+    /// Linear interpolation, clamped to the end values outside the range.
+    pub fn at(&self, h: f64) -> f64 {
+        let p = &self.points;
+        if h <= p[0].0 {
+            return p[0].1;
+        }
+        if h >= p[p.len() - 1].0 {
+            return p[p.len() - 1].1;
+        }
+        let i = p.partition_point(|q| q.0 <= h).clamp(1, p.len() - 1);
+        let (h0, w0) = p[i - 1];
+        let (h1, w1) = p[i];
+        if h1 > h0 {
+            w0 + (w1 - w0) * (h - h0) / (h1 - h0)
+        } else {
+            w0
+        }
+    }
+}
+
+/// A coiling curve `Omega^_c(H^)`, possibly multivalued.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CoilingCurve {
+    /// Branches in order of first appearance in the file.
+    pub branches: Vec<Branch>,
+}
+
+impl CoilingCurve {
+    /// Read `coiling.csv`.
+    pub fn read_csv(path: impl AsRef<Path>) -> Result<Self> {
+        let path = path.as_ref();
+        let f = std::fs::File::open(path).map_err(|e| StitchError::io(path, e))?;
+        Self::from_reader(std::io::BufReader::new(f), &path.display().to_string())
+    }
+
+    /// Parse from a reader; `name` is used in error messages.
+    pub fn from_reader<R: BufRead>(reader: R, name: &str) -> Result<Self> {
+        let perr = |line: usize, reason: String| StitchError::Parse {
+            path: name.to_string(),
+            reason: format!("line {line}: {reason}"),
+        };
+        let mut cols: Option<(usize, usize, Option<usize>, usize)> = None;
+        let mut branches: Vec<Branch> = Vec::new();
+        for (i, line) in reader.lines().enumerate() {
+            let lineno = i + 1;
+            let line = line.map_err(|e| perr(lineno, format!("cannot read: {e}")))?;
+            let line = line.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+            let Some((ih, iw, id, nf)) = cols else {
+                let find = |c: &str| fields.iter().position(|f| *f == c);
+                let (Some(ih), Some(iw)) = (find("h"), find("omega")) else {
+                    return Err(perr(
+                        lineno,
+                        format!("header `{line}` must name columns `h` and `omega`"),
+                    ));
+                };
+                cols = Some((ih, iw, find("direction"), fields.len()));
+                continue;
+            };
+            if fields.len() != nf {
+                return Err(perr(
+                    lineno,
+                    format!("expected {nf} fields, found {}", fields.len()),
+                ));
+            }
+            let num = |k: usize, c: &str| -> Result<f64> {
+                let s = fields[k];
+                match s.parse::<f64>() {
+                    Ok(v) if v.is_finite() => Ok(v),
+                    _ => Err(perr(
+                        lineno,
+                        format!("column `{c}`: `{s}` is not a finite number"),
+                    )),
+                }
+            };
+            let h = num(ih, "h")?;
+            let w = num(iw, "omega")?;
+            if !(w > 0.0) {
+                return Err(perr(lineno, format!("omega = {w} must be positive")));
+            }
+            let dir = id.map_or("", |k| fields[k]).to_string();
+            match branches.iter_mut().find(|b| b.direction == dir) {
+                Some(b) => b.points.push((h, w)),
+                None => branches.push(Branch {
+                    direction: dir,
+                    points: vec![(h, w)],
+                }),
+            }
+        }
+        if branches.is_empty() {
+            return Err(StitchError::Parse {
+                path: name.to_string(),
+                reason: "no data rows (expected a header with `h,omega` and rows)".into(),
+            });
+        }
+        for b in &mut branches {
+            b.points.sort_by(|p, q| p.0.total_cmp(&q.0));
+        }
+        Ok(CoilingCurve { branches })
+    }
+
+    /// Candidate `Omega^_c` at `h` (see the module documentation for the rule).
+    pub fn candidates(&self, h: f64) -> Vec<f64> {
+        let covering: Vec<f64> = self
+            .branches
+            .iter()
+            .filter(|b| {
+                let (lo, hi) = b.range();
+                h >= lo && h <= hi
+            })
+            .map(|b| b.at(h))
+            .collect();
+        if !covering.is_empty() {
+            return covering;
+        }
+        let dist = |b: &Branch| {
+            let (lo, hi) = b.range();
+            if h < lo { lo - h } else { h - hi }
+        };
+        self.branches
+            .iter()
+            .min_by(|a, b| dist(a).total_cmp(&dist(b)))
+            .map(|b| vec![b.at(h)])
+            .unwrap_or_default()
+    }
+}
+
+/// Where `Omega^_c` comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum OmegaC {
+    /// A constant.
+    Constant(f64),
+    /// A coiling curve, interpolated at each window's mean `H^`.
+    Curve(CoilingCurve),
+    /// Unknown: the classifier skips the lock to `Omega^_c`.
+    Unknown,
+}
+
+impl OmegaC {
+    /// Candidate values at fall height `h` (empty when unknown).
+    pub fn candidates(&self, h: f64) -> Vec<f64> {
+        match self {
+            OmegaC::Constant(w) => vec![*w],
+            OmegaC::Curve(c) => c.candidates(h),
+            OmegaC::Unknown => Vec::new(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn branches_and_interpolation() {
+        let csv = "h,omega,radius,a1,direction\n1.0,1.0,0.1,0,up\n2.0,2.0,0.1,0,up\n\
+                   1.2,1.1,0.1,0,down\n1.5,2.2,0.1,0,down\n";
+        let c = CoilingCurve::from_reader(csv.as_bytes(), "c.csv").unwrap();
+        assert_eq!(c.branches.len(), 2);
+        assert_eq!(c.candidates(1.5), vec![1.5, 2.2]);
+        assert_eq!(c.candidates(1.1), vec![1.1]);
+        assert_eq!(c.candidates(0.5), vec![1.0]);
+        assert_eq!(c.candidates(3.0), vec![2.0]);
+        let e = CoilingCurve::from_reader("h,omega\n1,x\n".as_bytes(), "c.csv").unwrap_err();
+        assert!(e.to_string().contains("line 2"));
+        assert!(CoilingCurve::from_reader("a,b\n".as_bytes(), "c").is_err());
+        assert!(CoilingCurve::from_reader("h,omega\n".as_bytes(), "c").is_err());
+        assert!(OmegaC::Unknown.candidates(1.0).is_empty());
+    }
+}

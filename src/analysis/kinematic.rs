@@ -1,0 +1,320 @@
+//! The paper's kinematic model of the stitch patterns and its presets.
+//!
+//! The contact point in the nozzle frame is a sum of a few harmonic motions
+//!
+//! ```text
+//! x(t) + i y(t) = sum_j alpha_j cos(omega^x_j t + phi^x_j)
+//!               + i sum_j beta_j cos(omega^y_j t + phi^y_j),
+//! ```
+//!
+//! and the pattern on the belt is its unfolding (see [`super::trace`]). The presets
+//! transcribe the seed paper's table `table:kinematic` with every frequency expressed in
+//! units of the steady-coiling frequency `Omega^_c` (the table's starred frequency, the
+//! one locked to `Omega^_c`, becomes the unit; e.g. alternating loops `1, 1/2, 3/2*`
+//! become `2/3, 1/3, 1`). Phases are relative to the highest-frequency mode, as in the
+//! paper. One row had to be reinterpreted:
+//!
+//! * **translated coiling**: the table gives `phi^x = phi^y = 0`, which read literally
+//!   is a straight diagonal segment; the text describes near-circular loops, so the
+//!   preset uses `phi^x = pi/2` (the quarter-period shift of the double-coiling row).
+//!
+//! The table's belt speed `V` refers to its own frequency unit; [`Preset::typical_belt_speed`]
+//! rescales it so that the belt advance per period, hence the drawn shape, is the table's.
+
+use super::record::ContactRecord;
+use rand::Rng;
+use rand_distr_lite::standard_normal;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+
+/// One harmonic term `amplitude * cos(omega t + phase)`, `omega` in units of `Omega^_c`
+/// in a [`Preset`] and in absolute units in a [`ModeSet`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mode {
+    /// Angular frequency.
+    pub omega: f64,
+    /// Amplitude.
+    pub amplitude: f64,
+    /// Phase (rad).
+    pub phase: f64,
+}
+
+const fn m(omega: f64, amplitude: f64, phase: f64) -> Mode {
+    Mode {
+        omega,
+        amplitude,
+        phase,
+    }
+}
+
+/// A named pattern of the kinematic model (frequencies in units of `Omega^_c`).
+#[derive(Debug, Clone, Copy)]
+pub struct Preset {
+    /// Name, equal to the classifier's label of the pattern.
+    pub name: &'static str,
+    /// Longitudinal terms (`alpha_j`, `omega^x_j`, `phi^x_j`).
+    pub x: &'static [Mode],
+    /// Transverse terms (`beta_j`, `omega^y_j`, `phi^y_j`).
+    pub y: &'static [Mode],
+    /// The table's belt speed `V`, in the table's own frequency unit.
+    pub table_belt_speed: f64,
+    /// The table's frequency unit (its peak of largest amplitude) in units of `Omega^_c`.
+    pub table_unit: f64,
+}
+
+const THIRD: f64 = 1.0 / 3.0;
+
+/// The presets, in the order of the paper's table.
+pub const PRESETS: &[Preset] = &[
+    Preset {
+        name: "translated_coiling",
+        x: &[m(1.0, 1.0, FRAC_PI_2)],
+        y: &[m(1.0, 1.0, 0.0)],
+        table_belt_speed: 0.5,
+        table_unit: 1.0,
+    },
+    Preset {
+        name: "meanders",
+        x: &[m(2.0, 0.2, 0.0)],
+        y: &[m(1.0, 1.0, FRAC_PI_4)],
+        table_belt_speed: 1.4,
+        table_unit: 1.0,
+    },
+    Preset {
+        name: "alternating_loops",
+        x: &[m(2.0 * THIRD, 1.0, FRAC_PI_2)],
+        y: &[m(THIRD, 0.5, 0.0), m(1.0, 0.5, 0.0)],
+        table_belt_speed: 0.33,
+        table_unit: 2.0 * THIRD,
+    },
+    Preset {
+        name: "double_coiling",
+        x: &[m(0.5, 0.5, FRAC_PI_2), m(1.0, 1.5, FRAC_PI_2)],
+        y: &[m(0.5, 0.1, 0.0), m(1.0, 1.5, 0.0)],
+        table_belt_speed: 0.5,
+        table_unit: 1.0,
+    },
+    Preset {
+        name: "double_meanders",
+        x: &[m(0.5, 1.0, FRAC_PI_4)],
+        y: &[m(1.0, 1.5, 0.0)],
+        table_belt_speed: 0.75,
+        table_unit: 1.0,
+    },
+    Preset {
+        name: "stretched_coiling",
+        x: &[m(0.5, 1.0, FRAC_PI_2), m(1.0, 0.1, FRAC_PI_2)],
+        y: &[m(0.5, 0.5, 0.0), m(1.0, 0.1, 0.0)],
+        table_belt_speed: 0.6,
+        table_unit: 0.5,
+    },
+    Preset {
+        name: "w_pattern",
+        x: &[m(0.5, 1.0, FRAC_PI_2), m(1.0, 0.2, FRAC_PI_2)],
+        y: &[m(0.5, 0.2, 0.0), m(1.0, 0.5, 0.0)],
+        table_belt_speed: 0.7,
+        table_unit: 0.5,
+    },
+    Preset {
+        name: "catenary",
+        x: &[],
+        y: &[],
+        table_belt_speed: 1.0,
+        table_unit: 1.0,
+    },
+];
+
+/// Look a preset up by name.
+pub fn preset(name: &str) -> Option<&'static Preset> {
+    PRESETS.iter().find(|p| p.name == name)
+}
+
+/// Names of all presets, comma separated (for error messages and help).
+pub fn preset_names() -> String {
+    PRESETS
+        .iter()
+        .map(|p| p.name)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+impl Preset {
+    /// Belt speed that reproduces the table's drawing for a given `Omega^_c`:
+    /// `V = V_table * table_unit * Omega^_c` (same belt advance per radian of the
+    /// dominant mode).
+    pub fn typical_belt_speed(&self, omega_c: f64) -> f64 {
+        self.table_belt_speed * self.table_unit * omega_c
+    }
+
+    /// The preset's modes with absolute frequencies for a given `Omega^_c`.
+    pub fn modes(&self, omega_c: f64) -> ModeSet {
+        let scale = |ms: &[Mode]| {
+            ms.iter()
+                .map(|q| m(q.omega * omega_c, q.amplitude, q.phase))
+                .collect()
+        };
+        ModeSet {
+            x: scale(self.x),
+            y: scale(self.y),
+        }
+    }
+}
+
+/// A concrete kinematic motion (absolute frequencies).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ModeSet {
+    /// Longitudinal terms.
+    pub x: Vec<Mode>,
+    /// Transverse terms.
+    pub y: Vec<Mode>,
+}
+
+impl ModeSet {
+    /// Contact point `(x(t), y(t))` in the nozzle frame.
+    pub fn eval(&self, t: f64) -> (f64, f64) {
+        let s = |ms: &[Mode]| {
+            ms.iter()
+                .map(|q| q.amplitude * (q.omega * t + q.phase).cos())
+                .sum::<f64>()
+        };
+        (s(&self.x), s(&self.y))
+    }
+
+    /// Largest amplitude of any term (0 for an empty set).
+    pub fn max_amplitude(&self) -> f64 {
+        self.x
+            .iter()
+            .chain(&self.y)
+            .fold(0.0, |a, q| a.max(q.amplitude))
+    }
+
+    /// Smallest non-zero frequency (`None` for an empty set).
+    pub fn min_omega(&self) -> Option<f64> {
+        self.x
+            .iter()
+            .chain(&self.y)
+            .map(|q| q.omega)
+            .filter(|&w| w > 0.0)
+            .min_by(f64::total_cmp)
+    }
+
+    /// Perturbed copy: every *distinct* frequency is multiplied by its own factor
+    /// `1 + u`, `|u| <= freq_jitter` (terms sharing a frequency, like the x and y of a
+    /// coil, keep sharing it), and every amplitude by `1 + u'`, `|u'| <= amp_jitter`.
+    pub fn jittered<R: Rng>(&self, rng: &mut R, freq_jitter: f64, amp_jitter: f64) -> ModeSet {
+        let mut distinct: Vec<(f64, f64)> = Vec::new();
+        let mut factor = |w: f64, rng: &mut R| {
+            if let Some(&(_, f)) = distinct
+                .iter()
+                .find(|(d, _)| (d - w).abs() <= 1e-12 * w.abs())
+            {
+                return f;
+            }
+            let f = 1.0 + freq_jitter * (2.0 * rng.random::<f64>() - 1.0);
+            distinct.push((w, f));
+            f
+        };
+        let mut out = self.clone();
+        for q in out.x.iter_mut().chain(out.y.iter_mut()) {
+            q.omega *= factor(q.omega, rng);
+            q.amplitude *= 1.0 + amp_jitter * (2.0 * rng.random::<f64>() - 1.0);
+        }
+        out
+    }
+
+    /// Sample the motion as a contact record: `n` samples at `t_i = i dt`, the motion
+    /// evaluated at `t_i + t_offset` (a random offset is a random overall phase), plus
+    /// independent Gaussian noise of standard deviation `noise` on x and y, with
+    /// constant `h` and belt speed `v`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record<R: Rng>(
+        &self,
+        n: usize,
+        dt: f64,
+        t_offset: f64,
+        h: f64,
+        v: f64,
+        noise: f64,
+        rng: &mut R,
+    ) -> ContactRecord {
+        let mut rec = ContactRecord::default();
+        for i in 0..n {
+            let t = i as f64 * dt;
+            let (mut x, mut y) = self.eval(t + t_offset);
+            if noise > 0.0 {
+                x += noise * standard_normal(rng);
+                y += noise * standard_normal(rng);
+            }
+            rec.push(t, x, y, h, v);
+        }
+        rec
+    }
+}
+
+/// Default sampling step for a given `Omega^_c`: a window of 2000 samples then spans 15
+/// periods of the slowest mode of the presets, `Omega^_c / 3`
+/// (`2000 dt = 15 * 6 pi / Omega^_c`, i.e. `dt ~ 0.141 / Omega^_c`).
+pub fn default_dt(omega_c: f64) -> f64 {
+    15.0 * 6.0 * std::f64::consts::PI / omega_c / 2000.0
+}
+
+/// Gaussian sampling without an extra dependency.
+mod rand_distr_lite {
+    use rand::Rng;
+
+    /// One standard normal deviate (Box–Muller).
+    pub fn standard_normal<R: Rng>(rng: &mut R) -> f64 {
+        let u1: f64 = 1.0 - rng.random::<f64>(); // (0, 1]
+        let u2: f64 = rng.random::<f64>();
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    }
+}
+
+pub use rand_distr_lite::standard_normal as gaussian;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn presets_are_normalised_to_omega_c() {
+        for p in PRESETS {
+            // Each non-empty preset has a term locked to Omega_c (frequency 1).
+            if !p.x.is_empty() || !p.y.is_empty() {
+                assert!(
+                    p.x.iter().chain(p.y).any(|q| (q.omega - 1.0).abs() < 1e-12),
+                    "{}",
+                    p.name
+                );
+            }
+            assert!(preset(p.name).is_some());
+        }
+        assert!(preset("nope").is_none());
+        assert!(preset_names().contains("w_pattern"));
+    }
+
+    #[test]
+    fn translated_coiling_is_a_circle() {
+        let ms = preset("translated_coiling").unwrap().modes(1.3);
+        for i in 0..50 {
+            let (x, y) = ms.eval(i as f64 * 0.37);
+            assert!((x.hypot(y) - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn jitter_keeps_shared_frequencies_shared() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let ms = preset("double_coiling").unwrap().modes(1.0);
+        let j = ms.jittered(&mut rng, 0.02, 0.2);
+        assert_eq!(j.x[1].omega, j.y[1].omega);
+        assert_eq!(j.x[0].omega, j.y[0].omega);
+        assert!(j.x.iter().all(|q| (q.omega - 1.0).abs() <= 0.51));
+        let r = j.record(100, 0.1, 0.5, 1.0, 0.3, 0.01, &mut rng);
+        assert_eq!(r.len(), 100);
+        assert!((r.uniform_dt().unwrap() - 0.1).abs() < 1e-12);
+        let mean: f64 = (0..20000).map(|_| gaussian(&mut rng)).sum::<f64>() / 20000.0;
+        assert!(mean.abs() < 0.03);
+    }
+}

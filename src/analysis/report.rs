@@ -1,0 +1,387 @@
+//! Sliding-window analysis of a contact record and its outputs (`analysis.json`,
+//! `spectra.csv`).
+//!
+//! Windows of `window` samples start every `hop` samples (`[k hop, k hop + window)`, as
+//! many as fit). For each: spectra and peaks of x and y ([`super::spectrum`]), with the
+//! peak threshold `peak_threshold * A` where `A` is the largest bin amplitude of the two
+//! spectra; phases made relative to the highest-frequency significant peak
+//! ([`phase_reference`]); then the label ([`super::classify`]).
+//!
+//! **Sampling requirement.** A window must span several periods of the slowest mode
+//! (the slowest expected peak, `Omega^_c/3`, must lie at bin >= ~6, i.e.
+//! `window * dt >= 6 * 6 pi / Omega^_c`; 10–20 periods is comfortable) and the peaks
+//! must be a few bins apart (bin width `2 pi / (window dt)`); the fastest peak must be
+//! well below the Nyquist frequency `pi / dt` (`dt <= ~0.5 / Omega^_c`). The paper's
+//! `dt = 0.1`, `window = 2000` with `Omega^_c ~ 1-2` satisfies both.
+
+use super::classify::{WindowFeatures, classify};
+use super::coiling::OmegaC;
+use super::record::ContactRecord;
+use super::signature::{Label, Rules};
+use super::spectrum::{Peak, SpectrumAnalyzer, relative_phases};
+use crate::error::{Result, StitchError};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+/// Parameters of the sliding-window analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AnalysisParams {
+    /// Samples per window (default 2000, as in the paper).
+    pub window: usize,
+    /// Samples between window starts (default 500).
+    pub hop: usize,
+    /// Peaks below this fraction of the window's largest bin amplitude are ignored
+    /// (default 0.04, above the Hann side lobes at 0.027).
+    pub peak_threshold: f64,
+    /// At most this many peaks per axis (default 8).
+    pub max_peaks: usize,
+    /// Peaks at least this fraction of the largest may serve as phase reference.
+    pub phase_reference_min: f64,
+    /// Classifier thresholds.
+    pub rules: Rules,
+}
+
+impl Default for AnalysisParams {
+    fn default() -> Self {
+        AnalysisParams {
+            window: 2000,
+            hop: 500,
+            peak_threshold: 0.04,
+            max_peaks: 8,
+            phase_reference_min: 0.1,
+            rules: Rules::default(),
+        }
+    }
+}
+
+impl AnalysisParams {
+    /// Check the parameters.
+    pub fn validate(&self) -> Result<()> {
+        if self.window < 16 {
+            return Err(StitchError::invalid(
+                "window",
+                "must be at least 16 samples",
+            ));
+        }
+        if self.hop == 0 {
+            return Err(StitchError::invalid("hop", "must be at least 1 sample"));
+        }
+        if !(self.peak_threshold > 0.0 && self.peak_threshold < 1.0) {
+            return Err(StitchError::invalid("peak_threshold", "must be in (0, 1)"));
+        }
+        if self.max_peaks == 0 {
+            return Err(StitchError::invalid("max_peaks", "must be at least 1"));
+        }
+        if !(self.rules.rest_amplitude >= 0.0) {
+            return Err(StitchError::invalid("rest_amplitude", "must be >= 0"));
+        }
+        Ok(())
+    }
+}
+
+/// A peak as written in `analysis.json`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PeakOut {
+    /// Angular frequency.
+    pub omega: f64,
+    /// Amplitude.
+    pub amplitude: f64,
+    /// Phase relative to the window's phase reference (rad, in `(-pi, pi]`).
+    pub phase: f64,
+    /// `omega / Omega^_c` (absent when `Omega^_c` is unknown).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub omega_over_omega_c: Option<f64>,
+}
+
+/// The mode the phases of a window are relative to.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PhaseReference {
+    /// `"x"` or `"y"`.
+    pub axis: &'static str,
+    /// Its frequency.
+    pub omega: f64,
+}
+
+/// Result for one window.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WindowResult {
+    /// Window number (0-based).
+    pub index: usize,
+    /// Time of the first sample.
+    pub t_start: f64,
+    /// Time of the last sample.
+    pub t_end: f64,
+    /// Mean `H^` over the window.
+    pub h: f64,
+    /// Mean `V^` over the window.
+    pub v: f64,
+    /// `Omega^_c` used (the candidate that gave the label), if known.
+    pub omega_c: Option<f64>,
+    /// Pattern label.
+    pub label: Label,
+    /// Score of the matching signature (smaller is closer to the table).
+    pub score: Option<f64>,
+    /// Locked frequency `omega_0` of the matching signature.
+    pub omega0: Option<f64>,
+    /// Standard deviation of x over the window.
+    pub std_x: f64,
+    /// Standard deviation of y over the window.
+    pub std_y: f64,
+    /// Bin width of the spectra.
+    pub d_omega: f64,
+    /// Phase reference (absent when there is no peak).
+    pub phase_reference: Option<PhaseReference>,
+    /// Peaks of x, by decreasing amplitude.
+    pub peaks_x: Vec<PeakOut>,
+    /// Peaks of y, by decreasing amplitude.
+    pub peaks_y: Vec<PeakOut>,
+}
+
+/// How `Omega^_c` was obtained, as written in `analysis.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OmegaCInfo {
+    /// `"constant"`, `"coiling"` or `"unknown"`.
+    pub source: String,
+    /// The constant value.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub value: Option<f64>,
+    /// The coiling file.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// Directions (branches) found in the coiling file.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub branches: Vec<String>,
+}
+
+/// Parameters recorded in `analysis.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ParamsOut {
+    /// Window function name.
+    pub window_function: &'static str,
+    /// Analysis parameters.
+    #[serde(flatten)]
+    pub params: AnalysisParams,
+    /// `Omega^_c` source.
+    pub omega_c: OmegaCInfo,
+}
+
+/// Contents of `analysis.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Analysis {
+    /// Version of `stitch` that wrote the file.
+    pub stitch_version: &'static str,
+    /// The record analysed.
+    pub source: String,
+    /// Number of samples.
+    pub samples: usize,
+    /// Sampling step.
+    pub dt: f64,
+    /// Parameters used.
+    pub parameters: ParamsOut,
+    /// Overall label: the most frequent window label (ties: table order).
+    pub label: Label,
+    /// Fraction of the windows carrying the overall label.
+    pub label_fraction: f64,
+    /// Number of windows per label.
+    pub label_counts: BTreeMap<String, usize>,
+    /// Per-window results.
+    pub windows: Vec<WindowResult>,
+}
+
+/// Amplitude spectra of every window (for `spectra.csv` and plots).
+#[derive(Debug, Clone, Default)]
+pub struct Spectra {
+    /// `(amp_x, amp_y)` per window, bins `k = 0..=window/2`, `omega_k = k d_omega`.
+    pub windows: Vec<(Vec<f64>, Vec<f64>)>,
+    /// Bin width.
+    pub d_omega: f64,
+}
+
+/// The highest-frequency peak among those at least `min_rel` of the largest; when an x
+/// and a y peak share that frequency (within one bin), the y peak (the paper's table
+/// takes y as the reference when x and y have equal frequencies).
+pub fn phase_reference(x: &[Peak], y: &[Peak], min_rel: f64, d_omega: f64) -> Option<(char, Peak)> {
+    let a_max = x.iter().chain(y).fold(0.0, |m: f64, p| m.max(p.amplitude));
+    let top = |ps: &[Peak]| {
+        ps.iter()
+            .filter(|p| p.amplitude >= min_rel * a_max)
+            .max_by(|p, q| p.omega.total_cmp(&q.omega))
+            .copied()
+    };
+    match (top(x), top(y)) {
+        (Some(px), Some(py)) => Some(if px.omega > py.omega + d_omega {
+            ('x', px)
+        } else {
+            ('y', py)
+        }),
+        (Some(px), None) => Some(('x', px)),
+        (None, Some(py)) => Some(('y', py)),
+        (None, None) => None,
+    }
+}
+
+fn std_dev(s: &[f64]) -> f64 {
+    let n = s.len().max(1) as f64;
+    let m = s.iter().sum::<f64>() / n;
+    (s.iter().map(|v| (v - m).powi(2)).sum::<f64>() / n).sqrt()
+}
+
+fn mean(s: &[f64]) -> f64 {
+    s.iter().sum::<f64>() / s.len().max(1) as f64
+}
+
+/// Analyse a record. `source` names it in the output.
+pub fn analyze(
+    rec: &ContactRecord,
+    params: &AnalysisParams,
+    omega_c: &OmegaC,
+    omega_info: OmegaCInfo,
+    source: &str,
+) -> Result<(Analysis, Spectra)> {
+    params.validate()?;
+    rec.validate()?;
+    let n = rec.len();
+    if n < params.window {
+        return Err(StitchError::invalid(
+            "contact record",
+            format!(
+                "{n} samples, fewer than one analysis window of {} samples (use a longer \
+                 record or a smaller --window)",
+                params.window
+            ),
+        ));
+    }
+    let dt = rec.uniform_dt()?;
+    let mut an = SpectrumAnalyzer::new(params.window);
+    let mut windows = Vec::new();
+    let mut spectra = Spectra::default();
+    let mut start = 0;
+    while start + params.window <= n {
+        let r = start..start + params.window;
+        let sx = an.transform(&rec.x[r.clone()], dt);
+        let sy = an.transform(&rec.y[r.clone()], dt);
+        let top = sx.max_amplitude().max(sy.max_amplitude());
+        let thr = params.peak_threshold * top;
+        let px = an.peaks(&sx, thr, params.max_peaks);
+        let py = an.peaks(&sy, thr, params.max_peaks);
+        let d_omega = sx.d_omega;
+        let h = mean(&rec.h[r.clone()]);
+        let feats = WindowFeatures {
+            x: &px,
+            y: &py,
+            d_omega,
+            std_x: std_dev(&rec.x[r.clone()]),
+            std_y: std_dev(&rec.y[r.clone()]),
+        };
+        let cands = omega_c.candidates(h);
+        let c = classify(&feats, &cands, &params.rules);
+        let oc = cands.get(c.omega_c_index).copied();
+        let reference = phase_reference(&px, &py, params.phase_reference_min, d_omega);
+        let (mut rx, mut ry) = (px.clone(), py.clone());
+        if let Some((_, p)) = reference {
+            relative_phases(&mut rx, p);
+            relative_phases(&mut ry, p);
+        }
+        let out = |ps: &[Peak]| {
+            ps.iter()
+                .map(|p| PeakOut {
+                    omega: p.omega,
+                    amplitude: p.amplitude,
+                    phase: p.phase,
+                    omega_over_omega_c: oc.map(|w| p.omega / w),
+                })
+                .collect()
+        };
+        windows.push(WindowResult {
+            index: windows.len(),
+            t_start: rec.t[r.start],
+            t_end: rec.t[r.end - 1],
+            h,
+            v: mean(&rec.v[r.clone()]),
+            omega_c: oc,
+            label: c.label,
+            score: c.score,
+            omega0: c.omega0,
+            std_x: feats.std_x,
+            std_y: feats.std_y,
+            d_omega,
+            phase_reference: reference.map(|(a, p)| PhaseReference {
+                axis: if a == 'x' { "x" } else { "y" },
+                omega: p.omega,
+            }),
+            peaks_x: out(&rx),
+            peaks_y: out(&ry),
+        });
+        spectra.d_omega = d_omega;
+        spectra.windows.push((sx.amplitudes, sy.amplitudes));
+        start += params.hop;
+    }
+    let mut counts: BTreeMap<Label, usize> = BTreeMap::new();
+    for w in &windows {
+        *counts.entry(w.label).or_default() += 1;
+    }
+    let (label, count) = Label::ALL
+        .iter()
+        .map(|l| (*l, counts.get(l).copied().unwrap_or(0)))
+        .fold(
+            (Label::Unclassified, 0),
+            |b, c| if c.1 > b.1 { c } else { b },
+        );
+    let analysis = Analysis {
+        stitch_version: env!("CARGO_PKG_VERSION"),
+        source: source.to_string(),
+        samples: n,
+        dt,
+        parameters: ParamsOut {
+            window_function: "hann",
+            params: *params,
+            omega_c: omega_info,
+        },
+        label,
+        label_fraction: count as f64 / windows.len().max(1) as f64,
+        label_counts: counts
+            .iter()
+            .map(|(l, c)| (l.name().to_string(), *c))
+            .collect(),
+        windows,
+    };
+    Ok((analysis, spectra))
+}
+
+/// Write `spectra.csv`: one row per window and bin, columns
+/// `window,t_start,t_end,h,v,omega,omega_over_omega_c,amp_x,amp_y`
+/// (`omega_over_omega_c` empty when `Omega^_c` is unknown).
+pub fn write_spectra_csv(path: &Path, analysis: &Analysis, spectra: &Spectra) -> Result<()> {
+    let f = std::fs::File::create(path).map_err(|e| StitchError::io(path, e))?;
+    let mut w = BufWriter::new(f);
+    let io = |e| StitchError::io(path, e);
+    writeln!(
+        w,
+        "window,t_start,t_end,h,v,omega,omega_over_omega_c,amp_x,amp_y"
+    )
+    .map_err(io)?;
+    for (win, (ax, ay)) in analysis.windows.iter().zip(&spectra.windows) {
+        for (k, (a, b)) in ax.iter().zip(ay).enumerate() {
+            let om = k as f64 * spectra.d_omega;
+            let ratio = win.omega_c.map_or(String::new(), |c| format!("{}", om / c));
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{:e},{:e}",
+                win.index, win.t_start, win.t_end, win.h, win.v, om, ratio, a, b
+            )
+            .map_err(io)?;
+        }
+    }
+    w.flush().map_err(io)
+}
+
+/// Write `analysis.json` (pretty-printed).
+pub fn write_json(path: &Path, analysis: &Analysis) -> Result<()> {
+    let s = serde_json::to_string_pretty(analysis).map_err(|e| StitchError::Parse {
+        path: path.display().to_string(),
+        reason: format!("cannot serialise: {e}"),
+    })?;
+    std::fs::write(path, s + "\n").map_err(|e| StitchError::io(path, e))
+}

@@ -1,0 +1,150 @@
+//! Seeded confusion test of the pattern classifier on perturbed kinematic presets
+//! (issue 4). Run with `cargo test --release --test analysis_confusion -- --nocapture`
+//! to see the confusion matrix.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::f64::consts::PI;
+use stitch::analysis::coiling::OmegaC;
+use stitch::analysis::kinematic::{Mode, ModeSet, PRESETS, default_dt, gaussian};
+use stitch::analysis::report::{OmegaCInfo, analyze};
+use stitch::analysis::{AnalysisParams, ContactRecord, Label};
+
+const DRAWS: usize = 200;
+const WINDOW: usize = 2000;
+
+fn info() -> OmegaCInfo {
+    OmegaCInfo {
+        source: "constant".into(),
+        value: None,
+        file: None,
+        branches: vec![],
+    }
+}
+
+/// Label of the single window of `rec`.
+fn label_of(rec: &ContactRecord, omega_c: f64) -> Label {
+    let params = AnalysisParams::default();
+    let (a, _) = analyze(rec, &params, &OmegaC::Constant(omega_c), info(), "test").unwrap();
+    assert_eq!(a.windows.len(), 1);
+    a.windows[0].label
+}
+
+/// One perturbed draw of a preset: random overall phase (time offset), distinct
+/// frequencies jittered by up to 2 %, amplitudes by up to 20 %, Gaussian noise of 5 % of
+/// the largest amplitude, Omega_c in [0.5, 2.5], belt speed in [0, 1.5].
+fn draw_preset(name: &str, rng: &mut ChaCha8Rng) -> (ContactRecord, f64) {
+    let p = stitch::analysis::preset(name).unwrap();
+    let omega_c = rng.random_range(0.5..2.5);
+    let v = rng.random_range(0.0..1.5);
+    let dt = default_dt(omega_c);
+    let ms = p.modes(omega_c).jittered(rng, 0.02, 0.2);
+    let t_offset = rng.random_range(0.0..12.0 * PI / omega_c);
+    let noise = if ms.max_amplitude() > 0.0 {
+        0.05 * ms.max_amplitude()
+    } else {
+        1e-6
+    };
+    let h = rng.random_range(0.5..2.0);
+    (ms.record(WINDOW, dt, t_offset, h, v, noise, rng), omega_c)
+}
+
+/// Six incommensurate modes per axis, comparable amplitudes drifting slowly.
+fn draw_disorder(rng: &mut ChaCha8Rng) -> (ContactRecord, f64) {
+    let omega_c = rng.random_range(0.5..2.5);
+    let dt = default_dt(omega_c);
+    let t_win = WINDOW as f64 * dt;
+    let d_omega = 2.0 * PI / t_win;
+    let mut axis = || {
+        let mut modes: Vec<(Mode, f64, f64)> = Vec::new();
+        while modes.len() < 6 {
+            let w = omega_c * rng.random_range(0.25..3.0);
+            if modes
+                .iter()
+                .any(|(m, _, _)| (m.omega - w).abs() < (0.06 * w).max(5.0 * d_omega))
+            {
+                continue;
+            }
+            let mode = Mode {
+                omega: w,
+                amplitude: rng.random_range(0.6..1.0),
+                phase: rng.random_range(-PI..PI),
+            };
+            let eps = 2.0 * PI / t_win * rng.random_range(0.3..1.0);
+            modes.push((mode, eps, rng.random_range(-PI..PI)));
+        }
+        modes
+    };
+    let (mx, my) = (axis(), axis());
+    let s = |ms: &[(Mode, f64, f64)], t: f64| {
+        ms.iter()
+            .map(|(m, e, th)| {
+                m.amplitude * (1.0 + 0.3 * (e * t + th).sin()) * (m.omega * t + m.phase).cos()
+            })
+            .sum::<f64>()
+    };
+    let mut rec = ContactRecord::default();
+    for i in 0..WINDOW {
+        let t = i as f64 * dt;
+        let x = s(&mx, t) + 0.05 * gaussian(rng);
+        let y = s(&my, t) + 0.05 * gaussian(rng);
+        rec.push(t, x, y, 1.0, 0.5);
+    }
+    (rec, omega_c)
+}
+
+#[test]
+fn confusion_matrix() {
+    let mut rng = ChaCha8Rng::seed_from_u64(20240604);
+    let mut rows: Vec<(String, Vec<usize>)> = Vec::new();
+    let mut failures = Vec::new();
+    let names: Vec<&str> = PRESETS.iter().map(|p| p.name).chain(["disorder"]).collect();
+    for name in &names {
+        let mut counts = vec![0usize; Label::ALL.len()];
+        for _ in 0..DRAWS {
+            let (rec, oc) = if *name == "disorder" {
+                draw_disorder(&mut rng)
+            } else {
+                draw_preset(name, &mut rng)
+            };
+            let l = label_of(&rec, oc);
+            counts[Label::ALL.iter().position(|&q| q == l).unwrap()] += 1;
+        }
+        let truth = Label::from_name(name).unwrap();
+        let ok = counts[Label::ALL.iter().position(|&q| q == truth).unwrap()];
+        let need = if *name == "disorder" { 0.90 } else { 0.95 };
+        if (ok as f64) < need * DRAWS as f64 {
+            failures.push(format!("{name}: {ok}/{DRAWS}"));
+        }
+        rows.push((name.to_string(), counts));
+    }
+    // Print the confusion matrix (rows: truth, columns: label).
+    let abbrev = ["TC", "M", "AL", "DC", "DM", "SC", "W", "Cat", "Dis", "Unc"];
+    let mut s = format!("{:<20}", "truth \\ label");
+    for a in abbrev {
+        s += &format!("{a:>5}");
+    }
+    println!("{s}");
+    for (name, counts) in &rows {
+        let mut s = format!("{name:<20}");
+        for c in counts {
+            s += &format!("{c:>5}");
+        }
+        println!("{s}");
+    }
+    assert!(failures.is_empty(), "below the required rate: {failures:?}");
+}
+
+#[test]
+fn contact_at_rest_is_catenary() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for _ in 0..20 {
+        let oc = rng.random_range(0.5..2.5);
+        let ms = ModeSet::default();
+        let mut rec = ms.record(WINDOW, default_dt(oc), 0.0, 1.0, 1.0, 1e-6, &mut rng);
+        let (x0, y0) = (rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        rec.x.iter_mut().for_each(|x| *x += x0);
+        rec.y.iter_mut().for_each(|y| *y += y0);
+        assert_eq!(label_of(&rec, oc), Label::Catenary);
+    }
+}
