@@ -17,6 +17,15 @@
 //! * **translated coiling**: the table gives `phi^x = phi^y = 0`, which read literally
 //!   is a straight diagonal segment; the text describes near-circular loops, so the
 //!   preset uses `phi^x = pi/2` (the quarter-period shift of the double-coiling row).
+//! * **alternating loops**: with the table's `phi^x_1 = +pi/2` (and the belt moving
+//!   towards +x as in `X = x + (t - t*) V`) the trace is a row of open arcs with hooks,
+//!   not loops; with `phi^x_1 = -pi/2` it is the paper's pattern, closed loops laid
+//!   alternately on either side of a sinuous centre line. The sign of a phase is a
+//!   convention (time reversal is equivalent to reversing the belt); the other rows
+//!   look right with the table's signs (e.g. the W pattern shows its W-shaped folds
+//!   only with them), so the convention is not uniform across the table and the
+//!   alternating-loops sign is flipped. The classifier does not depend on either
+//!   choice.
 //!
 //! The table's belt speed `V` refers to its own frequency unit; [`Preset::typical_belt_speed`]
 //! rescales it so that the belt advance per period, hence the drawn shape, is the table's.
@@ -81,7 +90,7 @@ pub const PRESETS: &[Preset] = &[
     },
     Preset {
         name: "alternating_loops",
-        x: &[m(2.0 * THIRD, 1.0, FRAC_PI_2)],
+        x: &[m(2.0 * THIRD, 1.0, -FRAC_PI_2)],
         y: &[m(THIRD, 0.5, 0.0), m(1.0, 0.5, 0.0)],
         table_belt_speed: 0.33,
         table_unit: 2.0 * THIRD,

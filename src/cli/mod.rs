@@ -2,6 +2,9 @@
 //! and report. No physics lives here.
 
 use clap::{Parser, Subcommand};
+
+pub mod analyze;
+pub mod kinematic;
 use std::ffi::OsString;
 
 /// The fluid-mechanical sewing machine: a discrete viscous thread simulator.
@@ -14,7 +17,12 @@ pub struct Cli {
 
 /// Sub-commands of `stitch`.
 #[derive(Debug, Subcommand)]
-pub enum Command {}
+pub enum Command {
+    /// Spectra, peaks and pattern labels of DIR/contact.csv.
+    Analyze(analyze::AnalyzeArgs),
+    /// Synthetic contact record from a kinematic preset of the paper.
+    Kinematic(kinematic::KinematicArgs),
+}
 
 /// Parse `args`, run the command, print any error on one line; return the exit code.
 pub fn main_with_args<I, T>(args: I) -> i32
@@ -40,5 +48,8 @@ where
 
 /// Dispatch a parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
-    match cli.command {}
+    match cli.command {
+        Command::Analyze(a) => analyze::run(a),
+        Command::Kinematic(a) => kinematic::run(a),
+    }
 }

@@ -3,6 +3,8 @@
 //! Text is rendered with the DejaVu Sans font shipped in `assets/` (registered once
 //! with `ab_glyph`), so plots need no system font libraries.
 
+pub mod analysis;
+
 use std::sync::Once;
 
 static FONT: Once = Once::new();
