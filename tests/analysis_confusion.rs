@@ -33,12 +33,12 @@ fn label_of(rec: &ContactRecord, omega_c: f64) -> Label {
 /// One perturbed draw of a preset: random overall phase (time offset), distinct
 /// frequencies jittered by up to 2 %, amplitudes by up to 20 %, Gaussian noise of 5 % of
 /// the largest amplitude, Omega_c in [0.5, 2.5], belt speed in [0, 1.5].
-fn draw_preset(name: &str, rng: &mut ChaCha8Rng) -> (ContactRecord, f64) {
+fn draw_preset(name: &str, rng: &mut ChaCha8Rng, k: Knobs) -> (ContactRecord, f64) {
     let p = stitch::analysis::preset(name).unwrap();
     let omega_c = rng.random_range(0.5..2.5);
     let v = rng.random_range(0.0..1.5);
-    let dt = default_dt(omega_c);
-    let ms = p.modes(omega_c).jittered(rng, 0.02, 0.2);
+    let dt = k.dt.unwrap_or_else(|| default_dt(omega_c));
+    let ms = p.modes(omega_c).jittered(rng, k.freq, k.amp);
     let t_offset = rng.random_range(0.0..12.0 * PI / omega_c);
     let noise = if ms.max_amplitude() > 0.0 {
         0.05 * ms.max_amplitude()
@@ -93,9 +93,66 @@ fn draw_disorder(rng: &mut ChaCha8Rng) -> (ContactRecord, f64) {
     (rec, omega_c)
 }
 
+/// Perturbation sizes: frequency jitter, amplitude jitter, noise (fraction of the
+/// largest amplitude).
+#[derive(Clone, Copy)]
+struct Knobs {
+    freq: f64,
+    amp: f64,
+    noise: f64,
+    /// Fixed sampling step instead of `default_dt(Omega_c)`.
+    dt: Option<f64>,
+}
+
+/// The issue's perturbations.
+const ISSUE: Knobs = Knobs {
+    freq: 0.02,
+    amp: 0.2,
+    noise: 0.05,
+    dt: None,
+};
+
 #[test]
 fn confusion_matrix() {
-    let mut rng = ChaCha8Rng::seed_from_u64(20240604);
+    let failures = confusion(ISSUE, 20240604);
+    assert!(failures.is_empty(), "below the required rate: {failures:?}");
+}
+
+/// Margins: twice the issue's perturbations (not required; run with `--ignored`).
+#[test]
+#[ignore]
+fn confusion_matrix_doubled_perturbations() {
+    let f = confusion(
+        Knobs {
+            freq: 0.04,
+            amp: 0.4,
+            noise: 0.10,
+            dt: None,
+        },
+        99,
+    );
+    println!("below the required rate: {f:?}");
+}
+
+/// The paper's fixed step `dt = 0.1` for every `Omega_c` in [0.5, 2.5] (a window then
+/// spans only ~5 periods of `Omega_c/3` when `Omega_c = 0.5`; run with `--ignored`).
+#[test]
+#[ignore]
+fn confusion_matrix_paper_step() {
+    let f = confusion(
+        Knobs {
+            dt: Some(0.1),
+            ..ISSUE
+        },
+        7,
+    );
+    println!("below the required rate: {f:?}");
+}
+
+/// Print the confusion matrix of `DRAWS` draws per pattern; return the patterns below
+/// the required rate.
+fn confusion(k: Knobs, seed: u64) -> Vec<String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut rows: Vec<(String, Vec<usize>)> = Vec::new();
     let mut failures = Vec::new();
     let names: Vec<&str> = PRESETS.iter().map(|p| p.name).chain(["disorder"]).collect();
@@ -105,7 +162,7 @@ fn confusion_matrix() {
             let (rec, oc) = if *name == "disorder" {
                 draw_disorder(&mut rng)
             } else {
-                draw_preset(name, &mut rng)
+                draw_preset(name, &mut rng, k)
             };
             let l = label_of(&rec, oc);
             counts[Label::ALL.iter().position(|&q| q == l).unwrap()] += 1;
@@ -120,6 +177,10 @@ fn confusion_matrix() {
     }
     // Print the confusion matrix (rows: truth, columns: label).
     let abbrev = ["TC", "M", "AL", "DC", "DM", "SC", "W", "Cat", "Dis", "Unc"];
+    println!(
+        "confusion matrix: {DRAWS} draws per pattern; frequency jitter {}, amplitude jitter {}, noise {}",
+        k.freq, k.amp, k.noise
+    );
     let mut s = format!("{:<20}", "truth \\ label");
     for a in abbrev {
         s += &format!("{a:>5}");
@@ -132,7 +193,17 @@ fn confusion_matrix() {
         }
         println!("{s}");
     }
-    assert!(failures.is_empty(), "below the required rate: {failures:?}");
+    failures
+}
+
+#[test]
+fn white_noise_alone_has_an_empty_spectrum() {
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    for _ in 0..20 {
+        let oc = rng.random_range(0.5..2.5);
+        let rec = ModeSet::default().record(WINDOW, default_dt(oc), 0.0, 1.0, 1.0, 0.1, &mut rng);
+        assert_eq!(label_of(&rec, oc), Label::Catenary);
+    }
 }
 
 #[test]

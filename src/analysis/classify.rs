@@ -4,7 +4,9 @@
 //! Decision, in order:
 //!
 //! 1. **catenary** if the contact point is at rest: the standard deviations of x and y
-//!    over the window are both below [`Rules::rest_amplitude`];
+//!    over the window are both below [`Rules::rest_amplitude`], or the spectrum is
+//!    empty (no peak above the threshold and the noise floor on either axis: the paper's
+//!    "the FFT spectrum is then empty");
 //! 2. otherwise every signature is tried (for every candidate `Omega^_c`, see
 //!    [`classify`]); a signature *matches* when
 //!    * the largest peak on the anchor's axis, taken as the anchor mode, gives
@@ -81,7 +83,8 @@ pub fn classify(w: &WindowFeatures, omega_c: &[f64], rules: &Rules) -> Classific
         omega0: None,
         omega_c_index: 0,
     };
-    if w.std_x < rules.rest_amplitude && w.std_y < rules.rest_amplitude {
+    let at_rest = w.std_x < rules.rest_amplitude && w.std_y < rules.rest_amplitude;
+    if at_rest || (w.x.is_empty() && w.y.is_empty()) {
         return Classification {
             label: Label::Catenary,
             ..none
@@ -285,7 +288,7 @@ mod tests {
             ..feats(&[], &[])
         };
         assert_eq!(classify(&rest, &[1.0], &r).label, Label::Catenary);
-        assert_eq!(c(&[], &[]), Label::Unclassified);
+        assert_eq!(c(&[], &[]), Label::Catenary);
     }
 
     #[test]

@@ -37,6 +37,9 @@ pub struct AnalysisParams {
     pub peak_threshold: f64,
     /// At most this many peaks per axis (default 8).
     pub max_peaks: usize,
+    /// Peaks must also exceed this many times the median bin amplitude of their axis
+    /// (the noise floor; default 8: white noise alone then shows no peak).
+    pub noise_floor_factor: f64,
     /// Peaks at least this fraction of the largest may serve as phase reference.
     pub phase_reference_min: f64,
     /// Classifier thresholds.
@@ -50,6 +53,7 @@ impl Default for AnalysisParams {
             hop: 500,
             peak_threshold: 0.04,
             max_peaks: 8,
+            noise_floor_factor: 8.0,
             phase_reference_min: 0.1,
             rules: Rules::default(),
         }
@@ -73,6 +77,9 @@ impl AnalysisParams {
         }
         if self.max_peaks == 0 {
             return Err(StitchError::invalid("max_peaks", "must be at least 1"));
+        }
+        if !(self.noise_floor_factor >= 0.0 && self.noise_floor_factor.is_finite()) {
+            return Err(StitchError::invalid("noise_floor_factor", "must be >= 0"));
         }
         if !(self.rules.rest_amplitude >= 0.0) {
             return Err(StitchError::invalid("rest_amplitude", "must be >= 0"));
@@ -228,6 +235,16 @@ fn std_dev(s: &[f64]) -> f64 {
     (s.iter().map(|v| (v - m).powi(2)).sum::<f64>() / n).sqrt()
 }
 
+fn median(s: &[f64]) -> f64 {
+    if s.is_empty() {
+        return 0.0;
+    }
+    let mut v = s.to_vec();
+    let k = v.len() / 2;
+    v.select_nth_unstable_by(k, f64::total_cmp);
+    v[k]
+}
+
 fn mean(s: &[f64]) -> f64 {
     s.iter().sum::<f64>() / s.len().max(1) as f64
 }
@@ -264,8 +281,11 @@ pub fn analyze(
         let sy = an.transform(&rec.y[r.clone()], dt);
         let top = sx.max_amplitude().max(sy.max_amplitude());
         let thr = params.peak_threshold * top;
-        let px = an.peaks(&sx, thr, params.max_peaks);
-        let py = an.peaks(&sy, thr, params.max_peaks);
+        let floor = |a: &[f64]| {
+            params.noise_floor_factor * median(&a[2.min(a.len())..a.len().saturating_sub(1)])
+        };
+        let px = an.peaks(&sx, thr.max(floor(&sx.amplitudes)), params.max_peaks);
+        let py = an.peaks(&sy, thr.max(floor(&sy.amplitudes)), params.max_peaks);
         let d_omega = sx.d_omega;
         let h = mean(&rec.h[r.clone()]);
         let feats = WindowFeatures {
