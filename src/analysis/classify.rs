@@ -99,15 +99,15 @@ pub fn classify(w: &WindowFeatures, omega_c: &[f64], rules: &Rules) -> Classific
     let mut best: Option<Classification> = None;
     for (ci, &oc) in cands.iter().enumerate() {
         for sig in SIGNATURES {
-            if let Some((score, omega0)) = match_signature(sig, w, oc, rules) {
-                if best.is_none_or(|b| score < b.score.unwrap_or(f64::INFINITY)) {
-                    best = Some(Classification {
-                        label: sig.label,
-                        score: Some(score),
-                        omega0: Some(omega0),
-                        omega_c_index: ci,
-                    });
-                }
+            if let Some((score, omega0)) = match_signature(sig, w, oc, rules)
+                && best.is_none_or(|b| score < b.score.unwrap_or(f64::INFINITY))
+            {
+                best = Some(Classification {
+                    label: sig.label,
+                    score: Some(score),
+                    omega0: Some(omega0),
+                    omega_c_index: ci,
+                });
             }
         }
     }
@@ -137,7 +137,7 @@ pub fn match_signature(
     rules: &Rules,
 ) -> Option<(f64, f64)> {
     let a_max = w.a_max();
-    if !(a_max > 0.0) {
+    if a_max.is_nan() || a_max <= 0.0 {
         return None;
     }
     let anchor = sig.modes.get(sig.anchor)?;
@@ -153,17 +153,14 @@ pub fn match_signature(
         }
     }
     let tol = |ratio: f64| (rules.freq_tol * ratio * omega0).max(rules.min_tol_bins * w.d_omega);
-    let near = |p: &Peak, axis: Axis, ratio: f64| {
-        let _ = axis;
-        (p.omega - ratio * omega0).abs() <= tol(ratio)
-    };
+    let near = |p: &Peak, ratio: f64| (p.omega - ratio * omega0).abs() <= tol(ratio);
     let mut score = 0.0;
     let mut matched: Vec<Option<Peak>> = Vec::with_capacity(sig.modes.len());
     for spec in sig.modes {
         let found = w
             .axis(spec.axis)
             .iter()
-            .filter(|p| near(p, spec.axis, spec.ratio))
+            .filter(|p| near(p, spec.ratio))
             .max_by(|p, q| p.amplitude.total_cmp(&q.amplitude))
             .copied();
         let rel = found.map_or(0.0, |p| p.amplitude / a_max);
@@ -178,10 +175,7 @@ pub fn match_signature(
             if p.amplitude / a_max < rules.extra_max {
                 continue;
             }
-            let explained = sig
-                .modes
-                .iter()
-                .any(|s| s.axis == axis && near(p, axis, s.ratio));
+            let explained = sig.modes.iter().any(|s| s.axis == axis && near(p, s.ratio));
             if !explained {
                 return None;
             }
@@ -195,12 +189,11 @@ pub fn match_signature(
                 .find(|(s, _)| s.axis == axis && (s.ratio - ratio).abs() < 1e-9)
                 .and_then(|(_, m)| *m)
         };
-        if let (Some(px), Some(py)) = (find(Axis::X), find(Axis::Y)) {
-            if (px.omega - py.omega).abs() < 0.5 * w.d_omega
-                && (px.phase - py.phase).sin().abs() < rules.quadrature_min_sin
-            {
-                return None;
-            }
+        if let (Some(px), Some(py)) = (find(Axis::X), find(Axis::Y))
+            && (px.omega - py.omega).abs() < 0.5 * w.d_omega
+            && (px.phase - py.phase).sin().abs() < rules.quadrature_min_sin
+        {
+            return None;
         }
     }
     Some((score, omega0))

@@ -112,7 +112,7 @@ impl CoilingCurve {
             };
             let h = num(ih, "h")?;
             let w = num(iw, "omega")?;
-            if !(w > 0.0) {
+            if w <= 0.0 {
                 return Err(perr(lineno, format!("omega = {w} must be positive")));
             }
             let dir = id.map_or("", |k| fields[k]).to_string();

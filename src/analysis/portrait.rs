@@ -72,7 +72,7 @@ pub fn portrait_points(a: &Analysis, control: Control) -> Vec<PortraitPoint> {
             .iter()
             .chain(&w.peaks_y)
             .fold(0.0, |m: f64, p| m.max(p.amplitude));
-        if !(a_max > 0.0) {
+        if a_max.is_nan() || a_max <= 0.0 {
             continue;
         }
         for (ps, is_y) in [(&w.peaks_x, false), (&w.peaks_y, true)] {

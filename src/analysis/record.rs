@@ -96,7 +96,7 @@ impl ContactRecord {
             ));
         }
         let dt = (self.t[n - 1] - self.t[0]) / (n - 1) as f64;
-        if !(dt > 0.0) || !dt.is_finite() {
+        if !dt.is_finite() || dt <= 0.0 {
             return Err(StitchError::invalid(
                 "contact record",
                 "time `t` is not increasing",
@@ -105,7 +105,10 @@ impl ContactRecord {
         let first = self.t[1] - self.t[0];
         for i in 1..n {
             let step = self.t[i] - self.t[i - 1];
-            if (step - first).abs() > UNIFORM_TOLERANCE * first.abs() || !(step > 0.0) {
+            if (step - first).abs() > UNIFORM_TOLERANCE * first.abs()
+                || step.is_nan()
+                || step <= 0.0
+            {
                 return Err(StitchError::invalid(
                     "contact record",
                     format!(

@@ -81,7 +81,7 @@ impl AnalysisParams {
         if !(self.noise_floor_factor >= 0.0 && self.noise_floor_factor.is_finite()) {
             return Err(StitchError::invalid("noise_floor_factor", "must be >= 0"));
         }
-        if !(self.rules.rest_amplitude >= 0.0) {
+        if self.rules.rest_amplitude.is_nan() || self.rules.rest_amplitude < 0.0 {
             return Err(StitchError::invalid("rest_amplitude", "must be >= 0"));
         }
         Ok(())

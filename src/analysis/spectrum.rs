@@ -243,13 +243,13 @@ impl SpectrumAnalyzer {
         }
         let mut out = Vec::with_capacity(p);
         let mut resid = vec![0.0; n];
-        for j in 0..p {
+        for (j, (&wj, &(ca, cb))) in omegas.iter().zip(&fit.modes).enumerate() {
             for i in 0..n {
                 fit.basis.row_mode(i, j, &mut row[..2]);
-                let own = fit.modes[j].0 * row[0] + fit.modes[j].1 * row[1];
+                let own = ca * row[0] + cb * row[1];
                 resid[i] = spec.centred[i] - model[i] + own;
             }
-            let k = (omegas[j] / spec.d_omega).round();
+            let k = (wj / spec.d_omega).round();
             let amp = |kk: f64| dtft(&resid, &self.window, kk * spec.d_omega * spec.dt).norm();
             let (am, a0, ap) = (amp(k - 1.0), amp(k), amp(k + 1.0));
             out.push((k + hann_offset(am, a0, ap)) * spec.d_omega);
@@ -309,7 +309,7 @@ impl Basis {
 /// Sub-bin offset of a Hann-windowed peak from the magnitudes of bins `k-1, k, k+1`
 /// (`delta in [-1/2, 1/2]`; 0 when degenerate).
 pub fn hann_offset(am: f64, a0: f64, ap: f64) -> f64 {
-    if !(a0 > 0.0) {
+    if a0.is_nan() || a0 <= 0.0 {
         return 0.0;
     }
     let (r, sign) = if ap >= am {
@@ -344,7 +344,7 @@ fn dtft(s: &[f64], w: &[f64], theta: f64) -> Complex64 {
 /// with partial pivoting; `None` when it is numerically singular.
 fn solve_dense(mat: &mut [f64], rhs: &mut [f64], m: usize) -> Option<Vec<f64>> {
     let scale = (0..m).map(|i| mat[i * m + i].abs()).fold(0.0, f64::max);
-    if !(scale > 0.0) {
+    if scale.is_nan() || scale <= 0.0 {
         return None;
     }
     for col in 0..m {
@@ -393,7 +393,7 @@ pub fn wrap_phase(a: f64) -> f64 {
 /// `phi_j' = wrap(phi_j - (omega_j / omega_ref) phi_ref)`. These relative phases do not
 /// depend on where the window starts (they are defined modulo `2 pi omega_j/omega_ref`).
 pub fn relative_phases(peaks: &mut [Peak], reference: Peak) {
-    if !(reference.omega > 0.0) {
+    if reference.omega.is_nan() || reference.omega <= 0.0 {
         return;
     }
     for p in peaks {

@@ -73,7 +73,7 @@ pub fn run(a: KinematicArgs) -> anyhow::Result<()> {
     if !v.is_finite() {
         return Err(StitchError::invalid("--belt-speed", "must be finite").into());
     }
-    if !(a.noise >= 0.0 && a.noise.is_finite()) || !a.height.is_finite() {
+    if !a.noise.is_finite() || a.noise < 0.0 || !a.height.is_finite() {
         return Err(StitchError::invalid("--noise/--height", "must be finite, noise >= 0").into());
     }
     let n = (duration / dt).floor() as usize + 1;

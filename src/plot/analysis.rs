@@ -35,7 +35,8 @@ fn equal_aspect(
         ),
         |(a, b, c, d), &(x, y)| (a.min(x), b.max(x), c.min(y), d.max(y)),
     );
-    if !(x1 >= x0) || !(y1 >= y0) {
+    if !(x0.is_finite() && x1.is_finite() && y0.is_finite() && y1.is_finite()) || x1 < x0 || y1 < y0
+    {
         (x0, x1, y0, y1) = (-1.0, 1.0, -1.0, 1.0);
     }
     let span = (x1 - x0).max(y1 - y0).max(1e-9);
@@ -67,6 +68,7 @@ fn equal_aspect(
 }
 
 /// A curve drawn with equal scales on both axes.
+#[allow(clippy::too_many_arguments)]
 fn plot_curve(
     path: &Path,
     pts: &[(f64, f64)],
@@ -203,7 +205,7 @@ pub fn plot_spectra(path: &Path, a: &Analysis, s: &Spectra, oc: &OmegaC) -> Resu
         let oc_max = ocs.iter().copied().fold(0.0, f64::max);
         let nyq = s.d_omega * (ax.len().saturating_sub(1)) as f64;
         let mut wmax = (1.25 * top_peak).max(2.2 * oc_max);
-        if !(wmax > 0.0) {
+        if wmax.is_nan() || wmax <= 0.0 {
             wmax = nyq;
         }
         let wmax = wmax.min(nyq).max(s.d_omega * 4.0);
@@ -291,7 +293,7 @@ pub fn plot_portrait(path: &Path, a: &Analysis, control: Control, oc: &OmegaC) -
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
             (l.min(v), h.max(v))
         });
-    if !(p1 > p0) {
+    if p1.is_nan() || p0.is_nan() || p1 <= p0 {
         return Ok(());
     }
     // Reference curves: Omega_c along the windows (each candidate branch).
