@@ -8,7 +8,7 @@
 //! * [`spectrum`] — windowed FFT spectra, sub-bin peaks with amplitude and phase;
 //! * [`kinematic`] — the paper's kinematic model and its presets;
 //! * [`signature`] — the table of spectral signatures (data);
-//! * [`classify`] — matching a window against the signatures;
+//! * [`mod@classify`] — matching a window against the signatures;
 //! * [`coiling`] — `Omega^_c` as a constant or a `coiling.csv` curve;
 //! * [`report`] — the sliding-window analysis, `analysis.json`, `spectra.csv`;
 //! * [`portrait`] — the frequency portrait along a ramp of `H^` or `V^`.

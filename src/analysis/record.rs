@@ -112,8 +112,8 @@ impl ContactRecord {
                 return Err(StitchError::invalid(
                     "contact record",
                     format!(
-                        "non-uniform sampling at data line {} (t = {}): step {step:e} differs \
-                         from the first step {first:e}; resample the record uniformly",
+                        "non-uniform sampling at data line {} (t = {}): step {step:.6e} differs \
+                         from the first step {first:.6e}; resample the record uniformly",
                         i + 2,
                         self.t[i]
                     ),

@@ -5,7 +5,7 @@
 //! many as fit). For each: spectra and peaks of x and y ([`super::spectrum`]), with the
 //! peak threshold `peak_threshold * A` where `A` is the largest bin amplitude of the two
 //! spectra; phases made relative to the highest-frequency significant peak
-//! ([`phase_reference`]); then the label ([`super::classify`]).
+//! ([`phase_reference`]); then the label ([`mod@super::classify`]).
 //!
 //! **Sampling requirement.** A window must span several periods of the slowest mode
 //! (the slowest expected peak, `Omega^_c/3`, must lie at bin >= ~6, i.e.

@@ -10,7 +10,7 @@
 //! segment), `|sin(phi_x - phi_y)| >= Rules::quadrature_min_sin`; a phase difference at
 //! equal frequency does not depend on the time origin.
 //!
-//! How a signature is matched is in [`super::classify`].
+//! How a signature is matched is in [`mod@super::classify`].
 
 use serde::{Deserialize, Serialize};
 

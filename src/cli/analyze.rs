@@ -19,7 +19,7 @@ pub struct AnalyzeArgs {
     /// Steady-coiling frequency Omega_c (constant).
     #[arg(long, conflicts_with = "coiling")]
     pub omega_c: Option<f64>,
-    /// Coiling curve `coiling.csv` (columns h,omega[,radius,a1,direction]), interpolated
+    /// Coiling curve `coiling.csv` (columns `h,omega` and optionally `radius,a1,direction`), interpolated
     /// at each window's mean H.
     #[arg(long)]
     pub coiling: Option<PathBuf>,

@@ -18,7 +18,7 @@ pub struct KinematicArgs {
     #[arg(long, default_value_t = 1.0)]
     pub omega_c: f64,
     /// Belt speed V (default: the paper's table value, rescaled to Omega_c).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub belt_speed: Option<f64>,
     /// Output directory (created if needed).
     #[arg(long)]
