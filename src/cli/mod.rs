@@ -1,8 +1,10 @@
 //! Command-line interface: thin wrappers that parse arguments, call the library
 //! and report. No physics lives here.
 
+pub mod analyze;
 pub mod bench;
 pub mod draw;
+pub mod kinematic;
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
@@ -24,6 +26,10 @@ pub enum Command {
     Draw(draw::DrawArgs),
     /// Time steps of a representative free-falling thread (one JSON line).
     Bench(bench::BenchArgs),
+    /// Spectra, peaks and pattern labels of DIR/contact.csv.
+    Analyze(analyze::AnalyzeArgs),
+    /// Synthetic contact record from a kinematic preset of the paper.
+    Kinematic(kinematic::KinematicArgs),
 }
 
 /// Arguments of `stitch demo`.
@@ -70,5 +76,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Draw(a) => draw::run(&a),
         Command::Bench(a) => bench::run(&a),
+        Command::Analyze(a) => analyze::run(a),
+        Command::Kinematic(a) => kinematic::run(a),
     }
 }
