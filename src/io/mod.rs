@@ -1,6 +1,9 @@
 //! Output helpers: directories, JSON summaries stamped with the version and the
 //! parameters that produced them, CSV tables.
 
+pub mod npy;
+pub mod vtk;
+
 use crate::error::{Result, StitchError};
 use serde::Serialize;
 use std::io::Write;

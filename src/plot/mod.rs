@@ -26,3 +26,4 @@ pub fn plot_err<E: std::fmt::Display>(path: &std::path::Path, e: E) -> crate::St
     }
 }
 pub mod lines;
+pub mod thread;

@@ -1,0 +1,508 @@
+//! Pictures of a thread: a three-panel PNG (oblique 3D view, side view x-z, top
+//! view x-y) and an equal-aspect x-y trajectory plot.
+//!
+//! The 3D view is an orthographic projection seen from azimuth −60° (measured in
+//! the x-y plane from +x, matplotlib's convention, so the belt's direction +x runs
+//! to the right) and elevation 20°. The centre-line is drawn with its true diameter
+//! (clamped to a visible minimum) and coloured by radius (viridis scale, bar on the
+//! right), far segments first; its shadow and the nozzle axis are drawn on the belt
+//! plane z = 0, shown as a gridded parallelogram.
+
+use super::{ensure_font, plot_err};
+use crate::error::{Result, StitchError};
+use crate::math::Vec3;
+use crate::thread::{Geometry, Thread};
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::ops::Range;
+use std::path::Path;
+
+/// Azimuth of the 3D view, degrees from +x in the x-y plane.
+pub const AZIMUTH_DEG: f64 = -60.0;
+/// Elevation of the 3D view above the belt plane, degrees.
+pub const ELEVATION_DEG: f64 = 20.0;
+
+type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+
+/// Orthographic camera: screen axes `right`, `up`, and `toward` (towards the viewer).
+struct Camera {
+    right: Vec3,
+    up: Vec3,
+    toward: Vec3,
+}
+
+impl Camera {
+    fn new(az_deg: f64, el_deg: f64) -> Self {
+        let (az, el) = (az_deg.to_radians(), el_deg.to_radians());
+        let toward = Vec3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
+        let right = Vec3::EZ.cross(toward).normalized();
+        let up = toward.cross(right);
+        Camera { right, up, toward }
+    }
+    fn project(&self, p: Vec3) -> (f64, f64) {
+        (p.dot(self.right), p.dot(self.up))
+    }
+}
+
+/// Viridis colour map, `t` in [0, 1] (clamped).
+pub fn viridis(t: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let x = t * 4.0;
+    let k = (x.floor() as usize).min(3);
+    let f = x - k as f64;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    let mix = |p: f64, q: f64| (p + f * (q - p)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Bounding box `(x0, x1, y0, y1)` of the finite points; the unit box if none.
+fn bounds(pts: impl Iterator<Item = (f64, f64)>) -> (f64, f64, f64, f64) {
+    let mut b = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for (x, y) in pts.filter(|(x, y)| x.is_finite() && y.is_finite()) {
+        b = (b.0.min(x), b.1.max(x), b.2.min(y), b.3.max(y));
+    }
+    if b.0.is_finite() {
+        b
+    } else {
+        (0.0, 1.0, 0.0, 1.0)
+    }
+}
+
+/// Ranges containing the box, padded by `pad` (fraction of the larger span) and
+/// widened along one axis so that one data unit has the same length in pixels on
+/// both axes of a `w x h` pixel plot. Returns the ranges and pixels per unit.
+fn equal_aspect(
+    b: (f64, f64, f64, f64),
+    w: u32,
+    h: u32,
+    pad: f64,
+) -> (Range<f64>, Range<f64>, f64) {
+    let (w, h) = (f64::from(w.max(1)), f64::from(h.max(1)));
+    let span = (b.1 - b.0).max(b.3 - b.2).max(1e-9);
+    let (sx, sy) = (b.1 - b.0 + 2.0 * pad * span, b.3 - b.2 + 2.0 * pad * span);
+    let unit = (sx / w).max(sy / h); // data units per pixel
+    let (cx, cy) = (0.5 * (b.0 + b.1), 0.5 * (b.2 + b.3));
+    let (hx, hy) = (0.5 * unit * w, 0.5 * unit * h);
+    (cx - hx..cx + hx, cy - hy..cy + hy, 1.0 / unit)
+}
+
+/// A "nice" grid step (1, 2 or 5 times a power of ten) near `span / n`.
+fn nice_step(span: f64, n: f64) -> f64 {
+    let raw = (span / n).max(1e-12);
+    let p = 10f64.powf(raw.log10().floor());
+    let m = raw / p;
+    p * if m < 1.5 {
+        1.0
+    } else if m < 3.5 {
+        2.0
+    } else if m < 7.5 {
+        5.0
+    } else {
+        10.0
+    }
+}
+
+/// Per-edge radii and their range (for colours).
+fn edge_radii(th: &Thread) -> (Vec<f64>, f64, f64) {
+    let g = Geometry::new(th);
+    let r: Vec<f64> = (0..th.n_edges()).map(|j| g.radius(j)).collect();
+    let (lo, hi, _, _) = bounds(r.iter().map(|&v| (v, 0.0)));
+    (r, lo, hi)
+}
+
+fn color_of(r: f64, lo: f64, hi: f64) -> RGBColor {
+    if hi > lo {
+        viridis((r - lo) / (hi - lo))
+    } else {
+        viridis(0.5)
+    }
+}
+
+/// Draw a thread as a three-panel PNG: oblique 3D view with the belt plane, side
+/// view (x-z) and top view (x-y), all with equal aspect, coloured by radius.
+///
+/// Fails with [`StitchError::InvalidInput`] for a thread of fewer than two vertices
+/// or with non-finite positions, and with a plotting error if the file cannot be
+/// written.
+pub fn thread_view(path: &Path, th: &Thread, title: &str) -> Result<()> {
+    if th.n_vertices() < 2 || th.n_edges() + 1 != th.n_vertices() {
+        return Err(StitchError::invalid(
+            "thread",
+            "fewer than two vertices to draw",
+        ));
+    }
+    if th.pos.iter().any(|p| !p.is_finite()) {
+        return Err(StitchError::invalid("thread", "non-finite vertex position"));
+    }
+    ensure_font();
+    let e = |err| plot_err(path, err);
+    let root = BitMapBackend::new(path, (1600, 760)).into_drawing_area();
+    root.fill(&WHITE).map_err(e)?;
+    let body = root.titled(title, ("sans-serif", 26)).map_err(e)?;
+    let panels = body.split_by_breakpoints([760, 1180], [] as [i32; 0]);
+    let (radii, lo, hi) = edge_radii(th);
+    draw_oblique(&panels[0], th, &radii, lo, hi).map_err(e)?;
+    let side: Vec<(f64, f64)> = th.pos.iter().map(|p| (p.x(), p.z())).collect();
+    let top: Vec<(f64, f64)> = th.pos.iter().map(|p| (p.x(), p.y())).collect();
+    let noz = th.pos[0];
+    draw_projection(
+        &panels[1],
+        "side view",
+        "x",
+        "z",
+        &side,
+        &radii,
+        lo,
+        hi,
+        Some(0.0),
+        None,
+    )
+    .map_err(e)?;
+    draw_projection(
+        &panels[2],
+        "top view",
+        "x",
+        "y",
+        &top,
+        &radii,
+        lo,
+        hi,
+        None,
+        Some((noz.x(), noz.y())),
+    )
+    .map_err(e)?;
+    root.present().map_err(e)
+}
+
+/// Result of drawing on a bitmap area.
+type DrawResult = std::result::Result<
+    (),
+    plotters::drawing::DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>,
+>;
+
+fn draw_oblique(area: &Area, th: &Thread, radii: &[f64], lo: f64, hi: f64) -> DrawResult {
+    let cam = Camera::new(AZIMUTH_DEG, ELEVATION_DEG);
+    let sub = area.titled(
+        &format!("oblique view (azimuth {AZIMUTH_DEG}°, elevation {ELEVATION_DEG}°)"),
+        ("sans-serif", 20),
+    )?;
+    // Belt rectangle: the thread's x-y extent (and the nozzle axis), padded, snapped
+    // to the grid step.
+    let (x0, x1, y0, y1) = bounds(th.pos.iter().map(|p| (p.x(), p.y())));
+    let ztop = th.pos.iter().map(|p| p.z()).fold(0.0, f64::max);
+    let span = (x1 - x0).max(y1 - y0).max(0.3 * ztop).max(1e-6);
+    let step = nice_step(span, 6.0);
+    let snap_lo = |v: f64| ((v - 0.2 * span) / step).floor() * step;
+    let snap_hi = |v: f64| ((v + 0.2 * span) / step).ceil() * step;
+    let (bx0, bx1, by0, by1) = (snap_lo(x0), snap_hi(x1), snap_lo(y0), snap_hi(y1));
+    let corners = [
+        Vec3::new(bx0, by0, 0.0),
+        Vec3::new(bx1, by0, 0.0),
+        Vec3::new(bx1, by1, 0.0),
+        Vec3::new(bx0, by1, 0.0),
+    ];
+    let proj: Vec<(f64, f64)> = th.pos.iter().map(|&p| cam.project(p)).collect();
+    let pbox = bounds(
+        proj.iter()
+            .copied()
+            .chain(corners.iter().map(|&c| cam.project(c))),
+    );
+    let (mx, bar_w) = (20u32, 90u32);
+    let (w, h) = sub.dim_in_pixel();
+    let pw = w.saturating_sub(2 * mx + bar_w);
+    let ph = h.saturating_sub(2 * mx);
+    let (ux, uy, px_per_unit) = equal_aspect(pbox, pw, ph, 0.03);
+    let (plot_area, bar_area) = sub.split_horizontally(w.saturating_sub(bar_w));
+    let mut chart = ChartBuilder::on(&plot_area)
+        .margin(mx)
+        .build_cartesian_2d(ux, uy)?;
+    let pr = |p: Vec3| cam.project(p);
+    // Belt plane and grid.
+    chart.draw_series(std::iter::once(Polygon::new(
+        corners.iter().map(|&c| pr(c)).collect::<Vec<_>>(),
+        RGBColor(226, 232, 240).filled(),
+    )))?;
+    let grid = RGBColor(178, 188, 202);
+    let nx = ((bx1 - bx0) / step).round() as i64;
+    let ny = ((by1 - by0) / step).round() as i64;
+    for k in 0..=nx {
+        let x = bx0 + k as f64 * step;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![pr(Vec3::new(x, by0, 0.0)), pr(Vec3::new(x, by1, 0.0))],
+            grid.stroke_width(1),
+        )))?;
+    }
+    for k in 0..=ny {
+        let y = by0 + k as f64 * step;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![pr(Vec3::new(bx0, y, 0.0)), pr(Vec3::new(bx1, y, 0.0))],
+            grid.stroke_width(1),
+        )))?;
+    }
+    let mut outline: Vec<(f64, f64)> = corners.iter().map(|&c| pr(c)).collect();
+    outline.push(outline[0]);
+    chart.draw_series(std::iter::once(PathElement::new(
+        outline,
+        RGBColor(120, 130, 145).stroke_width(2),
+    )))?;
+    // Shadow of the thread and the nozzle axis on the belt.
+    let shadow: Vec<(f64, f64)> = th
+        .pos
+        .iter()
+        .map(|p| pr(Vec3::new(p.x(), p.y(), 0.0)))
+        .collect();
+    chart.draw_series(std::iter::once(PathElement::new(
+        shadow,
+        RGBColor(150, 158, 172).stroke_width(2),
+    )))?;
+    let noz = th.pos[0];
+    chart.draw_series(std::iter::once(DashedPathElement::new(
+        vec![pr(noz), pr(Vec3::new(noz.x(), noz.y(), 0.0))],
+        6,
+        5,
+        RGBColor(110, 110, 110).stroke_width(1),
+    )))?;
+    // Thread: far edges first, true diameter (at least 2 px), coloured by radius.
+    let mut order: Vec<usize> = (0..th.n_edges()).collect();
+    let depth = |j: usize| (th.pos[j] + th.pos[j + 1]).dot(cam.toward);
+    order.sort_by(|&a, &b| depth(a).total_cmp(&depth(b)));
+    for j in order {
+        let c = color_of(radii[j], lo, hi);
+        let wpx = (2.0 * radii[j] * px_per_unit).clamp(2.0, 40.0);
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![proj[j], proj[j + 1]],
+            c.stroke_width(wpx.round() as u32),
+        )))?;
+        if wpx > 3.0 {
+            let rad = (0.5 * wpx).round() as i32;
+            for p in [proj[j], proj[j + 1]] {
+                chart.draw_series(std::iter::once(Circle::new(p, rad, c.filled())))?;
+            }
+        }
+    }
+    // Nozzle: a dark block above the first vertex.
+    let nw = (2.0 * radii[0] * px_per_unit).clamp(8.0, 40.0) as i32 / 2 + 4;
+    chart.draw_series(std::iter::once(
+        EmptyElement::at(proj[0])
+            + Rectangle::new([(-nw, -22), (nw, 0)], RGBColor(60, 60, 60).filled()),
+    ))?;
+    draw_triad(&plot_area, &cam, step, h)?;
+    draw_colorbar(&bar_area, lo, hi)
+}
+
+/// Axis triad (x, y, z) in the lower-left corner, with the grid spacing.
+fn draw_triad(area: &Area, cam: &Camera, step: f64, h: u32) -> DrawResult {
+    let o = (62i32, h as i32 - 70);
+    let font = ("sans-serif", 17).into_font();
+    for (v, name) in [(Vec3::EX, "x"), (Vec3::EY, "y"), (Vec3::EZ, "z")] {
+        let (a, b) = cam.project(v);
+        let tip = (o.0 + (44.0 * a) as i32, o.1 - (44.0 * b) as i32);
+        area.draw(&PathElement::new(vec![o, tip], BLACK.stroke_width(2)))?;
+        let lab = (o.0 + (58.0 * a) as i32, o.1 - (58.0 * b) as i32);
+        area.draw(&Text::new(
+            name,
+            lab,
+            TextStyle::from(font.clone()).pos(Pos::new(HPos::Center, VPos::Center)),
+        ))?;
+    }
+    area.draw(&Text::new(
+        format!("belt z = 0, grid {step}"),
+        (16, h as i32 - 24),
+        ("sans-serif", 15).into_font(),
+    ))
+}
+
+/// Vertical radius colour bar with min and max labels.
+fn draw_colorbar(area: &Area, lo: f64, hi: f64) -> DrawResult {
+    let (_, h) = area.dim_in_pixel();
+    let (x0, x1) = (14i32, 34i32);
+    let (top, bot) = (60i32, (h as i32 - 60).max(100));
+    let n = (bot - top).max(1);
+    for k in 0..n {
+        let t = 1.0 - k as f64 / n as f64;
+        area.draw(&Rectangle::new(
+            [(x0, top + k), (x1, top + k + 1)],
+            viridis(t).filled(),
+        ))?;
+    }
+    area.draw(&Rectangle::new(
+        [(x0, top), (x1, bot)],
+        BLACK.stroke_width(1),
+    ))?;
+    let font = ("sans-serif", 15).into_font();
+    let lab = |v: f64| format!("{v:.3}");
+    area.draw(&Text::new("radius", (x0 - 4, top - 30), font.clone()))?;
+    area.draw(&Text::new(lab(hi), (x1 + 4, top - 6), font.clone()))?;
+    area.draw(&Text::new(lab(lo), (x1 + 4, bot - 8), font))
+}
+
+/// A 2-D projection panel with equal aspect, segments coloured by radius; `belt`
+/// draws a horizontal line at that ordinate, `mark` a cross at the nozzle.
+#[allow(clippy::too_many_arguments)]
+fn draw_projection(
+    area: &Area,
+    caption: &str,
+    xlabel: &str,
+    ylabel: &str,
+    pts: &[(f64, f64)],
+    radii: &[f64],
+    lo: f64,
+    hi: f64,
+    belt: Option<f64>,
+    mark: Option<(f64, f64)>,
+) -> DrawResult {
+    let sub = area.titled(caption, ("sans-serif", 20))?;
+    let (m, xl, yl) = (12u32, 45u32, 62u32);
+    let (w, h) = sub.dim_in_pixel();
+    let mut b = bounds(pts.iter().copied());
+    if let Some(z) = belt {
+        b.2 = b.2.min(z);
+        b.3 = b.3.max(z);
+    }
+    let (xr, yr, _) = equal_aspect(
+        b,
+        w.saturating_sub(2 * m + yl),
+        h.saturating_sub(2 * m + xl),
+        0.06,
+    );
+    let (bx0, bx1) = (xr.start, xr.end);
+    let mut chart = ChartBuilder::on(&sub)
+        .margin(m)
+        .x_label_area_size(xl)
+        .y_label_area_size(yl)
+        .build_cartesian_2d(xr, yr)?;
+    chart
+        .configure_mesh()
+        .x_desc(xlabel)
+        .y_desc(ylabel)
+        .x_labels(6)
+        .y_labels(8)
+        .light_line_style(RGBColor(235, 235, 235))
+        .label_style(("sans-serif", 15))
+        .draw()?;
+    if let Some(z) = belt {
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(bx0, z), (bx1, z)],
+            RGBColor(120, 130, 145).stroke_width(3),
+        )))?;
+    }
+    for j in 0..pts.len().saturating_sub(1) {
+        let c = color_of(radii[j], lo, hi);
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![pts[j], pts[j + 1]],
+            c.stroke_width(3),
+        )))?;
+    }
+    if let Some(p) = mark {
+        chart.draw_series(std::iter::once(Cross::new(p, 7, RED.stroke_width(2))))?;
+    }
+    Ok(())
+}
+
+/// Plot the path `(x[k], y[k])` with equal aspect to a PNG, coloured from dark
+/// (first sample) to light (last), with the start (circle) and end (square) marked.
+/// Non-finite samples are skipped. Used for the contact-point trajectory in the
+/// nozzle frame and for the trace on the belt.
+pub fn trajectory(
+    path: &Path,
+    x: &[f64],
+    y: &[f64],
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+) -> Result<()> {
+    if x.len() != y.len() {
+        return Err(StitchError::invalid(
+            "trajectory",
+            format!("{} x values but {} y values", x.len(), y.len()),
+        ));
+    }
+    ensure_font();
+    let e = |err| plot_err(path, err);
+    let root = BitMapBackend::new(path, (860, 860)).into_drawing_area();
+    root.fill(&WHITE).map_err(e)?;
+    let sub = root.titled(title, ("sans-serif", 24)).map_err(e)?;
+    let (m, xl, yl) = (18u32, 50u32, 72u32);
+    let (w, h) = sub.dim_in_pixel();
+    let pts: Vec<(f64, f64)> = x
+        .iter()
+        .zip(y)
+        .map(|(&a, &b)| (a, b))
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .collect();
+    let (xr, yr, _) = equal_aspect(
+        bounds(pts.iter().copied()),
+        w.saturating_sub(2 * m + yl),
+        h.saturating_sub(2 * m + xl),
+        0.06,
+    );
+    let mut chart = ChartBuilder::on(&sub)
+        .margin(m)
+        .x_label_area_size(xl)
+        .y_label_area_size(yl)
+        .build_cartesian_2d(xr, yr)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc(xlabel)
+        .y_desc(ylabel)
+        .light_line_style(RGBColor(235, 235, 235))
+        .label_style(("sans-serif", 16))
+        .draw()
+        .map_err(e)?;
+    let n = pts.len();
+    for k in 1..n {
+        let c = viridis(0.85 * (k as f64 / (n - 1).max(1) as f64));
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![pts[k - 1], pts[k]],
+                c.stroke_width(2),
+            )))
+            .map_err(e)?;
+    }
+    if let (Some(&first), Some(&last)) = (pts.first(), pts.last()) {
+        chart
+            .draw_series(std::iter::once(Circle::new(first, 6, BLACK.filled())))
+            .map_err(e)?
+            .label("start")
+            .legend(|(a, b)| Circle::new((a + 10, b), 5, BLACK.filled()));
+        chart
+            .draw_series(std::iter::once(
+                EmptyElement::at(last) + Rectangle::new([(-6, -6), (6, 6)], RED.filled()),
+            ))
+            .map_err(e)?
+            .label("end (colour: dark = early, light = late)")
+            .legend(|(a, b)| Rectangle::new([(a + 5, b - 5), (a + 15, b + 5)], RED.filled()));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 15))
+            .draw()
+            .map_err(e)?;
+    }
+    root.present().map_err(e)
+}
+
+#[cfg(test)]
+#[path = "thread_tests.rs"]
+mod tests;
