@@ -86,6 +86,17 @@ fn bounds(pts: impl Iterator<Item = (f64, f64)>) -> (f64, f64, f64, f64) {
     }
 }
 
+/// The box widened about its centre so that each side is at least `min`.
+fn with_min_span(b: (f64, f64, f64, f64), min: f64) -> (f64, f64, f64, f64) {
+    let widen = |lo: f64, hi: f64| {
+        let grow = 0.5 * (min - (hi - lo)).max(0.0);
+        (lo - grow, hi + grow)
+    };
+    let (x0, x1) = widen(b.0, b.1);
+    let (y0, y1) = widen(b.2, b.3);
+    (x0, x1, y0, y1)
+}
+
 /// Ranges containing the box, padded by `pad` (fraction of the larger span) and
 /// widened along one axis so that one data unit has the same length in pixels on
 /// both axes of a `w x h` pixel plot. Returns the ranges and pixels per unit.
@@ -117,6 +128,19 @@ fn nice_step(span: f64, n: f64) -> f64 {
         5.0
     } else {
         10.0
+    }
+}
+
+/// Tick labels for an axis spanning `r`: shortest form, rounding off the
+/// floating-point dust that plotters' default shows as "-0.0".
+fn tick_formatter(r: &Range<f64>) -> impl Fn(&f64) -> String + use<> {
+    let quantum = nice_step((r.end - r.start).abs(), 1.0) * 1e-6;
+    move |v: &f64| {
+        let q = (v / quantum).round() * quantum;
+        let q = if q == 0.0 { 0.0 } else { q };
+        let s = format!("{q:.6}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        if s == "-0" { "0".into() } else { s.to_string() }
     }
 }
 
@@ -157,12 +181,19 @@ pub fn thread_view(path: &Path, th: &Thread, title: &str) -> Result<()> {
     let root = BitMapBackend::new(path, (1600, 760)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
     let body = root.titled(title, ("sans-serif", 26)).map_err(e)?;
-    let panels = body.split_by_breakpoints([760, 1180], [] as [i32; 0]);
-    let (radii, lo, hi) = edge_radii(th);
-    draw_oblique(&panels[0], th, &radii, lo, hi).map_err(e)?;
     let side: Vec<(f64, f64)> = th.pos.iter().map(|p| (p.x(), p.z())).collect();
     let top: Vec<(f64, f64)> = th.pos.iter().map(|p| (p.x(), p.y())).collect();
+    let (_, body_h) = body.dim_in_pixel();
+    let pw = side_panel_width(&side, &top, body_h);
+    let panels =
+        body.split_by_breakpoints([1600 - 2 * pw as i32, 1600 - pw as i32], [] as [i32; 0]);
+    let (radii, lo, hi) = edge_radii(th);
+    draw_oblique(&panels[0], th, &radii, lo, hi).map_err(e)?;
     let noz = th.pos[0];
+    // A straight or flat thread still gets readable axes.
+    let (bs, bt) = (bounds(side.iter().copied()), bounds(top.iter().copied()));
+    let extent = (bs.1 - bs.0).max(bs.3 - bs.2).max(bt.3 - bt.2);
+    let min_span = 0.1 * extent.max(1e-9);
     draw_projection(
         &panels[1],
         "side view",
@@ -174,6 +205,7 @@ pub fn thread_view(path: &Path, th: &Thread, title: &str) -> Result<()> {
         hi,
         Some(0.0),
         None,
+        min_span,
     )
     .map_err(e)?;
     draw_projection(
@@ -187,6 +219,7 @@ pub fn thread_view(path: &Path, th: &Thread, title: &str) -> Result<()> {
         hi,
         None,
         Some((noz.x(), noz.y())),
+        min_span,
     )
     .map_err(e)?;
     root.present().map_err(e)
@@ -292,7 +325,7 @@ fn draw_oblique(area: &Area, th: &Thread, radii: &[f64], lo: f64, hi: f64) -> Dr
             c.stroke_width(wpx.round() as u32),
         )))?;
         if wpx > 3.0 {
-            let rad = (0.5 * wpx).round() as i32;
+            let rad = ((0.5 * wpx).floor() as i32 - 1).max(1);
             for p in [proj[j], proj[j + 1]] {
                 chart.draw_series(std::iter::once(Circle::new(p, rad, c.filled())))?;
             }
@@ -354,8 +387,30 @@ fn draw_colorbar(area: &Area, lo: f64, hi: f64) -> DrawResult {
     area.draw(&Text::new(lab(lo), (x1 + 4, bot - 8), font))
 }
 
+/// Margin, x-label and y-label area sizes of the projection panels (pixels), and
+/// the height of their captions.
+const PANEL_BOX: (u32, u32, u32, u32) = (12, 45, 62, 34);
+
+/// Width of each of the side and top panels: both at the common scale that fits
+/// the taller of the two in the available height, between 16% and 30% of the image
+/// width, so that narrow data (a coil at V = 0) leaves more room to the 3D view.
+fn side_panel_width(side: &[(f64, f64)], top: &[(f64, f64)], body_h: u32) -> u32 {
+    let (m, xl, yl, cap) = PANEL_BOX;
+    let bs = bounds(side.iter().copied());
+    let bt = bounds(top.iter().copied());
+    let dx = (bs.1 - bs.0).max(1e-9);
+    // The side view always shows the belt line z = 0.
+    let dz = bs.3.max(0.0) - bs.2.min(0.0);
+    let dy = bt.3 - bt.2;
+    let plot_h = f64::from(body_h.saturating_sub(cap + 2 * m + xl));
+    let scale = plot_h / (1.12 * dz.max(dy).max(1e-9));
+    let w = 1.12 * dx * scale + f64::from(2 * m + yl);
+    w.clamp(256.0, 480.0) as u32
+}
+
 /// A 2-D projection panel with equal aspect, segments coloured by radius; `belt`
-/// draws a horizontal line at that ordinate, `mark` a cross at the nozzle.
+/// draws a horizontal line at that ordinate, `mark` a cross at the nozzle; each axis
+/// spans at least `min_span`.
 #[allow(clippy::too_many_arguments)]
 fn draw_projection(
     area: &Area,
@@ -368,11 +423,12 @@ fn draw_projection(
     hi: f64,
     belt: Option<f64>,
     mark: Option<(f64, f64)>,
+    min_span: f64,
 ) -> DrawResult {
     let sub = area.titled(caption, ("sans-serif", 20))?;
-    let (m, xl, yl) = (12u32, 45u32, 62u32);
+    let (m, xl, yl, _) = PANEL_BOX;
     let (w, h) = sub.dim_in_pixel();
-    let mut b = bounds(pts.iter().copied());
+    let mut b = with_min_span(bounds(pts.iter().copied()), min_span);
     if let Some(z) = belt {
         b.2 = b.2.min(z);
         b.3 = b.3.max(z);
@@ -383,7 +439,17 @@ fn draw_projection(
         h.saturating_sub(2 * m + xl),
         0.06,
     );
+    // With a belt, extra vertical room goes above the data, not below the belt.
+    let yr = match belt {
+        Some(_) => {
+            let floor = b.2 - 0.06 * (b.1 - b.0).max(b.3 - b.2);
+            let up = (floor - yr.start).max(0.0);
+            yr.start + up..yr.end + up
+        }
+        None => yr,
+    };
     let (bx0, bx1) = (xr.start, xr.end);
+    let (fx, fy) = (tick_formatter(&xr), tick_formatter(&yr));
     let mut chart = ChartBuilder::on(&sub)
         .margin(m)
         .x_label_area_size(xl)
@@ -393,9 +459,11 @@ fn draw_projection(
         .configure_mesh()
         .x_desc(xlabel)
         .y_desc(ylabel)
-        .x_labels(6)
+        .x_labels(if w < 350 { 4 } else { 6 })
         .y_labels(8)
-        .light_line_style(RGBColor(235, 235, 235))
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .light_line_style(RGBColor(242, 242, 242))
         .label_style(("sans-serif", 15))
         .draw()?;
     if let Some(z) = belt {
@@ -415,6 +483,22 @@ fn draw_projection(
         chart.draw_series(std::iter::once(Cross::new(p, 7, RED.stroke_width(2))))?;
     }
     Ok(())
+}
+
+/// Image size for an equal-aspect plot of the box `b`: the longer data side gets
+/// 840 plot pixels, the shorter its share, at least 360 (extras = non-plot pixels).
+fn trajectory_size(b: (f64, f64, f64, f64), extra_w: u32, extra_h: u32) -> (u32, u32) {
+    const LONG: f64 = 840.0;
+    let (dx, dy) = ((b.1 - b.0).max(1e-12), (b.3 - b.2).max(1e-12));
+    // The same padding as `equal_aspect(.., 0.06)`.
+    let pad = 0.12 * dx.max(dy);
+    let (dx, dy) = (dx + pad, dy + pad);
+    let (pw, ph) = if dx >= dy {
+        (LONG, (LONG * dy / dx).max(360.0))
+    } else {
+        ((LONG * dx / dy).max(360.0), LONG)
+    };
+    (pw as u32 + extra_w, ph as u32 + extra_h)
 }
 
 /// Plot the path `(x[k], y[k])` with equal aspect to a PNG, coloured from dark
@@ -437,23 +521,32 @@ pub fn trajectory(
     }
     ensure_font();
     let e = |err| plot_err(path, err);
-    let root = BitMapBackend::new(path, (860, 860)).into_drawing_area();
-    root.fill(&WHITE).map_err(e)?;
-    let sub = root.titled(title, ("sans-serif", 24)).map_err(e)?;
-    let (m, xl, yl) = (18u32, 50u32, 72u32);
-    let (w, h) = sub.dim_in_pixel();
     let pts: Vec<(f64, f64)> = x
         .iter()
         .zip(y)
         .map(|(&a, &b)| (a, b))
         .filter(|(a, b)| a.is_finite() && b.is_finite())
         .collect();
-    let (xr, yr, _) = equal_aspect(
+    let mag = pts
+        .iter()
+        .fold(0.0f64, |m, p| m.max(p.0.abs()).max(p.1.abs()));
+    let b = with_min_span(
         bounds(pts.iter().copied()),
+        if mag > 0.0 { 0.02 * mag } else { 1.0 },
+    );
+    let (m, xl, yl, cap) = (18u32, 50u32, 72u32, 40u32);
+    let size = trajectory_size(b, 2 * m + yl, 2 * m + xl + cap);
+    let root = BitMapBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(e)?;
+    let sub = root.titled(title, ("sans-serif", 24)).map_err(e)?;
+    let (w, h) = sub.dim_in_pixel();
+    let (xr, yr, _) = equal_aspect(
+        b,
         w.saturating_sub(2 * m + yl),
         h.saturating_sub(2 * m + xl),
         0.06,
     );
+    let (fx, fy) = (tick_formatter(&xr), tick_formatter(&yr));
     let mut chart = ChartBuilder::on(&sub)
         .margin(m)
         .x_label_area_size(xl)
@@ -464,7 +557,9 @@ pub fn trajectory(
         .configure_mesh()
         .x_desc(xlabel)
         .y_desc(ylabel)
-        .light_line_style(RGBColor(235, 235, 235))
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .light_line_style(RGBColor(242, 242, 242))
         .label_style(("sans-serif", 16))
         .draw()
         .map_err(e)?;

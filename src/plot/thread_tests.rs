@@ -14,6 +14,11 @@ fn tmp_dir() -> PathBuf {
 /// nozzle at height 1.2 that opens into a helix of radius 0.2 near the belt, then
 /// a landed trace of loops on z = 0 carried downstream along +x.
 pub(crate) fn coiling_thread() -> Thread {
+    coiling_thread_on_belt(0.25)
+}
+
+/// As [`coiling_thread`], the landed loops carried `speed` apart per turn.
+pub(crate) fn coiling_thread_on_belt(speed: f64) -> Thread {
     let mut pos = Vec::new();
     let (h, r_coil, z_coil) = (1.2, 0.2, 0.35);
     let n_tail = 60;
@@ -41,7 +46,7 @@ pub(crate) fn coiling_thread() -> Thread {
     for i in 0..=n_land {
         let s = i as f64 / n_land as f64;
         let phi = phi1 + 2.0 * PI * 3.0 * s;
-        let drift = 0.25 * s * 3.0;
+        let drift = speed * s * 3.0;
         pos.push(Vec3::new(
             r_coil * phi.cos() + drift,
             r_coil * phi.sin(),
@@ -87,6 +92,10 @@ fn thread_view_writes_a_picture() {
     let first = std::fs::read(&p).unwrap();
     thread_view(&p, &coiling_thread(), "coiling thread (test helix)").unwrap();
     assert_eq!(std::fs::read(&p).unwrap(), first);
+    // Coiling at V = 0: narrow side panels, more room for the 3D view.
+    let c = dir.join("coil_v0.png");
+    thread_view(&c, &coiling_thread_on_belt(0.0), "coiling at V = 0").unwrap();
+    is_png(&c, 20_000);
     // A straight vertical thread (degenerate x-y extent) still draws.
     let straight = Thread::from_polyline(
         (0..20)
