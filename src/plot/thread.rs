@@ -8,6 +8,7 @@
 //! right), far segments first; its shadow and the nozzle axis are drawn on the belt
 //! plane z = 0, shown as a gridded parallelogram.
 
+use super::scale::{bounds, equal_aspect, nice_step, tick_formatter, viridis, with_min_span};
 use super::{ensure_font, plot_err};
 use crate::error::{Result, StitchError};
 use crate::math::Vec3;
@@ -16,7 +17,6 @@ use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use std::ops::Range;
 use std::path::Path;
 
 /// Azimuth of the 3D view, degrees from +x in the x-y plane.
@@ -43,104 +43,6 @@ impl Camera {
     }
     fn project(&self, p: Vec3) -> (f64, f64) {
         (p.dot(self.right), p.dot(self.up))
-    }
-}
-
-/// Viridis colour map, `t` in [0, 1] (clamped).
-pub fn viridis(t: f64) -> RGBColor {
-    const STOPS: [(f64, f64, f64); 5] = [
-        (68.0, 1.0, 84.0),
-        (59.0, 82.0, 139.0),
-        (33.0, 145.0, 140.0),
-        (94.0, 201.0, 98.0),
-        (253.0, 231.0, 37.0),
-    ];
-    let t = if t.is_finite() {
-        t.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let x = t * 4.0;
-    let k = (x.floor() as usize).min(3);
-    let f = x - k as f64;
-    let (a, b) = (STOPS[k], STOPS[k + 1]);
-    let mix = |p: f64, q: f64| (p + f * (q - p)).round() as u8;
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
-}
-
-/// Bounding box `(x0, x1, y0, y1)` of the finite points; the unit box if none.
-fn bounds(pts: impl Iterator<Item = (f64, f64)>) -> (f64, f64, f64, f64) {
-    let mut b = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for (x, y) in pts.filter(|(x, y)| x.is_finite() && y.is_finite()) {
-        b = (b.0.min(x), b.1.max(x), b.2.min(y), b.3.max(y));
-    }
-    if b.0.is_finite() {
-        b
-    } else {
-        (0.0, 1.0, 0.0, 1.0)
-    }
-}
-
-/// The box widened about its centre so that each side is at least `min`.
-fn with_min_span(b: (f64, f64, f64, f64), min: f64) -> (f64, f64, f64, f64) {
-    let widen = |lo: f64, hi: f64| {
-        let grow = 0.5 * (min - (hi - lo)).max(0.0);
-        (lo - grow, hi + grow)
-    };
-    let (x0, x1) = widen(b.0, b.1);
-    let (y0, y1) = widen(b.2, b.3);
-    (x0, x1, y0, y1)
-}
-
-/// Ranges containing the box, padded by `pad` (fraction of the larger span) and
-/// widened along one axis so that one data unit has the same length in pixels on
-/// both axes of a `w x h` pixel plot. Returns the ranges and pixels per unit.
-fn equal_aspect(
-    b: (f64, f64, f64, f64),
-    w: u32,
-    h: u32,
-    pad: f64,
-) -> (Range<f64>, Range<f64>, f64) {
-    let (w, h) = (f64::from(w.max(1)), f64::from(h.max(1)));
-    let span = (b.1 - b.0).max(b.3 - b.2).max(1e-9);
-    let (sx, sy) = (b.1 - b.0 + 2.0 * pad * span, b.3 - b.2 + 2.0 * pad * span);
-    let unit = (sx / w).max(sy / h); // data units per pixel
-    let (cx, cy) = (0.5 * (b.0 + b.1), 0.5 * (b.2 + b.3));
-    let (hx, hy) = (0.5 * unit * w, 0.5 * unit * h);
-    (cx - hx..cx + hx, cy - hy..cy + hy, 1.0 / unit)
-}
-
-/// A "nice" grid step (1, 2 or 5 times a power of ten) near `span / n`.
-fn nice_step(span: f64, n: f64) -> f64 {
-    let raw = (span / n).max(1e-12);
-    let p = 10f64.powf(raw.log10().floor());
-    let m = raw / p;
-    p * if m < 1.5 {
-        1.0
-    } else if m < 3.5 {
-        2.0
-    } else if m < 7.5 {
-        5.0
-    } else {
-        10.0
-    }
-}
-
-/// Tick labels for an axis spanning `r`: shortest form, rounding off the
-/// floating-point dust that plotters' default shows as "-0.0".
-fn tick_formatter(r: &Range<f64>) -> impl Fn(&f64) -> String + use<> {
-    let quantum = nice_step((r.end - r.start).abs(), 1.0) * 1e-6;
-    move |v: &f64| {
-        let q = (v / quantum).round() * quantum;
-        let q = if q == 0.0 { 0.0 } else { q };
-        let s = format!("{q:.6}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        if s == "-0" { "0".into() } else { s.to_string() }
     }
 }
 
@@ -411,7 +313,6 @@ fn side_panel_width(side: &[(f64, f64)], top: &[(f64, f64)], body_h: u32) -> u32
 /// A 2-D projection panel with equal aspect, segments coloured by radius; `belt`
 /// draws a horizontal line at that ordinate, `mark` a cross at the nozzle; each axis
 /// spans at least `min_span`.
-#[allow(clippy::too_many_arguments)]
 fn draw_projection(
     area: &Area,
     caption: &str,
