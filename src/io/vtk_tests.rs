@@ -219,3 +219,52 @@ fn pvd_lists_every_snapshot_and_survives_interruption() {
     let fresh = PvdWriter::open(&dir.join("new.pvd")).unwrap();
     assert!(fresh.entries().is_empty() && dir.join("new.pvd").is_file());
 }
+
+/// A real XML parser (Python's standard library) reads the files and finds the
+/// arrays sized right; skipped when python3 is absent.
+#[test]
+fn python_xml_parser_reads_them() {
+    let has_python = std::process::Command::new("python3")
+        .arg("--version")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !has_python {
+        println!("skipping python_xml_parser_reads_them: python3 is not available");
+        return;
+    }
+    let dir = tmp_dir("py");
+    let pvd = dir.join("series.pvd");
+    let mut w = PvdWriter::create(&pvd).unwrap();
+    for k in 0..3 {
+        let th = coil(12 + k);
+        w.write_snapshot(0.5 * k as f64, &th, &snapshot_fields(&th, 1.0, 1.0, 0.0))
+            .unwrap();
+    }
+    let script = r#"
+import sys, os, xml.etree.ElementTree as ET
+pvd = sys.argv[1]
+root = ET.parse(pvd).getroot()
+sets = list(root.iter('DataSet'))
+assert [float(s.get('timestep')) for s in sets] == [0.0, 0.5, 1.0]
+for k, s in enumerate(sets):
+    v = ET.parse(os.path.join(os.path.dirname(pvd), s.get('file'))).getroot()
+    n = int(v.find('PolyData/Piece').get('NumberOfPoints'))
+    assert n == 12 + k
+    for a in v.iter('DataArray'):
+        vals = [float(x) for x in (a.text or '').split()]
+        name = a.get('Name')
+        want = {'offsets': 1}.get(name, n * int(a.get('NumberOfComponents', '1')))
+        assert len(vals) == want, (name, len(vals), want)
+print('ok')
+"#;
+    let out = std::process::Command::new("python3")
+        .args(["-c", script, &pvd.display().to_string()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "python: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
