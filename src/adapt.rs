@@ -127,6 +127,11 @@ pub struct RefineProfile {
     pub l_near: f64,
     /// e-folding height of the decrease near the belt.
     pub decay: f64,
+    /// Edges holding less volume than this are never split (0: no limit). A neck
+    /// thinning towards pinch-off (the draining start-up thread) would otherwise be
+    /// refined without end, each split shrinking the volumes further.
+    #[serde(default)]
+    pub min_volume: f64,
 }
 
 impl RefineProfile {
@@ -136,6 +141,7 @@ impl RefineProfile {
             l_far: l,
             l_near: l,
             decay: 1.0,
+            min_volume: 0.0,
         }
     }
 
@@ -162,7 +168,7 @@ pub fn refine(
         .collect();
     // Descending order keeps the indices of the edges still to visit valid.
     for j in edges.rev() {
-        if j >= th.n_edges() || th.born[j] + 2 > step {
+        if j >= th.n_edges() || th.born[j] + 2 > step || th.vol[j] < profile.min_volume {
             continue;
         }
         let zmid = 0.5 * (th.pos[j].z() + th.pos[j + 1].z()) - z_belt;

@@ -21,6 +21,7 @@ pub mod linalg;
 pub mod math;
 pub mod model;
 pub mod plot;
+pub mod scenario;
 pub mod sim;
 pub mod stepper;
 pub mod thread;

@@ -19,6 +19,7 @@ fn clamp() -> Nozzle {
         emission_length: 0.05,
         emitted: 0.0,
         emissions: 0,
+        top_fraction: 1.0,
     }
 }
 

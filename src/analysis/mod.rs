@@ -3,6 +3,7 @@
 //! Pure functions on records, so that they run on simulated, synthetic or measured data
 //! alike:
 //!
+//! * [`coil`] — steady-coiling frequency, radius and steadiness of a record;
 //! * [`record`] — the `contact.csv` record (`t,x,y,h,v`) shared with the simulator;
 //! * [`trace`] — unfolding into the pattern on the belt, `X(t, t*) = x(t*) + (t - t*) V`;
 //! * [`spectrum`] — windowed FFT spectra, sub-bin peaks with amplitude and phase;
@@ -14,6 +15,7 @@
 //! * [`portrait`] — the frequency portrait along a ramp of `H^` or `V^`.
 
 pub mod classify;
+pub mod coil;
 pub mod coiling;
 pub mod kinematic;
 pub mod portrait;

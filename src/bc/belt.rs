@@ -53,14 +53,18 @@ impl Belt {
         }
     }
 
-    /// Drop landed vertices beyond `keep_landed` after the last free vertex.
-    /// Returns the number of vertices dropped.
+    /// Drop the thread beyond `keep_landed` vertices past the first edge lying on the
+    /// belt (both ends landed). Two consecutive prescribed vertices decouple what lies
+    /// downstream (the stencils span three vertices), so the dropped part — fluid laid
+    /// on the belt, including any vertex still hovering in the laid pile — cannot act
+    /// on the free thread. Returns the number of vertices dropped.
     pub fn truncate(&mut self, th: &mut Thread) -> usize {
         let n = th.n_vertices();
-        let Some(last_free) = th.landed.iter().rposition(|l| !l) else {
+        let Some(first) = (2..n.saturating_sub(1)).find(|&i| th.landed[i] && th.landed[i + 1])
+        else {
             return 0;
         };
-        let keep_to = last_free + self.keep_landed.max(2);
+        let keep_to = first + self.keep_landed.max(2) - 1;
         if keep_to + 1 >= n {
             return 0;
         }

@@ -18,6 +18,10 @@ use crate::thread::Thread;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+fn default_top_fraction() -> f64 {
+    1.0
+}
+
 /// A vertical nozzle ejecting downwards.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Nozzle {
@@ -31,6 +35,13 @@ pub struct Nozzle {
     pub u0: f64,
     /// Emission length `l_e`: each emitted edge starts with length `l_e`.
     pub emission_length: f64,
+    /// Length left to the inflow edge right after an emission, as a fraction of
+    /// `l_e`: the inflow edge grows from `top_fraction l_e` to
+    /// `(1 + top_fraction) l_e`, then the new vertex is inserted `top_fraction l_e`
+    /// below the exit, so the emitted (lower) child keeps the inflow edge's lower part
+    /// untouched. 1 splits the inflow edge in two equal halves.
+    #[serde(default = "default_top_fraction")]
+    pub top_fraction: f64,
     /// Total volume emitted so far (mass accounting).
     pub emitted: f64,
     /// Number of vertices emitted so far.
@@ -98,12 +109,13 @@ impl Nozzle {
         th.lag[0] += dv;
         th.lag[1] += dv;
         let l1 = (th.pos[2] - th.pos[1]).norm();
-        if l1 >= 2.0 * self.emission_length {
+        let top = self.top_fraction * self.emission_length;
+        if l1 >= self.emission_length + top {
             // Linear area profile from A0 at the exit with the edge's mean area.
             let abar = th.vol[1] / l1;
             let k = 2.0 * (abar - self.area()) / l1;
             let fluid = self.fluid_velocity();
-            adapt::split_edge(th, 1, 0.5, k, &[(0, fluid), (1, fluid)], step);
+            adapt::split_edge(th, 1, top / l1, k, &[(0, fluid), (1, fluid)], step);
             self.emissions += 1;
             true
         } else {

@@ -5,6 +5,7 @@ pub mod analyze;
 pub mod bench;
 pub mod draw;
 pub mod kinematic;
+pub mod run;
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
@@ -26,6 +27,8 @@ pub enum Command {
     Draw(draw::DrawArgs),
     /// Time steps of a representative free-falling thread (one JSON line).
     Bench(bench::BenchArgs),
+    /// Run a scenario file (TOML) and write its records, snapshots and plots.
+    Run(run::RunArgs),
     /// Spectra, peaks and pattern labels of DIR/contact.csv.
     Analyze(analyze::AnalyzeArgs),
     /// Synthetic contact record from a kinematic preset of the paper.
@@ -76,6 +79,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Draw(a) => draw::run(&a),
         Command::Bench(a) => bench::run(&a),
+        Command::Run(a) => run::run(&a),
         Command::Analyze(a) => analyze::run(a),
         Command::Kinematic(a) => kinematic::run(a),
     }

@@ -119,6 +119,7 @@ pub fn run(cfg: &DrawnConfig) -> Result<DrawnResult> {
         emission_length: l_e,
         emitted: 0.0,
         emissions: 0,
+        top_fraction: 1.0,
     };
     let n0 = (height / (1.5 * l_e)).ceil() as usize;
     let mut th = nozzle.vertical_thread(height, n0, nozzle.area());

@@ -38,6 +38,7 @@ impl FallingThread {
             emission_length: 0.02,
             emitted: 0.0,
             emissions: 0,
+            top_fraction: 1.0,
         };
         let n = n.max(4);
         let mut pos = vec![nozzle.top(), nozzle.exit];

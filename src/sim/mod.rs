@@ -14,7 +14,9 @@
 //! 4. advance positions; captured vertices become landed;
 //! 5. emission at the nozzle, refinement, truncation of the landed tail.
 
+pub mod checkpoint;
 pub mod contact;
+pub mod runner;
 pub mod start;
 
 use crate::adapt::{self, RefineProfile};
@@ -64,7 +66,12 @@ impl Default for Numerics {
             landing: Landing::RollBack,
             max_captures: 3,
             max_halvings: 5,
-            refine: RefineProfile { l_far: 0.01, l_near: 0.005, decay: 0.1 },
+            refine: RefineProfile {
+                l_far: 0.01,
+                l_near: 0.005,
+                decay: 0.1,
+                min_volume: 0.0,
+            },
             contact_height: 0.005,
             max_speed: 1e3,
         }
@@ -113,7 +120,13 @@ pub struct Simulation {
 
 impl Simulation {
     /// Assemble a simulation from its parts.
-    pub fn new(model: Model, nozzle: Nozzle, belt: Belt, thread: Thread, numerics: Numerics) -> Self {
+    pub fn new(
+        model: Model,
+        nozzle: Nozzle,
+        belt: Belt,
+        thread: Thread,
+        numerics: Numerics,
+    ) -> Self {
         Simulation {
             model,
             nozzle,
@@ -153,7 +166,10 @@ impl Simulation {
     }
 
     fn fail(&self, cause: impl Into<String>) -> StitchError {
-        StitchError::StepFailed { time: self.time, cause: cause.into() }
+        StitchError::StepFailed {
+            time: self.time,
+            cause: cause.into(),
+        }
     }
 
     fn constrain(&mut self, landing: &[(usize, f64)]) {
@@ -191,7 +207,9 @@ impl Simulation {
             self.thread.vel.clone_from(&vel0);
             self.thread.spin.clone_from(&spin0);
             rep.rollbacks += 1;
-            if landing.len() + new.len() > self.numerics.max_captures && depth < self.numerics.max_halvings {
+            if landing.len() + new.len() > self.numerics.max_captures
+                && depth < self.numerics.max_halvings
+            {
                 self.advance(0.5 * h, depth + 1, rep)?;
                 return self.advance(0.5 * h, depth + 1, rep);
             }
@@ -200,7 +218,13 @@ impl Simulation {
         self.finish_substep(h, &vel0, &landing, rep)
     }
 
-    fn finish_substep(&mut self, h: f64, vel0: &[Vec3], landing: &[(usize, f64)], rep: &mut StepReport) -> Result<()> {
+    fn finish_substep(
+        &mut self,
+        h: f64,
+        vel0: &[Vec3],
+        landing: &[(usize, f64)],
+        rep: &mut StepReport,
+    ) -> Result<()> {
         self.substep += 1;
         rep.substeps += 1;
         let th = &mut self.thread;
@@ -239,10 +263,21 @@ impl Simulation {
             rep.emissions += 1;
         }
         let ne = th.n_edges();
-        let first_landed_edge = (2..ne).find(|&j| th.landed[j] && th.landed[j + 1]).unwrap_or(ne);
-        rep.splits += adapt::refine(th, &self.numerics.refine, 0.0, 2..first_landed_edge, self.substep) as u32;
+        let first_landed_edge = (2..ne)
+            .find(|&j| th.landed[j] && th.landed[j + 1])
+            .unwrap_or(ne);
+        rep.splits += adapt::refine(
+            th,
+            &self.numerics.refine,
+            0.0,
+            2..first_landed_edge,
+            self.substep,
+        ) as u32;
         rep.dropped += self.belt.truncate(th) as u32;
-        th.check().map_err(|c| StitchError::StepFailed { time: self.time, cause: c })?;
+        th.check().map_err(|c| StitchError::StepFailed {
+            time: self.time,
+            cause: c,
+        })?;
         Ok(())
     }
 }

@@ -27,7 +27,11 @@ pub struct VerticalStart {
 
 impl Default for VerticalStart {
     fn default() -> Self {
-        VerticalStart { segments: 172, perturbation: 1e-4, seed: 1 }
+        VerticalStart {
+            segments: 172,
+            perturbation: 1e-4,
+            seed: 1,
+        }
     }
 }
 
@@ -40,11 +44,15 @@ pub fn vertical(
     belt_speed: f64,
     start: &VerticalStart,
     emission_length: Option<f64>,
+    top_fraction: f64,
     mut numerics: Numerics,
     model: Model,
 ) -> Result<Simulation> {
     if !(height.is_finite() && height > 0.0) {
-        return Err(StitchError::invalid("height", format!("must be positive, got {height}")));
+        return Err(StitchError::invalid(
+            "height",
+            format!("must be positive, got {height}"),
+        ));
     }
     if !belt_speed.is_finite() {
         return Err(StitchError::invalid("belt_speed", "must be finite"));
@@ -60,6 +68,10 @@ pub fn vertical(
     if numerics.refine.l_far <= 0.0 {
         numerics.refine.l_far = 2.0 * l_e;
     }
+    let a0 = std::f64::consts::PI * fluid.diameter * fluid.diameter / 4.0;
+    if numerics.refine.min_volume <= 0.0 {
+        numerics.refine.min_volume = 1e-5 * a0 * l_e;
+    }
     let nozzle = Nozzle {
         exit: Vec3::new(0.0, 0.0, height),
         velocity: Vec3::ZERO,
@@ -68,6 +80,7 @@ pub fn vertical(
         emission_length: l_e,
         emitted: 0.0,
         emissions: 0,
+        top_fraction,
     };
     let mut th = nozzle.vertical_thread(height, start.segments, nozzle.area());
     let mut rng = ChaCha8Rng::seed_from_u64(start.seed);
@@ -79,6 +92,15 @@ pub fn vertical(
     }
     th.landed[n - 1] = true;
     th.vel[n - 1] = Vec3::EX * belt_speed;
-    let model = Model { gamma: fluid.gamma, ..model };
-    Ok(Simulation::new(model, nozzle, Belt::new(belt_speed), th, numerics))
+    let model = Model {
+        gamma: fluid.gamma,
+        ..model
+    };
+    Ok(Simulation::new(
+        model,
+        nozzle,
+        Belt::new(belt_speed),
+        th,
+        numerics,
+    ))
 }

@@ -1,0 +1,324 @@
+//! Scenario files (TOML): fluid, set-up, numerics, outputs, ramps — validated with
+//! errors that name the offending field. See `examples/*.toml` and the README.
+
+use crate::adapt::RefineProfile;
+use crate::error::{Result, StitchError};
+use crate::model::{CapillaryMode, Model};
+use crate::sim::start::{self, VerticalStart};
+use crate::sim::{Landing, Numerics, Simulation};
+use crate::units::{Dimensionless, Groups, Physical};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The fluid: dimensionless groups, or physical values (which then take precedence).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FluidSpec {
+    pub pi1: f64,
+    pub pi2: f64,
+    pub pi3: f64,
+    /// Physical values in SI units (`nu, rho, gamma, diameter, flow_rate, g`).
+    pub physical: Option<Physical>,
+}
+
+impl Default for FluidSpec {
+    fn default() -> Self {
+        FluidSpec {
+            pi1: 610.0,
+            pi2: 0.37,
+            pi3: 0.0,
+            physical: None,
+        }
+    }
+}
+
+impl FluidSpec {
+    /// The dimensionless nozzle and fluid.
+    pub fn dimensionless(&self) -> Result<Dimensionless> {
+        match &self.physical {
+            Some(p) => p.to_dimensionless(),
+            None => Dimensionless::from_groups(Groups {
+                pi1: self.pi1,
+                pi2: self.pi2,
+                pi3: self.pi3,
+            }),
+        }
+    }
+}
+
+/// Geometry, duration and start.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Setup {
+    /// Fall height `H^` (nozzle exit above the belt).
+    pub height: f64,
+    /// Belt speed `V^`.
+    pub belt_speed: f64,
+    /// Duration of the run (dimensionless time).
+    pub duration: f64,
+    /// The vertical start (ignored when starting from a checkpoint).
+    pub start: VerticalStart,
+    /// Continue from this checkpoint instead of starting vertical.
+    pub checkpoint: Option<PathBuf>,
+}
+
+impl Default for Setup {
+    fn default() -> Self {
+        Setup {
+            height: 0.86,
+            belt_speed: 0.0,
+            duration: 100.0,
+            start: VerticalStart::default(),
+            checkpoint: None,
+        }
+    }
+}
+
+/// How the twisting modulus is modelled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Twist {
+    /// Physical twisting modulus `2 mu I`.
+    #[default]
+    Physical,
+    /// Twist-compliant (modulus 1e-3 of the physical one; see README limitations).
+    Compliant,
+}
+
+/// Numerical parameters.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NumericsSpec {
+    pub h: f64,
+    /// Emission length `l_e` (converged default 0.0025: half the paper's 0.86/172).
+    pub emission_length: f64,
+    /// Inflow edge length after an emission, in units of `l_e` (see `Nozzle`).
+    pub top_fraction: f64,
+    pub landing: Landing,
+    pub max_captures: usize,
+    pub max_halvings: u32,
+    /// Nominal edge length far from the belt (0: twice the emission length).
+    pub l_far: f64,
+    /// Nominal edge length at the belt.
+    pub l_near: f64,
+    /// Decay height of the nominal length near the belt.
+    pub decay: f64,
+    pub contact_height: f64,
+    pub max_speed: f64,
+    pub twist: Twist,
+    pub capillary: CapillaryMode,
+}
+
+impl Default for NumericsSpec {
+    fn default() -> Self {
+        let n = Numerics::default();
+        NumericsSpec {
+            h: n.h,
+            emission_length: 0.0025,
+            top_fraction: 1.0,
+            landing: n.landing,
+            max_captures: n.max_captures,
+            max_halvings: n.max_halvings,
+            l_far: 0.0,
+            l_near: n.refine.l_near,
+            decay: n.refine.decay,
+            contact_height: n.contact_height,
+            max_speed: n.max_speed,
+            twist: Twist::Physical,
+            capillary: CapillaryMode::default(),
+        }
+    }
+}
+
+/// What is written, and how often.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSpec {
+    /// Record the contact point every this many steps.
+    pub sample_every: usize,
+    /// Write a VTK snapshot every this much time (0: none).
+    pub snapshot_every: f64,
+    /// Write a checkpoint every this much time (0: only at the end).
+    pub checkpoint_every: f64,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec {
+            sample_every: 1,
+            snapshot_every: 10.0,
+            checkpoint_every: 100.0,
+        }
+    }
+}
+
+/// Slow, continuous changes during the run.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Ramp {
+    /// `dH^/dt` (the nozzle moves vertically).
+    pub height_rate: f64,
+    /// `dV^/dt`.
+    pub belt_rate: f64,
+}
+
+/// A complete scenario.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    pub fluid: FluidSpec,
+    pub setup: Setup,
+    pub numerics: NumericsSpec,
+    pub output: OutputSpec,
+    pub ramp: Ramp,
+}
+
+fn positive(field: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(StitchError::invalid(
+            field,
+            format!("must be positive, got {v}"),
+        ))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(StitchError::invalid(
+            field,
+            format!("must be >= 0, got {v}"),
+        ))
+    }
+}
+
+impl Scenario {
+    /// Read and validate a TOML scenario file.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| StitchError::io(path, e))?;
+        Self::from_toml(&text, &path.display().to_string())
+    }
+
+    /// Parse and validate TOML text (`name` is used in error messages).
+    pub fn from_toml(text: &str, name: &str) -> Result<Self> {
+        let sc: Scenario = toml::from_str(text).map_err(|e| StitchError::Parse {
+            path: name.to_string(),
+            reason: e.to_string().replace('\n', " ").trim().to_string(),
+        })?;
+        sc.validate()?;
+        Ok(sc)
+    }
+
+    /// Check every value.
+    pub fn validate(&self) -> Result<()> {
+        self.fluid.dimensionless()?;
+        positive("setup.height", self.setup.height)?;
+        if !self.setup.belt_speed.is_finite() {
+            return Err(StitchError::invalid("setup.belt_speed", "must be finite"));
+        }
+        positive("setup.duration", self.setup.duration)?;
+        if self.setup.start.segments < 4 {
+            return Err(StitchError::invalid(
+                "setup.start.segments",
+                "must be at least 4",
+            ));
+        }
+        non_negative("setup.start.perturbation", self.setup.start.perturbation)?;
+        let n = &self.numerics;
+        positive("numerics.h", n.h)?;
+        positive("numerics.emission_length", n.emission_length)?;
+        positive("numerics.top_fraction", n.top_fraction)?;
+        if n.top_fraction > 1.0 {
+            return Err(StitchError::invalid(
+                "numerics.top_fraction",
+                "must be at most 1",
+            ));
+        }
+        non_negative("numerics.l_far", n.l_far)?;
+        positive("numerics.l_near", n.l_near)?;
+        positive("numerics.decay", n.decay)?;
+        positive("numerics.contact_height", n.contact_height)?;
+        positive("numerics.max_speed", n.max_speed)?;
+        if n.max_captures == 0 {
+            return Err(StitchError::invalid(
+                "numerics.max_captures",
+                "must be at least 1",
+            ));
+        }
+        if self.output.sample_every == 0 {
+            return Err(StitchError::invalid(
+                "output.sample_every",
+                "must be at least 1",
+            ));
+        }
+        non_negative("output.snapshot_every", self.output.snapshot_every)?;
+        non_negative("output.checkpoint_every", self.output.checkpoint_every)?;
+        if !self.ramp.height_rate.is_finite() {
+            return Err(StitchError::invalid("ramp.height_rate", "must be finite"));
+        }
+        if !self.ramp.belt_rate.is_finite() {
+            return Err(StitchError::invalid("ramp.belt_rate", "must be finite"));
+        }
+        Ok(())
+    }
+
+    /// The simulation's numerical parameters.
+    pub fn sim_numerics(&self) -> Numerics {
+        let n = &self.numerics;
+        Numerics {
+            h: n.h,
+            landing: n.landing,
+            max_captures: n.max_captures,
+            max_halvings: n.max_halvings,
+            refine: RefineProfile {
+                l_far: if n.l_far > 0.0 {
+                    n.l_far
+                } else {
+                    2.0 * n.emission_length
+                },
+                l_near: n.l_near,
+                decay: n.decay,
+                min_volume: 0.0,
+            },
+            contact_height: n.contact_height,
+            max_speed: n.max_speed,
+        }
+    }
+
+    /// The model (material constants from the fluid are set by the start).
+    pub fn model(&self) -> Model {
+        let base = match self.numerics.twist {
+            Twist::Physical => Model::default(),
+            Twist::Compliant => Model {
+                twist_factor: 1e-3,
+                ..Model::default()
+            },
+        };
+        Model {
+            capillary: self.numerics.capillary,
+            ..base
+        }
+    }
+
+    /// Build the simulation: from the checkpoint if one is named, else vertical.
+    pub fn build(&self) -> Result<Simulation> {
+        self.validate()?;
+        if let Some(cp) = &self.setup.checkpoint {
+            return crate::sim::checkpoint::load(cp);
+        }
+        let fluid = self.fluid.dimensionless()?;
+        start::vertical(
+            &fluid,
+            self.setup.height,
+            self.setup.belt_speed,
+            &self.setup.start,
+            Some(self.numerics.emission_length),
+            self.numerics.top_fraction,
+            self.sim_numerics(),
+            self.model(),
+        )
+    }
+}

@@ -1,0 +1,149 @@
+//! Running a scenario with its observers: the contact record (every
+//! `sample_every` steps), VTK snapshots, checkpoints, a progress bar, and the final
+//! outputs. A step that fails stops the run with a message naming the time and the
+//! cause; everything recorded so far and the last good checkpoint are kept.
+
+use super::{Simulation, checkpoint};
+use crate::analysis::ContactRecord;
+use crate::error::Result;
+use crate::io::vtk::{PvdWriter, snapshot_fields};
+use crate::scenario::Scenario;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// Counters of a run.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct RunStats {
+    pub steps: u64,
+    pub substeps: u64,
+    pub rollbacks: u64,
+    pub captures: u64,
+    pub splits: u64,
+    pub emissions: u64,
+    pub dropped: u64,
+    pub mean_vertices: f64,
+    pub max_vertices: usize,
+    pub wall_seconds: f64,
+    pub us_per_step: f64,
+    /// Fluid emitted minus fluid in the thread and on the belt (relative to emitted).
+    pub mass_defect: f64,
+    /// Set when a step failed: its message.
+    pub failure: Option<String>,
+}
+
+/// The result of [`run`].
+pub struct RunResult {
+    pub sim: Simulation,
+    pub record: ContactRecord,
+    pub stats: RunStats,
+}
+
+/// Sample the contact point of `sim` into `rec` (nozzle frame). Returns false when
+/// the thread does not reach the belt.
+pub fn sample(sim: &Simulation, rec: &mut ContactRecord) -> bool {
+    match sim.contact() {
+        Some(c) => {
+            rec.push(
+                sim.time,
+                c.point.x() - sim.nozzle.exit.x(),
+                c.point.y() - sim.nozzle.exit.y(),
+                sim.height(),
+                sim.belt.speed,
+            );
+            true
+        }
+        None => false,
+    }
+}
+
+/// Run `sc` for its duration, writing snapshots and checkpoints under `out` (when
+/// given). On a failed step the partial result is returned with
+/// `stats.failure` set.
+pub fn run(sc: &Scenario, out: Option<&Path>, progress: bool) -> Result<RunResult> {
+    let mut sim = sc.build()?;
+    let initial = sim.fluid_accounted() - sim.nozzle.emitted;
+    let h = sim.numerics.h;
+    let steps = (sc.setup.duration / h).round().max(1.0) as u64;
+    let mut rec = ContactRecord::default();
+    let mut stats = RunStats::default();
+    let mut pvd = match (out, sc.output.snapshot_every > 0.0) {
+        (Some(dir), true) => Some(PvdWriter::create(&dir.join("thread.pvd"))?),
+        _ => None,
+    };
+    let cp_path: Option<PathBuf> = out.map(|d| d.join("checkpoint.json"));
+    let bar = if progress {
+        ProgressBar::new(steps)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} steps  t = {msg}  eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let t0 = std::time::Instant::now();
+    let (mut next_snap, mut next_cp) = (sim.time, sim.time + sc.output.checkpoint_every);
+    let mut nsum = 0.0;
+    for k in 0..steps {
+        if let Some(p) = pvd.as_mut() {
+            if sim.time >= next_snap - 1e-9 {
+                let f = snapshot_fields(
+                    &sim.thread,
+                    sim.model.mu,
+                    sim.model.twist_factor,
+                    sim.model.spin_penalty,
+                );
+                p.write_snapshot(sim.time, &sim.thread, &f)?;
+                next_snap += sc.output.snapshot_every;
+            }
+        }
+        sim.nozzle.velocity = crate::math::Vec3::EZ * sc.ramp.height_rate;
+        sim.belt.speed += sc.ramp.belt_rate * h;
+        match sim.step() {
+            Ok(r) => {
+                stats.steps += 1;
+                stats.substeps += r.substeps as u64;
+                stats.rollbacks += r.rollbacks as u64;
+                stats.captures += r.captures as u64;
+                stats.splits += r.splits as u64;
+                stats.emissions += r.emissions as u64;
+                stats.dropped += r.dropped as u64;
+                nsum += r.vertices as f64;
+                stats.max_vertices = stats.max_vertices.max(r.vertices);
+            }
+            Err(e) => {
+                stats.failure = Some(e.to_string());
+                break;
+            }
+        }
+        if k % sc.output.sample_every as u64 == 0 {
+            sample(&sim, &mut rec);
+        }
+        if let Some(cp) = &cp_path {
+            if sc.output.checkpoint_every > 0.0 && sim.time >= next_cp - 1e-9 {
+                checkpoint::save(&sim, cp)?;
+                next_cp += sc.output.checkpoint_every;
+            }
+        }
+        if k % 200 == 0 {
+            bar.set_position(k);
+            bar.set_message(format!("{:.1}", sim.time));
+        }
+    }
+    bar.finish_and_clear();
+    stats.wall_seconds = t0.elapsed().as_secs_f64();
+    stats.us_per_step = stats.wall_seconds * 1e6 / stats.steps.max(1) as f64;
+    stats.mean_vertices = nsum / stats.steps.max(1) as f64;
+    let accounted = sim.fluid_accounted() - initial;
+    stats.mass_defect = (sim.nozzle.emitted - accounted) / sim.nozzle.emitted.max(1e-300);
+    if stats.failure.is_none() {
+        if let Some(cp) = &cp_path {
+            checkpoint::save(&sim, cp)?;
+        }
+    }
+    Ok(RunResult {
+        sim,
+        record: rec,
+        stats,
+    })
+}
