@@ -39,7 +39,7 @@ pub fn measure(t: &[f64], x: &[f64], y: &[f64]) -> Option<CoilMeasure> {
         .map(|i| ((x[i] - cx).powi(2) + (y[i] - cy).powi(2)).sqrt())
         .collect();
     let radius = r.iter().sum::<f64>() / n as f64;
-    if !(radius > 0.0) {
+    if radius.is_nan() || radius <= 0.0 {
         return None;
     }
     let var = r.iter().map(|v| (v - radius).powi(2)).sum::<f64>() / n as f64;

@@ -94,7 +94,7 @@ pub fn write_outputs(
         plot_trace(
             &out.join("trace.png"),
             rec,
-            trace_span(rec, 20000),
+            trace_span(rec, 3000),
             "trace on the belt",
         )?;
     }

@@ -85,8 +85,10 @@ pub fn run(sc: &Scenario, out: Option<&Path>, progress: bool) -> Result<RunResul
     let (mut next_snap, mut next_cp) = (sim.time, sim.time + sc.output.checkpoint_every);
     let mut nsum = 0.0;
     for k in 0..steps {
-        if let Some(p) = pvd.as_mut() {
-            if sim.time >= next_snap - 1e-9 {
+        if let Some(p) = pvd.as_mut()
+            && sim.time >= next_snap - 1e-9
+        {
+            {
                 let f = snapshot_fields(
                     &sim.thread,
                     sim.model.mu,
@@ -119,11 +121,12 @@ pub fn run(sc: &Scenario, out: Option<&Path>, progress: bool) -> Result<RunResul
         if k % sc.output.sample_every as u64 == 0 {
             sample(&sim, &mut rec);
         }
-        if let Some(cp) = &cp_path {
-            if sc.output.checkpoint_every > 0.0 && sim.time >= next_cp - 1e-9 {
-                checkpoint::save(&sim, cp)?;
-                next_cp += sc.output.checkpoint_every;
-            }
+        if let Some(cp) = &cp_path
+            && sc.output.checkpoint_every > 0.0
+            && sim.time >= next_cp - 1e-9
+        {
+            checkpoint::save(&sim, cp)?;
+            next_cp += sc.output.checkpoint_every;
         }
         if k % 200 == 0 {
             bar.set_position(k);
@@ -136,10 +139,10 @@ pub fn run(sc: &Scenario, out: Option<&Path>, progress: bool) -> Result<RunResul
     stats.mean_vertices = nsum / stats.steps.max(1) as f64;
     let accounted = sim.fluid_accounted() - initial;
     stats.mass_defect = (sim.nozzle.emitted - accounted) / sim.nozzle.emitted.max(1e-300);
-    if stats.failure.is_none() {
-        if let Some(cp) = &cp_path {
-            checkpoint::save(&sim, cp)?;
-        }
+    if stats.failure.is_none()
+        && let Some(cp) = &cp_path
+    {
+        checkpoint::save(&sim, cp)?;
     }
     Ok(RunResult {
         sim,
