@@ -3,6 +3,7 @@
 
 pub mod analyze;
 pub mod bench;
+pub mod coil;
 pub mod draw;
 pub mod kinematic;
 pub mod run;
@@ -27,6 +28,8 @@ pub enum Command {
     Draw(draw::DrawArgs),
     /// Time steps of a representative free-falling thread (one JSON line).
     Bench(bench::BenchArgs),
+    /// Steady-coiling frequency against height: ramp H^ up and back down at V^ = 0.
+    Coil(coil::CoilArgs),
     /// Run a scenario file (TOML) and write its records, snapshots and plots.
     Run(run::RunArgs),
     /// Spectra, peaks and pattern labels of DIR/contact.csv.
@@ -80,6 +83,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Draw(a) => draw::run(&a),
         Command::Bench(a) => bench::run(&a),
         Command::Run(a) => run::run(&a),
+        Command::Coil(a) => coil::run(&a),
         Command::Analyze(a) => analyze::run(a),
         Command::Kinematic(a) => kinematic::run(a),
     }

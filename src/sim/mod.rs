@@ -16,6 +16,7 @@
 
 pub mod checkpoint;
 pub mod contact;
+pub mod ramp;
 pub mod runner;
 pub mod start;
 
