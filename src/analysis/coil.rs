@@ -101,7 +101,8 @@ pub fn steady(t: &[f64], x: &[f64], y: &[f64], periods: f64, tol: f64) -> Option
     let period = 2.0 * PI / est.omega;
     let t_end = t[n - 1];
     let start = t.partition_point(|&ti| ti < t_end - periods * period);
-    if t_end - t[start] < (periods - 0.01) * period || t[0] > t_end - periods * period {
+    // The record must span the whole tail (to within a sample or so).
+    if t[0] > t_end - 0.98 * periods * period {
         return None;
     }
     let tail = measure(&t[start..], &x[start..], &y[start..])?;

@@ -63,47 +63,103 @@ struct Summary<'a> {
 
 pub fn run(a: &CoilArgs) -> anyhow::Result<()> {
     let mut sc = Scenario {
-        fluid: FluidSpec { pi1: a.pi1, pi2: a.pi2, pi3: a.pi3, physical: None },
-        setup: Setup { height: a.from, ..Setup::default() },
+        fluid: FluidSpec {
+            pi1: a.pi1,
+            pi2: a.pi2,
+            pi3: a.pi3,
+            physical: None,
+        },
+        setup: Setup {
+            height: a.from,
+            ..Setup::default()
+        },
         ..Scenario::default()
     };
     sc.numerics.h = a.h;
     sc.validate()?;
-    let ramp = CoilRamp { from: a.from, to: a.to, rate: a.rate, settle: a.settle, spacing: a.spacing, periods: 5.0 };
+    let ramp = CoilRamp {
+        from: a.from,
+        to: a.to,
+        rate: a.rate,
+        settle: a.settle,
+        spacing: a.spacing,
+        periods: 5.0,
+    };
     ramp.validate()?;
     ensure_dir(&a.out)?;
     let mut sim = sc.build()?;
     let total = ((a.settle + 2.0 * (a.to - a.from) / a.rate) / a.h) as u64;
-    let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(total) };
-    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {msg}  eta {eta}")?);
+    let bar = if a.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(total)
+    };
+    bar.set_style(ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} steps  {msg}  eta {eta}",
+    )?);
     let t0 = std::time::Instant::now();
     let res = ramp::run(&mut sim, &ramp, &bar)?;
     bar.finish_and_clear();
     let wall = t0.elapsed().as_secs_f64();
     let col = |f: fn(&ramp::CoilPoint) -> f64| res.points.iter().map(f).collect::<Vec<f64>>();
-    let (h, om, r, a1) = (col(|p| p.h), col(|p| p.omega), col(|p| p.radius), col(|p| p.a1));
+    let (h, om, r, a1) = (
+        col(|p| p.h),
+        col(|p| p.omega),
+        col(|p| p.radius),
+        col(|p| p.a1),
+    );
     // coiling.csv: numeric columns plus the direction label.
     let mut text = String::from("h,omega,radius,a1,direction\n");
     for p in &res.points {
-        text.push_str(&format!("{:.6},{:.6e},{:.6e},{:.6e},{}\n", p.h, p.omega, p.radius, p.a1, p.direction));
+        text.push_str(&format!(
+            "{:.6},{:.6e},{:.6e},{:.6e},{}\n",
+            p.h, p.omega, p.radius, p.a1, p.direction
+        ));
     }
     std::fs::write(a.out.join("coiling.csv"), text)?;
     let rec = &res.record;
-    npy::write_columns(&a.out.join("contact.npy"), &[&rec.t, &rec.x, &rec.y, &rec.h, &rec.v])?;
-    write_csv(&a.out.join("scatter.csv"), &["h", "radius_scatter"], &[&h, &col(|p| p.radius_scatter)])?;
+    npy::write_columns(
+        &a.out.join("contact.npy"),
+        &[&rec.t, &rec.x, &rec.y, &rec.h, &rec.v],
+    )?;
+    write_csv(
+        &a.out.join("scatter.csv"),
+        &["h", "radius_scatter"],
+        &[&h, &col(|p| p.radius_scatter)],
+    )?;
     let pick = |d: &str, v: &[f64]| -> (Vec<f64>, Vec<f64>) {
-        res.points.iter().zip(v).filter(|(p, _)| p.direction == d).map(|(p, y)| (p.h, *y)).unzip()
+        res.points
+            .iter()
+            .zip(v)
+            .filter(|(p, _)| p.direction == d)
+            .map(|(p, y)| (p.h, *y))
+            .unzip()
     };
     let (hu, wu) = pick("up", &om);
     let (hd, wd) = pick("down", &om);
     xy_plot(
         &a.out.join("coiling.png"),
-        &format!("Steady coiling, Pi1 = {}, Pi2 = {}, Pi3 = {}", a.pi1, a.pi2, a.pi3),
+        &format!(
+            "Steady coiling, Pi1 = {}, Pi2 = {}, Pi3 = {}",
+            a.pi1, a.pi2, a.pi3
+        ),
         "H^",
         "Omega^_c",
         &[
-            Series { label: "H increasing", x: &hu, y: &wu, color: RED, points: true },
-            Series { label: "H decreasing", x: &hd, y: &wd, color: BLUE, points: true },
+            Series {
+                label: "H increasing",
+                x: &hu,
+                y: &wu,
+                color: RED,
+                points: true,
+            },
+            Series {
+                label: "H decreasing",
+                x: &hd,
+                y: &wd,
+                color: BLUE,
+                points: true,
+            },
         ],
     )?;
     let _ = (r, a1);
@@ -121,6 +177,12 @@ pub fn run(a: &CoilArgs) -> anyhow::Result<()> {
     if let Some(f) = res.failure {
         anyhow::bail!("{f} (results so far are in {})", a.out.display());
     }
-    println!("coil: {} points, {} steps in {:.1} s -> {}", res.points.len(), res.steps, wall, a.out.display());
+    println!(
+        "coil: {} points, {} steps in {:.1} s -> {}",
+        res.points.len(),
+        res.steps,
+        wall,
+        a.out.display()
+    );
     Ok(())
 }

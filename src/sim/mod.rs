@@ -230,8 +230,17 @@ impl Simulation {
         rep.substeps += 1;
         let th = &mut self.thread;
         let n = th.n_vertices();
-        // Acceleration of the lowest free vertices (diagnostic of landing artefacts).
-        let low: Vec<usize> = (2..n).rev().filter(|&i| !th.landed[i]).take(5).collect();
+        // Acceleration of the lowest free vertices that stay free (diagnostic of
+        // landing artefacts; the vertices landing in this step are excluded).
+        let low: Vec<usize> = (2..n)
+            .rev()
+            .filter(|&i| !th.landed[i] && !landing.iter().any(|&(k, _)| k == i))
+            .filter(|&i| {
+                self.numerics.landing == Landing::RollBack
+                    || th.pos[i].z() + h * th.vel[i].z() >= 0.0
+            })
+            .take(5)
+            .collect();
         for &i in &low {
             let a = (th.vel[i] - vel0[i]).norm() / h;
             rep.max_low_acceleration = rep.max_low_acceleration.max(a);

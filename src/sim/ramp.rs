@@ -30,13 +30,26 @@ pub struct CoilRamp {
 
 impl CoilRamp {
     pub fn validate(&self) -> Result<()> {
-        for (f, v) in [("from", self.from), ("to", self.to), ("rate", self.rate), ("settle", self.settle), ("spacing", self.spacing), ("periods", self.periods)] {
+        for (f, v) in [
+            ("from", self.from),
+            ("to", self.to),
+            ("rate", self.rate),
+            ("settle", self.settle),
+            ("spacing", self.spacing),
+            ("periods", self.periods),
+        ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(StitchError::invalid(f, format!("must be positive, got {v}")));
+                return Err(StitchError::invalid(
+                    f,
+                    format!("must be positive, got {v}"),
+                ));
             }
         }
         if self.to <= self.from {
-            return Err(StitchError::invalid("to", format!("must exceed from = {}", self.from)));
+            return Err(StitchError::invalid(
+                "to",
+                format!("must exceed from = {}", self.from),
+            ));
         }
         Ok(())
     }
@@ -67,7 +80,13 @@ pub struct RampResult {
     pub failure: Option<String>,
 }
 
-fn measure_tail(res: &RampResult, periods: f64, h: f64, dir: &'static str, time: f64) -> Option<CoilPoint> {
+fn measure_tail(
+    res: &RampResult,
+    periods: f64,
+    h: f64,
+    dir: &'static str,
+    time: f64,
+) -> Option<CoilPoint> {
     let rec = &res.record;
     let n = rec.len();
     // Estimate the period over a short tail, then measure over `periods` turns.
@@ -78,7 +97,15 @@ fn measure_tail(res: &RampResult, periods: f64, h: f64, dir: &'static str, time:
     let i0 = rec.t.partition_point(|&t| t < t_end - span);
     let m = coil::measure(&rec.t[i0..], &rec.x[i0..], &rec.y[i0..])?;
     let a1 = res.a1[i0..].iter().sum::<f64>() / (n - i0) as f64;
-    Some(CoilPoint { h, omega: m.omega, radius: m.radius, a1, radius_scatter: m.radius_scatter, direction: dir, time })
+    Some(CoilPoint {
+        h,
+        omega: m.omega,
+        radius: m.radius,
+        a1,
+        radius_scatter: m.radius_scatter,
+        direction: dir,
+        time,
+    })
 }
 
 /// Run the ramp on `sim` (already built at height `from`).

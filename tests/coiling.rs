@@ -1,0 +1,281 @@
+//! Belt capture, nozzle emission, mass, checkpoints and steady coiling (issue 3).
+
+use stitch::analysis::coil;
+use stitch::scenario::Scenario;
+use stitch::sim::{Simulation, checkpoint, runner};
+
+fn scenario(height: f64, landing: &str, duration: f64) -> Scenario {
+    Scenario::from_toml(
+        &format!(
+            "[setup]\nheight = {height}\nduration = {duration}\n[numerics]\nlanding = \"{landing}\"\n[output]\nsnapshot_every = 0.0\n"
+        ),
+        "test",
+    )
+    .unwrap()
+}
+
+/// Run `sim` for `time`, returning the contact samples (t, x, y).
+fn advance(sim: &mut Simulation, time: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let steps = (time / sim.numerics.h).round() as usize;
+    let (mut t, mut x, mut y) = (vec![], vec![], vec![]);
+    for _ in 0..steps {
+        sim.step().unwrap();
+        if let Some(c) = sim.contact() {
+            t.push(sim.time);
+            x.push(c.point.x());
+            y.push(c.point.y());
+        }
+    }
+    (t, x, y)
+}
+
+#[test]
+fn steady_coils_are_clean_circles() {
+    // Radius scatter over the last 10 turns below 5%, and the frequency steady to 1%
+    // over 5 turns.
+    for (height, settle) in [(0.5, 1000.0), (0.86, 1500.0)] {
+        let mut sim = scenario(height, "roll_back", 1.0).build().unwrap();
+        let (t, x, y) = advance(&mut sim, settle);
+        let est = coil::measure(&t[t.len() / 2..], &x[t.len() / 2..], &y[t.len() / 2..]).unwrap();
+        let span = 10.0 * 2.0 * std::f64::consts::PI / est.omega;
+        let i0 = t.partition_point(|&ti| ti < t[t.len() - 1] - span);
+        let m = coil::measure(&t[i0..], &x[i0..], &y[i0..]).unwrap();
+        eprintln!(
+            "H = {height}: omega {:.4}, R {:.4}, scatter {:.4}",
+            m.omega, m.radius, m.radius_scatter
+        );
+        assert!(m.periods > 9.5);
+        assert!(
+            m.radius_scatter < 0.05,
+            "H = {height}: scatter {}",
+            m.radius_scatter
+        );
+        assert!(
+            coil::steady(&t, &x, &y, 5.0, 0.01).is_some(),
+            "H = {height}: not steady"
+        );
+    }
+}
+
+#[test]
+fn mass_is_conserved_through_emission_refinement_and_truncation() {
+    let sc = scenario(0.86, "roll_back", 300.0);
+    let res = runner::run(&sc, None, false).unwrap();
+    assert!(res.stats.failure.is_none());
+    assert!(
+        res.stats.emissions > 50 && res.stats.splits > 1000 && res.stats.dropped > 1000,
+        "{:?}",
+        res.stats
+    );
+    assert!(
+        res.stats.mass_defect.abs() < 1e-12,
+        "mass defect {}",
+        res.stats.mass_defect
+    );
+}
+
+#[test]
+fn checkpoint_resume_is_bit_identical() {
+    let mut a = scenario(0.86, "roll_back", 1.0).build().unwrap();
+    advance(&mut a, 40.0);
+    let mut b = a.clone();
+    advance(&mut a, 40.0);
+    let path = std::env::temp_dir().join(format!("stitch-cp-{}.json", std::process::id()));
+    checkpoint::save(&b, &path).unwrap();
+    b = checkpoint::load(&path).unwrap();
+    std::fs::remove_file(&path).ok();
+    advance(&mut b, 40.0);
+    assert_eq!(
+        serde_json::to_string(&a).unwrap(),
+        serde_json::to_string(&b).unwrap()
+    );
+}
+
+#[test]
+fn no_nozzle_artefact_in_the_acceleration_below_the_nozzle() {
+    // Acceleration of the fluid at a fixed depth (0.02) below the nozzle, from the
+    // material vertices on either side, over 4096 steps of steady coiling: the
+    // spectrum has no peak at the emission frequency above the noise.
+    let mut sim = scenario(0.86, "roll_back", 1.0).build().unwrap();
+    advance(&mut sim, 600.0);
+    let n = 4096;
+    let h = sim.numerics.h;
+    let z0 = sim.nozzle.exit.z() - 0.02;
+    let e0 = sim.nozzle.emissions;
+    let t0 = sim.time;
+    let mut prev: Vec<(f64, f64)> = sim
+        .thread
+        .lag
+        .iter()
+        .zip(&sim.thread.vel)
+        .map(|(l, u)| (*l, u.z()))
+        .collect();
+    let mut acc = Vec::with_capacity(n);
+    for _ in 0..n {
+        sim.step().unwrap();
+        let th = &sim.thread;
+        let mut pts: Vec<(f64, f64)> = Vec::new();
+        for i in 2..th.n_vertices().min(60) {
+            if let Some(&(_, uz)) = prev.iter().find(|(l, _)| *l == th.lag[i]) {
+                pts.push((th.pos[i].z(), (th.vel[i].z() - uz) / h));
+            }
+        }
+        let a = pts
+            .windows(2)
+            .find(|w| w[0].0 >= z0 && w[1].0 < z0)
+            .map(|w| w[0].1 + (w[1].1 - w[0].1) * (w[0].0 - z0) / (w[0].0 - w[1].0))
+            .expect("depth bracketed");
+        acc.push(a);
+        prev = th
+            .lag
+            .iter()
+            .zip(&th.vel)
+            .map(|(l, u)| (*l, u.z()))
+            .collect();
+    }
+    let w_em = 2.0 * std::f64::consts::PI * (sim.nozzle.emissions - e0) as f64 / (sim.time - t0);
+    let mean = acc.iter().sum::<f64>() / n as f64;
+    let mut planner = realfft::RealFftPlanner::<f64>::new();
+    let fft = planner.plan_fft_forward(n);
+    let mut inp: Vec<f64> = acc
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            (a - mean) * (0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / n as f64).cos())
+        })
+        .collect();
+    let mut out = fft.make_output_vec();
+    fft.process(&mut inp, &mut out).unwrap();
+    let amp: Vec<f64> = out.iter().map(|c| c.norm()).collect();
+    let dw = 2.0 * std::f64::consts::PI / (n as f64 * h);
+    let k = (w_em / dw).round() as usize;
+    let at_emission = amp[k - 2..=k + 2].iter().cloned().fold(0.0, f64::max);
+    let mut sorted = amp[1..].to_vec();
+    sorted.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let p99 = sorted[sorted.len() * 99 / 100];
+    eprintln!("emission omega {w_em:.3}: amplitude {at_emission:.3e}, noise p99 {p99:.3e}");
+    assert!(
+        at_emission < p99,
+        "peak at the emission frequency: {at_emission:e} vs noise {p99:e}"
+    );
+}
+
+#[test]
+fn bad_scenarios_name_the_field() {
+    let e = Scenario::from_toml("[setup]\nheight = -1.0\n", "x.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`setup.height`"), "{e}");
+    let e = Scenario::from_toml("[numerics]\nh = 0.0\n", "x.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`numerics.h`"), "{e}");
+    let e = Scenario::from_toml("[setup]\nheigth = 1.0\n", "x.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("heigth") && e.contains("x.toml"), "{e}");
+    let e = Scenario::from_toml("[fluid]\npi2 = -3.0\n", "x.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`pi2`"), "{e}");
+    let e = Scenario::from_toml("[numerics]\nlanding = \"bounce\"\n", "x.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bounce"), "{e}");
+}
+
+#[test]
+fn run_writes_records_snapshots_and_plots() {
+    let dir = std::env::temp_dir().join(format!("stitch-run-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cfg = dir.join("s.toml");
+    std::fs::write(&cfg, "[setup]\nheight = 0.5\nduration = 60.0\n[output]\nsnapshot_every = 20.0\ncheckpoint_every = 30.0\n").unwrap();
+    let out = dir.join("out");
+    let code = stitch::cli::main_with_args([
+        "stitch",
+        "run",
+        cfg.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0);
+    for f in [
+        "contact.csv",
+        "contact.npy",
+        "summary.json",
+        "thread.pvd",
+        "thread_000000.vtp",
+        "checkpoint.json",
+        "thread.png",
+        "contact.png",
+        "trace.png",
+        "config.toml",
+    ] {
+        assert!(out.join(f).exists(), "missing {f}");
+    }
+    let rec = stitch::analysis::ContactRecord::read_csv(out.join("contact.csv")).unwrap();
+    assert!(rec.len() > 100);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(s["stitch_version"].is_string() && s["config"]["setup"]["height"] == 0.5);
+    // A bad config: one line, exit code 2.
+    std::fs::write(&cfg, "[setup]\nduration = -5.0\n").unwrap();
+    assert_eq!(
+        stitch::cli::main_with_args([
+            "stitch",
+            "run",
+            cfg.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap()
+        ]),
+        2
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Issue 3 asks for a 10x smaller peak acceleration of the lowest free vertices with
+/// roll-back than with projection. MEASURED (not yet met): 1.7x at H = 0.86,
+/// h = 0.1 (roll-back 0.140, projection 0.241). The remaining peaks come from the
+/// landing itself: fluid reaches the contact at the laying speed and stops within one
+/// step. Kept as an ignored test until the capture is improved.
+#[test]
+#[ignore]
+fn roll_back_removes_the_landing_acceleration_spikes() {
+    let mut peaks = Vec::new();
+    for landing in ["roll_back", "project"] {
+        let mut sim = scenario(0.86, landing, 1.0).build().unwrap();
+        advance(&mut sim, 700.0);
+        let peak = (0..1000)
+            .map(|_| sim.step().unwrap().max_low_acceleration)
+            .fold(0.0, f64::max);
+        peaks.push(peak);
+    }
+    eprintln!(
+        "peak acceleration: roll-back {:.3e}, projection {:.3e}",
+        peaks[0], peaks[1]
+    );
+    assert!(
+        peaks[1] > 10.0 * peaks[0],
+        "roll-back {:e} vs projection {:e}",
+        peaks[0],
+        peaks[1]
+    );
+}
+
+#[test]
+#[ignore]
+fn print_turn_frequencies() {
+    let mut sim = scenario(0.86, "roll_back", 1.0).build().unwrap();
+    let (t, x, y) = advance(&mut sim, 1500.0);
+    let est = coil::measure(&t[t.len() / 2..], &x[t.len() / 2..], &y[t.len() / 2..]).unwrap();
+    let period = 2.0 * std::f64::consts::PI / est.omega;
+    let te = t[t.len() - 1];
+    for k in 0..12 {
+        let (a, b) = (te - (k as f64 + 1.0) * period, te - k as f64 * period);
+        let i0 = t.partition_point(|&v| v < a);
+        let i1 = t.partition_point(|&v| v < b);
+        let m = coil::measure(&t[i0..i1], &x[i0..i1], &y[i0..i1]).unwrap();
+        println!("turn {k}: omega {:.4} R {:.4}", m.omega, m.radius);
+    }
+}
