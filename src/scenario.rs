@@ -5,7 +5,7 @@ use crate::adapt::RefineProfile;
 use crate::error::{Result, StitchError};
 use crate::model::{CapillaryMode, Model};
 use crate::sim::start::{self, VerticalStart};
-use crate::sim::{Landing, Numerics, Simulation};
+use crate::sim::{Capture, Landing, Numerics, Simulation};
 use crate::units::{Dimensionless, Groups, Physical};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -95,6 +95,7 @@ pub struct NumericsSpec {
     /// Inflow edge length after an emission, in units of `l_e` (see `Nozzle`).
     pub top_fraction: f64,
     pub landing: Landing,
+    pub capture: Capture,
     pub max_captures: usize,
     pub max_halvings: u32,
     /// Nominal edge length far from the belt (0: twice the emission length).
@@ -117,6 +118,7 @@ impl Default for NumericsSpec {
             emission_length: 0.0025,
             top_fraction: 1.0,
             landing: n.landing,
+            capture: n.capture,
             max_captures: n.max_captures,
             max_halvings: n.max_halvings,
             l_far: 0.0,
@@ -271,6 +273,7 @@ impl Scenario {
         Numerics {
             h: n.h,
             landing: n.landing,
+            capture: n.capture,
             max_captures: n.max_captures,
             max_halvings: n.max_halvings,
             refine: RefineProfile {

@@ -235,10 +235,13 @@ fn run_writes_records_snapshots_and_plots() {
 }
 
 /// Issue 3 asks for a 10x smaller peak acceleration of the lowest free vertices with
-/// roll-back than with projection. MEASURED (not yet met): 1.7x at H = 0.86,
-/// h = 0.1 (roll-back 0.140, projection 0.241). The remaining peaks come from the
-/// landing itself: fluid reaches the contact at the laying speed and stops within one
-/// step. Kept as an ignored test until the capture is improved.
+/// roll-back than with projection. MEASURED (not yet met): over 1000 steps of steady
+/// coiling at H = 0.86, h = 0.1, the largest step acceleration is 0.123 with
+/// roll-back (`capture = exact`) and 0.241 with projection (2.0x); with
+/// `capture = stop` the 99th percentile drops 12x (0.014 vs 0.171) but the largest
+/// stays 0.108 (bursts of hovering vertices landing together) and the coil gets
+/// noisier (one-turn frequencies +-1.5% instead of +-0.35%). Kept as an ignored test
+/// until the capture is improved.
 #[test]
 #[ignore]
 fn roll_back_removes_the_landing_acceleration_spikes() {
@@ -277,5 +280,52 @@ fn print_turn_frequencies() {
         let i1 = t.partition_point(|&v| v < b);
         let m = coil::measure(&t[i0..i1], &x[i0..i1], &y[i0..i1]).unwrap();
         println!("turn {k}: omega {:.4} R {:.4}", m.omega, m.radius);
+    }
+}
+
+#[test]
+#[ignore]
+fn print_acceleration_statistics() {
+    for landing in ["roll_back", "project"] {
+        let mut sim = scenario(0.86, landing, 1.0).build().unwrap();
+        if let Ok(m) = std::env::var("MAXCAP") {
+            sim.numerics.max_captures = m.parse().unwrap();
+        }
+        advance(&mut sim, 700.0);
+        let reps: Vec<_> = (0..1000).map(|_| sim.step().unwrap()).collect();
+        for r in reps
+            .iter()
+            .filter(|r| r.max_low_acceleration > 0.03)
+            .take(8)
+        {
+            println!(
+                "  event t={:.1} acc={:.3} cap={} rb={} sub={} splits={} emis={} drop={}",
+                r.time,
+                r.max_low_acceleration,
+                r.captures,
+                r.rollbacks,
+                r.substeps,
+                r.splits,
+                r.emissions,
+                r.dropped
+            );
+        }
+        for (name, f) in [("total", 0), ("vertical", 1)] {
+            let mut a: Vec<f64> = reps
+                .iter()
+                .map(|r| {
+                    if f == 0 {
+                        r.max_low_acceleration
+                    } else {
+                        r.max_low_vertical_acceleration
+                    }
+                })
+                .collect();
+            a.sort_by(|p, q| p.partial_cmp(q).unwrap());
+            println!(
+                "{landing} {name}: median {:.3e} p90 {:.3e} p99 {:.3e} max {:.3e}",
+                a[500], a[900], a[990], a[999]
+            );
+        }
     }
 }

@@ -4,9 +4,9 @@
 //! 1. prescribe the nozzle, the landed vertices and the spins of edges on the belt;
 //! 2. solve the linearised implicit Euler step ([`crate::stepper`]);
 //! 3. **capture by roll-back**: if a free vertex would end below the belt, discard the
-//!    solve and redo it with that vertex's vertical velocity prescribed so that it
-//!    arrives exactly on the belt at the end of the step (`u_z = -z / h`); repeat until
-//!    no unexpected penetration remains. If more than `max_captures` vertices would
+//!    solve and redo it with that vertex captured ([`Capture`]): by default its
+//!    vertical velocity is prescribed so that it arrives exactly on the belt at the
+//!    end of the step (`u_z = -z / h`); repeat until no unexpected penetration remains. If more than `max_captures` vertices would
 //!    land in one step, the step is split in two halves (recursively, up to
 //!    `max_halvings` times): a linearised scheme captures only a few vertices per step
 //!    accurately. The naive alternative ([`Landing::Project`]) projects penetrating
@@ -40,6 +40,20 @@ pub enum Landing {
     Project,
 }
 
+/// How a vertex caught by roll-back is constrained in the redone step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Capture {
+    /// Vertical velocity `-z/h`: the vertex arrives exactly on the belt at the end of
+    /// the step (its horizontal velocity free), and moves with the belt afterwards.
+    #[default]
+    Exact,
+    /// Full belt velocity during the step (the impact acts within the step); the
+    /// vertex is put on the belt at the end of it (a height correction below the
+    /// rejected trial's `h |u_z|`).
+    Stop,
+}
+
 /// Numerical parameters of a run.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -48,6 +62,8 @@ pub struct Numerics {
     pub h: f64,
     /// Capture method.
     pub landing: Landing,
+    /// How roll-back constrains a captured vertex.
+    pub capture: Capture,
     /// Most vertices captured in one (sub)step before the step is halved.
     pub max_captures: usize,
     /// Most successive halvings of one step.
@@ -65,6 +81,7 @@ impl Default for Numerics {
         Numerics {
             h: 0.1,
             landing: Landing::RollBack,
+            capture: Capture::Exact,
             max_captures: 3,
             max_halvings: 5,
             refine: RefineProfile {
@@ -96,8 +113,12 @@ pub struct StepReport {
     pub dropped: u32,
     /// Vertices at the end of the step.
     pub vertices: usize,
-    /// Largest acceleration among the lowest free vertices (the 5 nearest the belt).
+    /// Largest acceleration `|u(t+h) - u(t)| / h` over the step among the lowest
+    /// free vertices (the 5 nearest the belt at the start of the step that are still
+    /// free at its end).
     pub max_low_acceleration: f64,
+    /// Largest vertical acceleration among the same vertices.
+    pub max_low_vertical_acceleration: f64,
 }
 
 /// The full state of a run: everything needed to continue it bit for bit.
@@ -117,6 +138,8 @@ pub struct Simulation {
     stepper: Stepper,
     #[serde(skip)]
     cons: Constraints,
+    #[serde(skip)]
+    landing_h: f64,
 }
 
 impl Simulation {
@@ -139,6 +162,7 @@ impl Simulation {
             substep: 0,
             stepper: Stepper::new(),
             cons: Constraints::default(),
+            landing_h: 0.0,
         }
     }
 
@@ -160,7 +184,27 @@ impl Simulation {
     /// Advance by one step of length `numerics.h`.
     pub fn step(&mut self) -> Result<StepReport> {
         let mut rep = StepReport::default();
-        self.advance(self.numerics.h, 0, &mut rep)?;
+        // The lowest free vertices at the start of the step (by Lagrangian coordinate).
+        let th = &self.thread;
+        let low: Vec<(f64, Vec3)> = (2..th.n_vertices())
+            .rev()
+            .filter(|&i| !th.landed[i])
+            .take(5)
+            .map(|i| (th.lag[i], th.vel[i]))
+            .collect();
+        let h = self.numerics.h;
+        self.advance(h, 0, &mut rep)?;
+        let th = &self.thread;
+        for (lag, u0) in low {
+            if let Some(i) = th.lag.iter().rposition(|&l| l == lag)
+                && !th.landed[i]
+            {
+                let du = th.vel[i] - u0;
+                rep.max_low_acceleration = rep.max_low_acceleration.max(du.norm() / h);
+                rep.max_low_vertical_acceleration =
+                    rep.max_low_vertical_acceleration.max(du.z().abs() / h);
+            }
+        }
         rep.time = self.time;
         rep.vertices = self.thread.n_vertices();
         Ok(rep)
@@ -173,20 +217,28 @@ impl Simulation {
         }
     }
 
-    fn constrain(&mut self, landing: &[(usize, f64)]) {
+    fn constrain(&mut self, landing: &[usize]) {
         self.cons.clear();
         self.nozzle.constrain(&self.thread, &mut self.cons);
         self.belt.constrain(&self.thread, &mut self.cons);
         let d = self.thread.dofs();
-        for &(i, uz) in landing {
-            self.cons.fixed.push((d.u(i, 2), uz));
+        let vb = self.belt.velocity();
+        for &i in landing {
+            match self.numerics.capture {
+                Capture::Exact => {
+                    let uz = -self.thread.pos[i].z() / self.landing_h;
+                    self.cons.fixed.push((d.u(i, 2), uz));
+                }
+                Capture::Stop => self.cons.vertex(&d, i, vb),
+            }
         }
     }
 
     fn advance(&mut self, h: f64, depth: u32, rep: &mut StepReport) -> Result<()> {
+        self.landing_h = h;
         let vel0 = self.thread.vel.clone();
         let spin0 = self.thread.spin.clone();
-        let mut landing: Vec<(usize, f64)> = Vec::new();
+        let mut landing: Vec<usize> = Vec::new();
         loop {
             self.constrain(&landing);
             self.stepper
@@ -196,10 +248,9 @@ impl Simulation {
                 break;
             }
             let th = &self.thread;
-            let new: Vec<(usize, f64)> = (2..th.n_vertices())
-                .filter(|&i| !th.landed[i] && !landing.iter().any(|&(k, _)| k == i))
+            let new: Vec<usize> = (2..th.n_vertices())
+                .filter(|&i| !th.landed[i] && !landing.contains(&i))
                 .filter(|&i| th.pos[i].z() + h * th.vel[i].z() < 0.0)
-                .map(|i| (i, -th.pos[i].z() / h))
                 .collect();
             if new.is_empty() {
                 break;
@@ -216,35 +267,14 @@ impl Simulation {
             }
             landing.extend(new);
         }
-        self.finish_substep(h, &vel0, &landing, rep)
+        self.finish_substep(h, &landing, rep)
     }
 
-    fn finish_substep(
-        &mut self,
-        h: f64,
-        vel0: &[Vec3],
-        landing: &[(usize, f64)],
-        rep: &mut StepReport,
-    ) -> Result<()> {
+    fn finish_substep(&mut self, h: f64, landing: &[usize], rep: &mut StepReport) -> Result<()> {
         self.substep += 1;
         rep.substeps += 1;
         let th = &mut self.thread;
         let n = th.n_vertices();
-        // Acceleration of the lowest free vertices that stay free (diagnostic of
-        // landing artefacts; the vertices landing in this step are excluded).
-        let low: Vec<usize> = (2..n)
-            .rev()
-            .filter(|&i| !th.landed[i] && !landing.iter().any(|&(k, _)| k == i))
-            .filter(|&i| {
-                self.numerics.landing == Landing::RollBack
-                    || th.pos[i].z() + h * th.vel[i].z() >= 0.0
-            })
-            .take(5)
-            .collect();
-        for &i in &low {
-            let a = (th.vel[i] - vel0[i]).norm() / h;
-            rep.max_low_acceleration = rep.max_low_acceleration.max(a);
-        }
         for i in 2..n {
             if !th.landed[i] && th.vel[i].norm() > self.numerics.max_speed {
                 return Err(StitchError::StepFailed {
@@ -254,7 +284,7 @@ impl Simulation {
             }
         }
         advance_positions(th, h, 2..n);
-        for &(i, _) in landing {
+        for &i in landing {
             th.pos[i] = Vec3::new(th.pos[i].x(), th.pos[i].y(), 0.0);
             th.landed[i] = true;
             rep.captures += 1;
