@@ -4,6 +4,7 @@
 pub mod analyze;
 pub mod bench;
 pub mod coil;
+pub mod converge;
 pub mod draw;
 pub mod kinematic;
 pub mod run;
@@ -30,6 +31,8 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// Steady-coiling frequency against height: ramp H^ up and back down at V^ = 0.
     Coil(coil::CoilArgs),
+    /// Steady coiling at one height with h, edge lengths and emission length halved.
+    Converge(converge::ConvergeArgs),
     /// Run a scenario file (TOML) and write its records, snapshots and plots.
     Run(run::RunArgs),
     /// Spectra, peaks and pattern labels of DIR/contact.csv.
@@ -44,6 +47,47 @@ pub struct DemoArgs {
     /// Output directory.
     #[arg(long, default_value = "out/demo")]
     pub out: std::path::PathBuf,
+}
+
+/// The default job: steady coiling at H^ = 0.86 (the paper's start, 1000 time
+/// units) with all the outputs of `stitch run`, then the drawn-thread validation.
+fn demo(a: &DemoArgs) -> anyhow::Result<()> {
+    let coil_dir = a.out.join("coiling");
+    crate::io::ensure_dir(&coil_dir)?;
+    let sc = crate::scenario::Scenario::from_toml(
+        "[setup]\nheight = 0.86\nbelt_speed = 0.0\nduration = 1000.0\n[output]\nsnapshot_every = 25.0\n",
+        "demo",
+    )?;
+    std::fs::write(coil_dir.join("config.toml"), toml::to_string(&sc)?)?;
+    println!("demo 1/2: steady coiling, H^ = 0.86, V^ = 0, Pi1 = 610, Pi2 = 0.37, Pi3 = 0");
+    let res = crate::sim::runner::run(&sc, Some(&coil_dir), true)?;
+    run::write_outputs(&sc, "demo", &coil_dir, &res)?;
+    if let Some(f) = &res.stats.failure {
+        anyhow::bail!("{f}");
+    }
+    let n = res.record.len();
+    if let Some(m) = crate::analysis::coil::measure(
+        &res.record.t[n - n / 3..],
+        &res.record.x[n - n / 3..],
+        &res.record.y[n - n / 3..],
+    ) {
+        println!(
+            "  coiling frequency {:.4}, coil radius {:.4} (scatter {:.1}%), {:.2} s for {} steps -> {}",
+            m.omega,
+            m.radius,
+            100.0 * m.radius_scatter,
+            res.stats.wall_seconds,
+            res.stats.steps,
+            coil_dir.display()
+        );
+    }
+    println!("demo 2/2: drawn-thread validation");
+    draw::run(&draw::DrawArgs {
+        out: a.out.join("drawn"),
+        vertices: 100,
+        height: 2.0,
+        transits: 6.0,
+    })
 }
 
 /// Parse `args`, run the command, print any error on one line; return the exit code.
@@ -71,19 +115,12 @@ where
 /// Dispatch a parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Demo(a) => {
-            println!("demo: drawn-thread validation (see README)");
-            draw::run(&draw::DrawArgs {
-                out: a.out,
-                vertices: 100,
-                height: 2.0,
-                transits: 6.0,
-            })
-        }
+        Command::Demo(a) => demo(&a),
         Command::Draw(a) => draw::run(&a),
         Command::Bench(a) => bench::run(&a),
         Command::Run(a) => run::run(&a),
         Command::Coil(a) => coil::run(&a),
+        Command::Converge(a) => converge::run(&a),
         Command::Analyze(a) => analyze::run(a),
         Command::Kinematic(a) => kinematic::run(a),
     }
