@@ -48,5 +48,11 @@ fn solver(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, step_cost, solver);
+criterion_group! {
+    name = benches;
+    // No HTML plots: criterion's plotting needs a system font, and this crate's
+    // plotters build uses embedded fonts only.
+    config = Criterion::default().without_plots();
+    targets = step_cost, solver
+}
 criterion_main!(benches);
