@@ -1,4 +1,4 @@
-//! Pattern analysis on contact-point records (issue 4; `docs/analysis.md`).
+//! Pattern analysis on contact-point records (issue 4; the README, "Pattern analysis").
 //!
 //! Pure functions on records, so that they run on simulated, synthetic or measured data
 //! alike:

@@ -247,7 +247,7 @@ pub const SIGNATURES: &[Signature] = &[
     },
 ];
 
-/// Global thresholds of the classifier (all documented in `docs/analysis.md`).
+/// Global thresholds of the classifier (all documented in the README, "Pattern analysis").
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Rules {
     /// Relative frequency tolerance when looking for an expected peak at `ratio * omega_0`
