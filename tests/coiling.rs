@@ -329,3 +329,37 @@ fn print_acceleration_statistics() {
         }
     }
 }
+
+#[test]
+fn a_failing_step_stops_the_run_and_keeps_the_outputs() {
+    let dir = std::env::temp_dir().join(format!("stitch-fail-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cfg = dir.join("s.toml");
+    // A speed limit the falling thread exceeds after a few steps: a "runaway".
+    std::fs::write(&cfg, "[setup]\nheight = 0.5\nduration = 50.0\n[numerics]\nmax_speed = 0.05\n[output]\nsnapshot_every = 1.0\ncheckpoint_every = 1.0\n").unwrap();
+    let out = dir.join("out");
+    let code = stitch::cli::main_with_args([
+        "stitch",
+        "run",
+        cfg.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 2);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let f = s["stats"]["failure"].as_str().expect("failure recorded");
+    assert!(f.contains("runaway") && f.contains("t = "), "{f}");
+    assert!(
+        out.join("contact.csv").exists()
+            && out.join("thread.png").exists()
+            && out.join("thread.pvd").exists()
+    );
+    let cp = stitch::sim::checkpoint::load(&out.join("checkpoint.json")).unwrap();
+    assert!(
+        cp.time > 0.0 && cp.thread.check().is_ok(),
+        "last good checkpoint"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
