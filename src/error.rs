@@ -44,5 +44,29 @@ impl StitchError {
     }
 }
 
+/// `Ok` when `v` is a finite positive number, else an error naming `field`.
+pub fn require_positive(field: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(StitchError::invalid(
+            field,
+            format!("must be a positive number, got {v}"),
+        ))
+    }
+}
+
+/// `Ok` when `v` is finite and not negative, else an error naming `field`.
+pub fn require_non_negative(field: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(StitchError::invalid(
+            field,
+            format!("must be >= 0, got {v}"),
+        ))
+    }
+}
+
 /// Result alias for the library.
 pub type Result<T> = std::result::Result<T, StitchError>;

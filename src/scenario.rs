@@ -2,7 +2,9 @@
 //! errors that name the offending field. See `examples/*.toml` and the README.
 
 use crate::adapt::RefineProfile;
-use crate::error::{Result, StitchError};
+use crate::error::{
+    Result, StitchError, require_non_negative as non_negative, require_positive as positive,
+};
 use crate::model::{CapillaryMode, Model};
 use crate::sim::start::{self, VerticalStart};
 use crate::sim::{Capture, Landing, Numerics, Simulation};
@@ -173,28 +175,6 @@ pub struct Scenario {
     pub numerics: NumericsSpec,
     pub output: OutputSpec,
     pub ramp: Ramp,
-}
-
-fn positive(field: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(StitchError::invalid(
-            field,
-            format!("must be positive, got {v}"),
-        ))
-    }
-}
-
-fn non_negative(field: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(StitchError::invalid(
-            field,
-            format!("must be >= 0, got {v}"),
-        ))
-    }
 }
 
 impl Scenario {

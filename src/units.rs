@@ -5,7 +5,7 @@
 //! `Pi1 = (nu^5 / (g Q^3))^(1/5)`, `Pi2 = (nu Q / (g d^4))^(1/4)`,
 //! `Pi3 = gamma d^2 / (rho nu Q)`.
 
-use crate::error::{Result, StitchError};
+use crate::error::{Result, StitchError, require_positive as positive};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -52,17 +52,6 @@ pub struct Groups {
     pub pi1: f64,
     pub pi2: f64,
     pub pi3: f64,
-}
-
-fn positive(field: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(StitchError::invalid(
-            field,
-            format!("must be a positive number, got {v}"),
-        ))
-    }
 }
 
 impl Physical {

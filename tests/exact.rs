@@ -159,23 +159,29 @@ fn viscous_twisting_under_an_end_torque() {
     }
 }
 
-/// Sum over a fall of duration `t_end` of the energy remainder
-/// `h F.u - dKE - 2 h D`, and of the stepper's own numerical damping.
-fn energy_remainder(h: f64, t_end: f64) -> (f64, f64, f64) {
-    let noz = clamp();
-    // A curved thread, clamped at the top, falling under its weight with inertia.
-    let n = 20;
+/// A curved thread of `n` vertices clamped in the nozzle `noz` (two fixed vertices),
+/// its free part along `shape(s)`, `s` the arc parameter in steps of 0.05.
+fn clamped_curve(noz: &Nozzle, n: usize, shape: impl Fn(f64) -> Vec3) -> Thread {
     let pos: Vec<Vec3> = (0..n)
         .map(|i| {
             if i < 2 {
                 noz.top() - Vec3::EZ * (i as f64 * noz.emission_length)
             } else {
-                let s = (i - 1) as f64 * 0.05;
-                Vec3::new(s.sin() * 0.8, 0.3 * s * s, -0.1 * s)
+                shape((i - 1) as f64 * 0.05)
             }
         })
         .collect();
-    let mut th = Thread::from_polyline(pos, 0.003);
+    Thread::from_polyline(pos, 0.003)
+}
+
+/// Sum over a fall of duration `t_end` of the energy remainder
+/// `h F.u - dKE - 2 h D`, and of the stepper's own numerical damping.
+fn energy_remainder(h: f64, t_end: f64) -> (f64, f64, f64) {
+    let noz = clamp();
+    // A curved thread, clamped at the top, falling under its weight with inertia.
+    let mut th = clamped_curve(&noz, 20, |s| {
+        Vec3::new(s.sin() * 0.8, 0.3 * s * s, -0.1 * s)
+    });
     let model = Model {
         mu: 0.05,
         ..Model::default()
@@ -259,22 +265,13 @@ fn fall_steps(ct: f64, steps: usize) -> Vec<Vec3> {
 
 fn fall_model(model: Model, steps: usize) -> Vec<Vec3> {
     let noz = clamp();
-    let n = 30;
-    let pos: Vec<Vec3> = (0..n)
-        .map(|i| {
-            if i < 2 {
-                noz.top() - Vec3::EZ * (i as f64 * noz.emission_length)
-            } else {
-                let s = (i - 1) as f64 * 0.05;
-                Vec3::new(
-                    0.5 * (2.0 * s).sin(),
-                    0.4 * (1.0 - (2.0 * s).cos()),
-                    -0.3 * s,
-                )
-            }
-        })
-        .collect();
-    let mut th = Thread::from_polyline(pos, 0.003);
+    let mut th = clamped_curve(&noz, 30, |s| {
+        Vec3::new(
+            0.5 * (2.0 * s).sin(),
+            0.4 * (1.0 - (2.0 * s).cos()),
+            -0.3 * s,
+        )
+    });
     let mut st = Stepper::new();
     for _ in 0..steps {
         let cons = clamped_constraints(&noz, &th);

@@ -70,16 +70,7 @@ pub struct DrawnResult {
 
 impl DrawnConfig {
     pub fn validate(&self) -> Result<()> {
-        let pos = |f: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(StitchError::invalid(
-                    f,
-                    format!("must be positive, got {v}"),
-                ))
-            }
-        };
+        let pos = crate::error::require_positive;
         pos("u0", self.u0)?;
         pos("height_over_l", self.height_over_l)?;
         pos("diameter_over_l", self.diameter_over_l)?;
