@@ -363,3 +363,33 @@ fn a_failing_step_stops_the_run_and_keeps_the_outputs() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn coil_ramp_writes_both_directions() {
+    let out = std::env::temp_dir().join(format!("stitch-coil-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    let args = [
+        "stitch", "coil", "--pi3", "0", "--from", "0.45", "--to", "0.5", "--rate", "1e-3",
+        "--settle", "300", "--out", o, "--quiet",
+    ];
+    assert_eq!(stitch::cli::main_with_args(args), 0);
+    let csv = std::fs::read_to_string(out.join("coiling.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("h,omega,radius,a1,direction"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert!(
+        rows.iter().any(|r| r[4] == "up") && rows.iter().any(|r| r[4] == "down"),
+        "{csv}"
+    );
+    for r in &rows {
+        let omega: f64 = r[1].parse().unwrap();
+        assert!(omega > 0.1 && omega < 1.0, "omega {omega}");
+    }
+    assert!(out.join("coiling.png").exists() && out.join("summary.json").exists());
+    // from >= to is a one-line error.
+    let bad = [
+        "stitch", "coil", "--pi3", "0", "--from", "0.5", "--to", "0.4", "--out", o, "--quiet",
+    ];
+    assert_eq!(stitch::cli::main_with_args(bad), 2);
+    std::fs::remove_dir_all(&out).ok();
+}

@@ -8,6 +8,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use plotters::style::{BLUE, RED};
 use serde::Serialize;
+use std::io::Write;
 use std::path::PathBuf;
 
 /// Ramp H^ from A up to B and back at V^ = 0, measuring the coil along the way.
@@ -98,25 +99,26 @@ pub fn run(a: &CoilArgs) -> anyhow::Result<()> {
         "{bar:40} {pos}/{len} steps  {msg}  eta {eta}",
     )?);
     let t0 = std::time::Instant::now();
-    let res = ramp::run(&mut sim, &ramp, &bar)?;
+    // coiling.csv grows as the ramp goes, so an interrupted ramp loses nothing.
+    let csv_path = a.out.join("coiling.csv");
+    let mut csv = std::io::BufWriter::new(
+        std::fs::File::create(&csv_path).map_err(|e| crate::StitchError::io(&csv_path, e))?,
+    );
+    writeln!(csv, "h,omega,radius,a1,direction")?;
+    let mut on_point = |p: &ramp::CoilPoint| -> crate::error::Result<()> {
+        writeln!(
+            csv,
+            "{:.6},{:.6e},{:.6e},{:.6e},{}",
+            p.h, p.omega, p.radius, p.a1, p.direction
+        )
+        .and_then(|_| csv.flush())
+        .map_err(|e| crate::StitchError::io(&csv_path, e))
+    };
+    let res = ramp::run(&mut sim, &ramp, &bar, &mut on_point)?;
     bar.finish_and_clear();
     let wall = t0.elapsed().as_secs_f64();
     let col = |f: fn(&ramp::CoilPoint) -> f64| res.points.iter().map(f).collect::<Vec<f64>>();
-    let (h, om, r, a1) = (
-        col(|p| p.h),
-        col(|p| p.omega),
-        col(|p| p.radius),
-        col(|p| p.a1),
-    );
-    // coiling.csv: numeric columns plus the direction label.
-    let mut text = String::from("h,omega,radius,a1,direction\n");
-    for p in &res.points {
-        text.push_str(&format!(
-            "{:.6},{:.6e},{:.6e},{:.6e},{}\n",
-            p.h, p.omega, p.radius, p.a1, p.direction
-        ));
-    }
-    std::fs::write(a.out.join("coiling.csv"), text)?;
+    let (h, om) = (col(|p| p.h), col(|p| p.omega));
     let rec = &res.record;
     npy::write_columns(
         &a.out.join("contact.npy"),
@@ -162,7 +164,6 @@ pub fn run(a: &CoilArgs) -> anyhow::Result<()> {
             },
         ],
     )?;
-    let _ = (r, a1);
     let s = Summary {
         provenance: Provenance::new("coil", &sc),
         ramp: &ramp,

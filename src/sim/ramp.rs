@@ -108,8 +108,14 @@ fn measure_tail(
     })
 }
 
-/// Run the ramp on `sim` (already built at height `from`).
-pub fn run(sim: &mut Simulation, ramp: &CoilRamp, bar: &ProgressBar) -> Result<RampResult> {
+/// Run the ramp on `sim` (already built at height `from`), calling `on_point` with
+/// every new measurement (so that a caller can write results as they come).
+pub fn run(
+    sim: &mut Simulation,
+    ramp: &CoilRamp,
+    bar: &ProgressBar,
+    on_point: &mut dyn FnMut(&CoilPoint) -> Result<()>,
+) -> Result<RampResult> {
     ramp.validate()?;
     let mut res = RampResult::default();
     let h = sim.numerics.h;
@@ -145,6 +151,7 @@ pub fn run(sim: &mut Simulation, ramp: &CoilRamp, bar: &ProgressBar) -> Result<R
             }
             if (sign > 0.0 && hh >= next) || (sign < 0.0 && hh <= next) {
                 if let Some(p) = measure_tail(&res, ramp.periods, hh, dir, sim.time) {
+                    on_point(&p)?;
                     res.points.push(p);
                 }
                 next += sign * ramp.spacing;
