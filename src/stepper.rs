@@ -64,6 +64,10 @@ pub struct SolveReport {
 /// Scratch buffers for the step; sized on first use, reused afterwards.
 #[derive(Clone, Debug)]
 pub struct Stepper {
+    band_free: SymBanded,
+    rhs_free: Vec<f64>,
+    h: f64,
+    inertia: bool,
     band: SymBanded,
     rhs: Vec<f64>,
     force: Vec<f64>,
@@ -76,6 +80,10 @@ pub struct Stepper {
 impl Default for Stepper {
     fn default() -> Self {
         Stepper {
+            band_free: SymBanded::new(0, DofMap::BANDWIDTH),
+            rhs_free: Vec::new(),
+            h: 0.0,
+            inertia: true,
             band: SymBanded::new(0, DofMap::BANDWIDTH),
             rhs: Vec::new(),
             force: Vec::new(),
@@ -101,30 +109,61 @@ impl Stepper {
         h: f64,
         inertia: bool,
     ) -> Result<SolveReport> {
+        self.assemble(model, th, h, inertia);
+        self.solve_assembled(model, th, cons)
+    }
+
+    /// Assemble `M/h + H + h K` and `(M/h) q^n + F` at the current state, before any
+    /// constraint; [`solve_assembled`](Self::solve_assembled) can then be called
+    /// several times with different constraints (roll-back) without re-assembling.
+    pub fn assemble(&mut self, model: &Model, th: &Thread, h: f64, inertia: bool) {
         let d = th.dofs();
         let n = d.len();
+        self.h = h;
+        self.inertia = inertia;
         self.geom.update(th);
         let g = &self.geom;
-        self.band.reset(n);
-        model.assemble_viscous(th, g, &mut self.band);
-        model.add_implicit_stiffness(th, g, h, &mut self.band);
+        self.band_free.reset(n);
+        model.assemble_viscous(th, g, &mut self.band_free);
+        model.add_implicit_stiffness(th, g, h, &mut self.band_free);
         model.masses(th, &mut self.mass);
         th.pack_q(&mut self.q_old);
         self.force.clear();
         self.force.resize(n, 0.0);
         model.add_external_force(th, g, &mut self.force);
-        self.rhs.clear();
-        self.rhs.extend_from_slice(&self.force);
+        self.rhs_free.clear();
+        self.rhs_free.extend_from_slice(&self.force);
         if inertia {
             for i in 0..th.n_vertices() {
                 let mh = self.mass[i] / h;
                 for k in 0..3 {
                     let p = d.u(i, k);
-                    self.band.add(p, p, mh);
-                    self.rhs[p] += mh * self.q_old[p];
+                    self.band_free.add(p, p, mh);
+                    self.rhs_free[p] += mh * self.q_old[p];
                 }
             }
         }
+    }
+
+    /// Solve the system of the last [`assemble`](Self::assemble) under `cons`, for
+    /// the same thread, and store the new velocities in `th`.
+    pub fn solve_assembled(
+        &mut self,
+        model: &Model,
+        th: &mut Thread,
+        cons: &Constraints,
+    ) -> Result<SolveReport> {
+        let d = th.dofs();
+        let n = d.len();
+        assert_eq!(
+            self.rhs_free.len(),
+            n,
+            "solve_assembled on a thread that changed since assemble"
+        );
+        let (h, inertia) = (self.h, self.inertia);
+        let g = &self.geom;
+        self.band.copy_from(&self.band_free);
+        self.rhs.clone_from(&self.rhs_free);
         self.free.clear();
         self.free.resize(n, true);
         for &(p, v) in &cons.fixed {

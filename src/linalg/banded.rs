@@ -59,6 +59,15 @@ impl SymBanded {
         i * (self.w + 1) + (j + self.w - i)
     }
 
+    /// Make `self` a copy of `other` (same bandwidth), reusing the storage.
+    pub fn copy_from(&mut self, other: &SymBanded) {
+        assert_eq!(self.w, other.w, "copy between different bandwidths");
+        self.n = other.n;
+        self.data.clear();
+        self.data.extend_from_slice(&other.data);
+        self.factored = other.factored;
+    }
+
     /// Entry `A[i, j]` (symmetric: either order); zero outside the band.
     pub fn get(&self, i: usize, j: usize) -> f64 {
         let (i, j) = if i >= j { (i, j) } else { (j, i) };

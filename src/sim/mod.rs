@@ -239,10 +239,13 @@ impl Simulation {
         let vel0 = self.thread.vel.clone();
         let spin0 = self.thread.spin.clone();
         let mut landing: Vec<usize> = Vec::new();
+        self.stepper
+            .assemble(&self.model, &self.thread, h, self.inertia);
         loop {
             self.constrain(&landing);
+            // A roll-back changes only the constraints: the assembled system is reused.
             self.stepper
-                .solve(&self.model, &mut self.thread, &self.cons, h, self.inertia)
+                .solve_assembled(&self.model, &mut self.thread, &self.cons)
                 .map_err(|e| self.fail(e.to_string()))?;
             if self.numerics.landing == Landing::Project {
                 break;
