@@ -35,6 +35,16 @@ impl Default for FluidSpec {
 }
 
 impl FluidSpec {
+    /// The fluid given by its three groups.
+    pub fn from_groups(pi1: f64, pi2: f64, pi3: f64) -> Self {
+        FluidSpec {
+            pi1,
+            pi2,
+            pi3,
+            physical: None,
+        }
+    }
+
     /// The dimensionless nozzle and fluid.
     pub fn dimensionless(&self) -> Result<Dimensionless> {
         match &self.physical {

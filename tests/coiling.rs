@@ -184,12 +184,13 @@ fn bad_scenarios_name_the_field() {
     assert!(e.contains("bounce"), "{e}");
 }
 
-#[test]
-fn run_writes_records_snapshots_and_plots() {
-    let dir = std::env::temp_dir().join(format!("stitch-run-{}", std::process::id()));
+/// Write `toml` to a scenario file in a fresh temporary directory, run
+/// `stitch run` on it into `DIR/out`; returns (directory, out, exit code).
+fn run_scenario_cli(tag: &str, toml: &str) -> (std::path::PathBuf, std::path::PathBuf, i32) {
+    let dir = std::env::temp_dir().join(format!("stitch-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let cfg = dir.join("s.toml");
-    std::fs::write(&cfg, "[setup]\nheight = 0.5\nduration = 60.0\n[output]\nsnapshot_every = 20.0\ncheckpoint_every = 30.0\n").unwrap();
+    std::fs::write(&cfg, toml).unwrap();
     let out = dir.join("out");
     let code = stitch::cli::main_with_args([
         "stitch",
@@ -199,7 +200,17 @@ fn run_writes_records_snapshots_and_plots() {
         out.to_str().unwrap(),
         "--quiet",
     ]);
+    (dir, out, code)
+}
+
+#[test]
+fn run_writes_records_snapshots_and_plots() {
+    let (dir, out, code) = run_scenario_cli(
+        "run",
+        "[setup]\nheight = 0.5\nduration = 60.0\n[output]\nsnapshot_every = 20.0\ncheckpoint_every = 30.0\n",
+    );
     assert_eq!(code, 0);
+    let cfg = dir.join("s.toml");
     for f in [
         "contact.csv",
         "contact.npy",
@@ -332,20 +343,11 @@ fn print_acceleration_statistics() {
 
 #[test]
 fn a_failing_step_stops_the_run_and_keeps_the_outputs() {
-    let dir = std::env::temp_dir().join(format!("stitch-fail-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let cfg = dir.join("s.toml");
     // A speed limit the falling thread exceeds after a few steps: a "runaway".
-    std::fs::write(&cfg, "[setup]\nheight = 0.5\nduration = 50.0\n[numerics]\nmax_speed = 0.05\n[output]\nsnapshot_every = 1.0\ncheckpoint_every = 1.0\n").unwrap();
-    let out = dir.join("out");
-    let code = stitch::cli::main_with_args([
-        "stitch",
-        "run",
-        cfg.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let (dir, out, code) = run_scenario_cli(
+        "fail",
+        "[setup]\nheight = 0.5\nduration = 50.0\n[numerics]\nmax_speed = 0.05\n[output]\nsnapshot_every = 1.0\ncheckpoint_every = 1.0\n",
+    );
     assert_eq!(code, 2);
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();

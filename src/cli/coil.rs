@@ -64,12 +64,7 @@ struct Summary<'a> {
 
 pub fn run(a: &CoilArgs) -> anyhow::Result<()> {
     let mut sc = Scenario {
-        fluid: FluidSpec {
-            pi1: a.pi1,
-            pi2: a.pi2,
-            pi3: a.pi3,
-            physical: None,
-        },
+        fluid: FluidSpec::from_groups(a.pi1, a.pi2, a.pi3),
         setup: Setup {
             height: a.from,
             ..Setup::default()

@@ -52,12 +52,7 @@ pub struct Row {
 
 pub fn run(a: &ConvergeArgs) -> anyhow::Result<()> {
     let base = Scenario {
-        fluid: FluidSpec {
-            pi1: a.pi1,
-            pi2: a.pi2,
-            pi3: a.pi3,
-            physical: None,
-        },
+        fluid: FluidSpec::from_groups(a.pi1, a.pi2, a.pi3),
         setup: Setup {
             height: a.height,
             duration: a.duration,
