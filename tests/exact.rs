@@ -213,6 +213,7 @@ fn energy_balance_remainder_is_first_order() {
     assert!((r2 - d2).abs() < 1e-8 * diss, "identity: {r2} vs {d2}");
     assert!(r1 > 0.0 && r2 > 0.0);
     let ratio = r1 / r2;
+    eprintln!("energy remainder: {r1:e} (h = 0.01), {r2:e} (h = 0.005), ratio {ratio:.3}");
     assert!(
         (1.7..=2.3).contains(&ratio),
         "remainder ratio {ratio} (h halved)"
