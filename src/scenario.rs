@@ -118,6 +118,9 @@ pub struct NumericsSpec {
     pub decay: f64,
     pub contact_height: f64,
     pub max_speed: f64,
+    /// Seeded lateral nozzle jitter per step (keeps planar states from sticking).
+    pub jitter: f64,
+    pub seed: u64,
     pub twist: Twist,
     pub capillary: CapillaryMode,
 }
@@ -138,6 +141,8 @@ impl Default for NumericsSpec {
             decay: n.refine.decay,
             contact_height: n.contact_height,
             max_speed: n.max_speed,
+            jitter: n.jitter,
+            seed: n.seed,
             twist: Twist::Physical,
             capillary: CapillaryMode::default(),
         }
@@ -234,6 +239,7 @@ impl Scenario {
         positive("numerics.decay", n.decay)?;
         positive("numerics.contact_height", n.contact_height)?;
         positive("numerics.max_speed", n.max_speed)?;
+        non_negative("numerics.jitter", n.jitter)?;
         if n.max_captures == 0 {
             return Err(StitchError::invalid(
                 "numerics.max_captures",
@@ -278,6 +284,8 @@ impl Scenario {
             },
             contact_height: n.contact_height,
             max_speed: n.max_speed,
+            jitter: n.jitter,
+            seed: n.seed,
         }
     }
 

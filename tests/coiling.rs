@@ -395,3 +395,44 @@ fn coil_ramp_writes_both_directions() {
     assert_eq!(stitch::cli::main_with_args(bad), 2);
     std::fs::remove_dir_all(&out).ok();
 }
+
+#[test]
+fn a_tiny_seeded_jitter_breaks_the_symmetry_of_a_straight_start() {
+    // Exactly vertical start (no perturbation): without a disturbance the symmetric
+    // state persists; a 1e-6 nozzle jitter lets it coil.
+    let mut spread = Vec::new();
+    for jitter in [0.0, 1e-6] {
+        let sc = Scenario::from_toml(
+            &format!("[setup]\nheight = 0.5\n[setup.start]\nperturbation = 0.0\n[numerics]\njitter = {jitter}\n"),
+            "test",
+        )
+        .unwrap();
+        let mut sim = sc.build().unwrap();
+        // The symmetric thread only compresses at the bottom until its edges
+        // collapse (a non-positive pivot, model.md §10): stop there.
+        let mut r: f64 = 0.0;
+        for _ in 0..6000 {
+            if sim.step().is_err() {
+                break;
+            }
+            if let Some(c) = sim.contact() {
+                r = r.max((c.point.x().powi(2) + c.point.y().powi(2)).sqrt());
+            }
+        }
+        spread.push(r);
+    }
+    eprintln!(
+        "contact excursion: no jitter {:e}, jitter 1e-6 {:e}",
+        spread[0], spread[1]
+    );
+    assert!(
+        spread[0] < 1e-9,
+        "symmetric start should stay symmetric: {}",
+        spread[0]
+    );
+    assert!(
+        spread[1] > 0.02,
+        "the jittered thread should coil: {}",
+        spread[1]
+    );
+}

@@ -74,6 +74,11 @@ pub struct Numerics {
     pub contact_height: f64,
     /// A free vertex faster than this stops the run (runaway).
     pub max_speed: f64,
+    /// Amplitude of the seeded lateral jitter of the nozzle vertices, per step
+    /// (0: none).
+    pub jitter: f64,
+    /// Seed of the jitter.
+    pub seed: u64,
 }
 
 impl Default for Numerics {
@@ -92,8 +97,26 @@ impl Default for Numerics {
             },
             contact_height: 0.005,
             max_speed: 1e3,
+            jitter: 0.0,
+            seed: 1,
         }
     }
+}
+
+/// SplitMix64 finaliser: a well-mixed 64-bit hash.
+fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Two uniform numbers in [-1, 1) from `(seed, step)`.
+pub fn jitter_offsets(seed: u64, step: u64) -> (f64, f64) {
+    let a = splitmix64(seed ^ splitmix64(step));
+    let b = splitmix64(a);
+    let u = |v: u64| (v >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+    (u(a), u(b))
 }
 
 /// What one call to [`Simulation::step`] did.
@@ -304,6 +327,15 @@ impl Simulation {
         self.time += h;
         if self.nozzle.after_step(th, h, self.substep) {
             rep.emissions += 1;
+        }
+        if self.numerics.jitter > 0.0 {
+            // A tiny seeded lateral jitter of the nozzle's two vertices keeps the
+            // symmetry of planar states broken (model.md §10). Stateless: a hash of
+            // (seed, sub-step), so checkpoints resume it exactly.
+            let (jx, jy) = jitter_offsets(self.numerics.seed, self.substep);
+            let off = Vec3::new(jx, jy, 0.0) * self.numerics.jitter;
+            th.pos[0] += off;
+            th.pos[1] += off;
         }
         let ne = th.n_edges();
         let first_landed_edge = (2..ne)
