@@ -43,6 +43,23 @@ pub struct AnalyzeArgs {
     pub no_plots: bool,
 }
 
+impl AnalyzeArgs {
+    /// The defaults of the command line for `dir`, with an optional coiling curve.
+    pub fn for_dir(dir: PathBuf, coiling: Option<PathBuf>) -> Self {
+        AnalyzeArgs {
+            dir,
+            omega_c: None,
+            coiling,
+            window: 2000,
+            hop: 500,
+            peak_threshold: 0.04,
+            max_peaks: 8,
+            rest_amplitude: 1e-3,
+            no_plots: false,
+        }
+    }
+}
+
 /// Run `stitch analyze`.
 pub fn run(a: AnalyzeArgs) -> anyhow::Result<()> {
     let params = AnalysisParams {

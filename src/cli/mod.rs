@@ -7,6 +7,7 @@ pub mod coil;
 pub mod converge;
 pub mod draw;
 pub mod kinematic;
+pub mod line_ab;
 pub mod run;
 
 use clap::{Parser, Subcommand};
@@ -33,6 +34,8 @@ pub enum Command {
     Coil(coil::CoilArgs),
     /// Steady coiling at one height with h, edge lengths and emission length halved.
     Converge(converge::ConvergeArgs),
+    /// The paper's line AB (V^ = 0.02, H^ 0.55 -> 1.55) with its pattern analysis.
+    LineAb(line_ab::LineAbArgs),
     /// Run a scenario file (TOML) and write its records, snapshots and plots.
     Run(run::RunArgs),
     /// Spectra, peaks and pattern labels of DIR/contact.csv.
@@ -119,6 +122,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Draw(a) => draw::run(&a),
         Command::Bench(a) => bench::run(&a),
         Command::Run(a) => run::run(&a),
+        Command::LineAb(a) => line_ab::run(&a),
         Command::Coil(a) => coil::run(&a),
         Command::Converge(a) => converge::run(&a),
         Command::Analyze(a) => analyze::run(a),
