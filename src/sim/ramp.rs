@@ -80,6 +80,9 @@ pub struct RampResult {
     pub failure: Option<String>,
 }
 
+/// Largest relative radius scatter of a window still counted as coiling.
+pub const MAX_SCATTER: f64 = 0.25;
+
 fn measure_tail(
     res: &RampResult,
     periods: f64,
@@ -96,6 +99,11 @@ fn measure_tail(
     let t_end = rec.t[n - 1];
     let i0 = rec.t.partition_point(|&t| t < t_end - span);
     let m = coil::measure(&rec.t[i0..], &rec.x[i0..], &rec.y[i0..])?;
+    // A contact point that does not circle (a transition between branches) has no
+    // coiling frequency: such windows are not recorded.
+    if m.radius_scatter > MAX_SCATTER || m.periods < 0.5 * periods {
+        return None;
+    }
     let a1 = res.a1[i0..].iter().sum::<f64>() / (n - i0) as f64;
     Some(CoilPoint {
         h,
