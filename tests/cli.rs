@@ -73,3 +73,24 @@ fn bad_values_name_the_field() {
 fn bench_prints_a_json_line() {
     assert_eq!(run(&["bench", "--vertices", "50", "--steps", "20"]), 0);
 }
+
+#[test]
+fn errors_are_one_line_on_stderr() {
+    let bin = env!("CARGO_BIN_EXE_stitch");
+    for args in [
+        vec!["draw", "--out", "/tmp/x", "--vertices", "many"],
+        vec!["coil", "--pi3", "0"],
+        vec!["draw", "--out", "/tmp/x", "--height=-1"],
+        vec!["run", "/no/such/file.toml", "--out", "/tmp/x"],
+        vec!["frobnicate"],
+    ] {
+        let o = std::process::Command::new(bin)
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with("error: "), "{err}");
+    }
+}

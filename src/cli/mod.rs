@@ -102,8 +102,19 @@ where
     let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
         Err(e) => {
+            if e.use_stderr() {
+                // One line: clap's first line names the bad argument or value.
+                let text = e.to_string();
+                let head: Vec<&str> = text
+                    .lines()
+                    .take_while(|l| !l.trim().is_empty() && !l.starts_with("Usage:"))
+                    .map(str::trim)
+                    .collect();
+                eprintln!("{} (see --help)", head.join(" "));
+                return 2;
+            }
             let _ = e.print();
-            return if e.use_stderr() { 2 } else { 0 };
+            return 0;
         }
     };
     match run(cli) {
