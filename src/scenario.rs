@@ -179,6 +179,11 @@ pub struct Ramp {
     pub height_rate: f64,
     /// `dV^/dt`.
     pub belt_rate: f64,
+    /// `d gamma^/dt`: surface tension switched on gradually (model.md §5), e.g. from
+    /// a checkpointed Pi3 = 0 coil; stops at `gamma_max`.
+    pub gamma_rate: f64,
+    /// Largest surface tension `gamma^` the ramp reaches.
+    pub gamma_max: f64,
 }
 
 /// A complete scenario.
@@ -260,6 +265,8 @@ impl Scenario {
         if !self.ramp.belt_rate.is_finite() {
             return Err(StitchError::invalid("ramp.belt_rate", "must be finite"));
         }
+        non_negative("ramp.gamma_rate", self.ramp.gamma_rate)?;
+        non_negative("ramp.gamma_max", self.ramp.gamma_max)?;
         Ok(())
     }
 

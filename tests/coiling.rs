@@ -436,3 +436,19 @@ fn a_tiny_seeded_jitter_breaks_the_symmetry_of_a_straight_start() {
         spread[1]
     );
 }
+
+#[test]
+fn surface_tension_can_be_ramped_up() {
+    let sc = Scenario::from_toml(
+        "[setup]\nheight = 0.5\nduration = 10.0\n[ramp]\ngamma_rate = 1e-3\ngamma_max = 5e-3\n[output]\nsnapshot_every = 0.0\n",
+        "test",
+    )
+    .unwrap();
+    let res = runner::run(&sc, None, false).unwrap();
+    assert!(res.stats.failure.is_none());
+    assert_eq!(res.sim.model.gamma, 5e-3, "gamma ramped up to gamma_max");
+    let e = Scenario::from_toml("[ramp]\ngamma_rate = -1.0\n", "x.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`ramp.gamma_rate`"), "{e}");
+}

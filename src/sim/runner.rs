@@ -101,6 +101,9 @@ pub fn run(sc: &Scenario, out: Option<&Path>, progress: bool) -> Result<RunResul
         }
         sim.nozzle.velocity = crate::math::Vec3::EZ * sc.ramp.height_rate;
         sim.belt.speed += sc.ramp.belt_rate * h;
+        if sc.ramp.gamma_rate > 0.0 && sim.model.gamma < sc.ramp.gamma_max {
+            sim.model.gamma = (sim.model.gamma + sc.ramp.gamma_rate * h).min(sc.ramp.gamma_max);
+        }
         match sim.step() {
             Ok(r) => {
                 stats.steps += 1;
