@@ -63,16 +63,12 @@ impl CoilingCurve {
     /// Read `coiling.csv`.
     pub fn read_csv(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let f = std::fs::File::open(path).map_err(|e| StitchError::io(path, e))?;
-        Self::from_reader(std::io::BufReader::new(f), &path.display().to_string())
+        Self::from_reader(crate::io::open_reader(path)?, &path.display().to_string())
     }
 
     /// Parse from a reader; `name` is used in error messages.
     pub fn from_reader<R: BufRead>(reader: R, name: &str) -> Result<Self> {
-        let perr = |line: usize, reason: String| StitchError::Parse {
-            path: name.to_string(),
-            reason: format!("line {line}: {reason}"),
-        };
+        let perr = |line: usize, reason: String| crate::io::line_error(name, line, reason);
         let mut cols: Option<(usize, usize, Option<usize>, usize)> = None;
         let mut branches: Vec<Branch> = Vec::new();
         for (i, line) in reader.lines().enumerate() {

@@ -126,16 +126,12 @@ impl ContactRecord {
     /// Read a record from a CSV file (see the module documentation for the format).
     pub fn read_csv(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let file = std::fs::File::open(path).map_err(|e| StitchError::io(path, e))?;
-        Self::from_reader(std::io::BufReader::new(file), &path.display().to_string())
+        Self::from_reader(crate::io::open_reader(path)?, &path.display().to_string())
     }
 
     /// Parse a record from any reader; `name` is used in error messages.
     pub fn from_reader<R: BufRead>(reader: R, name: &str) -> Result<Self> {
-        let perr = |line: usize, reason: String| StitchError::Parse {
-            path: name.to_string(),
-            reason: format!("line {line}: {reason}"),
-        };
+        let perr = |line: usize, reason: String| crate::io::line_error(name, line, reason);
         let mut rec = ContactRecord::default();
         let mut index: Option<[usize; 5]> = None;
         let mut ncols = 0;

@@ -9,6 +9,20 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
 
+/// Open `path` for buffered reading (the I/O error names the path).
+pub fn open_reader(path: &Path) -> Result<std::io::BufReader<std::fs::File>> {
+    let f = std::fs::File::open(path).map_err(|e| StitchError::io(path, e))?;
+    Ok(std::io::BufReader::new(f))
+}
+
+/// A parse error at line `line` of the file called `name`.
+pub fn line_error(name: &str, line: usize, reason: String) -> StitchError {
+    StitchError::Parse {
+        path: name.to_string(),
+        reason: format!("line {line}: {reason}"),
+    }
+}
+
 /// Create `dir` (and parents).
 pub fn ensure_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| StitchError::io(dir, e))
