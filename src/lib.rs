@@ -24,6 +24,7 @@ pub mod plot;
 pub mod scenario;
 pub mod sim;
 pub mod stepper;
+pub mod sweep;
 pub mod thread;
 pub mod units;
 

@@ -8,7 +8,9 @@ pub mod converge;
 pub mod draw;
 pub mod kinematic;
 pub mod line_ab;
+pub mod phase_diagram;
 pub mod run;
+pub mod sweep;
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
@@ -38,6 +40,12 @@ pub enum Command {
     LineAb(line_ab::LineAbArgs),
     /// Run a scenario file (TOML) and write its records, snapshots and plots.
     Run(run::RunArgs),
+    /// Run (or resume) a sweep of ramps across the (H^, V^) plane, in parallel.
+    Sweep(sweep::SweepArgs),
+    /// Combine sweep or shard directories into one table.
+    Merge(sweep::MergeArgs),
+    /// Phase diagram picture, label regions and example traces of a sweep directory.
+    PhaseDiagram(phase_diagram::PhaseDiagramArgs),
     /// Spectra, peaks and pattern labels of DIR/contact.csv.
     Analyze(analyze::AnalyzeArgs),
     /// Synthetic contact record from a kinematic preset of the paper.
@@ -133,6 +141,9 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Draw(a) => draw::run(&a),
         Command::Bench(a) => bench::run(&a),
         Command::Run(a) => run::run(&a),
+        Command::Sweep(a) => sweep::run(&a),
+        Command::Merge(a) => sweep::merge(&a),
+        Command::PhaseDiagram(a) => phase_diagram::run(&a),
         Command::LineAb(a) => line_ab::run(&a),
         Command::Coil(a) => coil::run(&a),
         Command::Converge(a) => converge::run(&a),

@@ -9,11 +9,11 @@ use crate::error::Result;
 use crate::io::vtk::{PvdWriter, snapshot_fields};
 use crate::scenario::Scenario;
 use indicatif::{ProgressBar, ProgressStyle};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Counters of a run.
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct RunStats {
     pub steps: u64,
     pub substeps: u64,
@@ -57,34 +57,104 @@ pub fn sample(sim: &Simulation, rec: &mut ContactRecord) -> bool {
     }
 }
 
+/// How a run shows its progress.
+#[derive(Clone, Debug, Default)]
+pub enum Progress {
+    /// No progress bar.
+    #[default]
+    Hidden,
+    /// A bar of its own on the terminal.
+    Own,
+    /// Advance a bar shared with other runs (a sweep's overall bar).
+    Shared(ProgressBar),
+}
+
+/// Options of [`run_with`] beyond the scenario.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions<'a> {
+    /// Directory for snapshots and checkpoints (none: nothing written).
+    pub out: Option<&'a Path>,
+    pub progress: Progress,
+    /// Run until this time instead of for `setup.duration` (resuming a phase).
+    pub end_time: Option<f64>,
+    /// Samples recorded before this run (a resumed phase's record so far).
+    pub record: ContactRecord,
+    /// Also write the record so far as `contact.csv` with every checkpoint (before
+    /// the checkpoint, so a resumed run finds a record at least as long).
+    pub record_with_checkpoint: bool,
+    /// Stop after this many steps, as an interruption would (tests of resumption).
+    pub step_budget: Option<u64>,
+}
+
 /// Run `sc` for its duration, writing snapshots and checkpoints under `out` (when
 /// given). On a failed step the partial result is returned with
 /// `stats.failure` set.
 pub fn run(sc: &Scenario, out: Option<&Path>, progress: bool) -> Result<RunResult> {
-    let mut sim = sc.build()?;
+    let opts = RunOptions {
+        out,
+        progress: if progress {
+            Progress::Own
+        } else {
+            Progress::Hidden
+        },
+        ..RunOptions::default()
+    };
+    run_with(sc.build()?, sc, opts)
+}
+
+/// Run `sim` under the ramps and outputs of `sc` until `opts.end_time` (default:
+/// `setup.duration` from now). Samples are taken when the number of steps since the
+/// record's first sample is a multiple of `output.sample_every`, so a resumed run
+/// samples at the same times as an uninterrupted one.
+pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<RunResult> {
     let initial = sim.fluid_accounted() - sim.nozzle.emitted;
     let h = sim.numerics.h;
-    let steps = (sc.setup.duration / h).round().max(1.0) as u64;
-    let mut rec = ContactRecord::default();
+    let end = opts.end_time.unwrap_or(sim.time + sc.setup.duration);
+    let mut steps = ((end - sim.time) / h).round().max(0.0) as u64;
+    if opts.end_time.is_none() {
+        steps = steps.max(1);
+    }
+    let t_first = opts.record.t.first().copied().unwrap_or(sim.time + h);
+    let mut rec = opts.record;
+    let out = opts.out;
     let mut stats = RunStats::default();
     let mut pvd = match (out, sc.output.snapshot_every > 0.0) {
         (Some(dir), true) => Some(PvdWriter::create(&dir.join("thread.pvd"))?),
         _ => None,
     };
     let cp_path: Option<PathBuf> = out.map(|d| d.join("checkpoint.json"));
-    let bar = if progress {
-        ProgressBar::new(steps)
-    } else {
-        ProgressBar::hidden()
+    let (bar, own_bar) = match opts.progress {
+        Progress::Hidden => (ProgressBar::hidden(), true),
+        Progress::Own => (ProgressBar::new(steps), true),
+        Progress::Shared(b) => (b, false),
     };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} steps  t = {msg}  eta {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    if own_bar {
+        bar.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} steps  t = {msg}  eta {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+    }
+    let save_cp = |sim: &Simulation, rec: &ContactRecord, cp: &Path| -> Result<()> {
+        if opts.record_with_checkpoint
+            && let Some(dir) = out
+            && !rec.is_empty()
+        {
+            let tmp = dir.join("contact.csv.tmp");
+            rec.write_csv(&tmp)?;
+            let dst = dir.join("contact.csv");
+            std::fs::rename(&tmp, &dst).map_err(|e| crate::error::StitchError::io(&dst, e))?;
+        }
+        checkpoint::save(sim, cp)
+    };
     let t0 = std::time::Instant::now();
     let (mut next_snap, mut next_cp) = (sim.time, sim.time + sc.output.checkpoint_every);
     let mut nsum = 0.0;
+    let mut reported = 0u64;
     for k in 0..steps {
+        if opts.step_budget.is_some_and(|b| k >= b) {
+            stats.failure = Some(format!("interrupted after {k} steps (step budget)"));
+            break;
+        }
         if let Some(p) = pvd.as_mut()
             && sim.time >= next_snap - 1e-9
         {
@@ -121,22 +191,32 @@ pub fn run(sc: &Scenario, out: Option<&Path>, progress: bool) -> Result<RunResul
                 break;
             }
         }
-        if k % sc.output.sample_every as u64 == 0 {
+        let since_first = ((sim.time - t_first) / h).round() as i64;
+        if since_first.rem_euclid(sc.output.sample_every as i64) == 0 {
             sample(&sim, &mut rec);
         }
         if let Some(cp) = &cp_path
             && sc.output.checkpoint_every > 0.0
             && sim.time >= next_cp - 1e-9
         {
-            checkpoint::save(&sim, cp)?;
+            save_cp(&sim, &rec, cp)?;
             next_cp += sc.output.checkpoint_every;
         }
-        if k % 200 == 0 {
-            bar.set_position(k);
-            bar.set_message(format!("{:.1}", sim.time));
+        if k % 200 == 199 {
+            if own_bar {
+                bar.set_position(k + 1);
+                bar.set_message(format!("{:.1}", sim.time));
+            } else {
+                bar.inc(k + 1 - reported);
+            }
+            reported = k + 1;
         }
     }
-    bar.finish_and_clear();
+    if own_bar {
+        bar.finish_and_clear();
+    } else {
+        bar.inc(stats.steps.saturating_sub(reported));
+    }
     stats.wall_seconds = t0.elapsed().as_secs_f64();
     stats.us_per_step = stats.wall_seconds * 1e6 / stats.steps.max(1) as f64;
     stats.mean_vertices = nsum / stats.steps.max(1) as f64;
@@ -145,7 +225,7 @@ pub fn run(sc: &Scenario, out: Option<&Path>, progress: bool) -> Result<RunResul
     if stats.failure.is_none()
         && let Some(cp) = &cp_path
     {
-        checkpoint::save(&sim, cp)?;
+        save_cp(&sim, &rec, cp)?;
     }
     Ok(RunResult {
         sim,

@@ -1,0 +1,102 @@
+//! `stitch sweep CONFIG.toml --out DIR [--shard K/N] [--jobs J]` and
+//! `stitch merge DIR... --out DIR`.
+
+use crate::sweep::{self, Shard, SweepConfig, SweepOptions};
+use clap::Args;
+use std::path::PathBuf;
+
+/// Run (or continue) a sweep.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Sweep file (TOML; see `sweeps/` and the README).
+    pub config: PathBuf,
+    /// Output directory (re-running with the same directory resumes).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Run only the K-th of N shards (1-based), e.g. `--shard 2/8`.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Jobs run at once (default: all cores).
+    #[arg(long, default_value_t = 0)]
+    pub jobs: usize,
+    /// Hide the progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Stop every job after this many steps, as an interruption would (testing).
+    #[arg(long, hide = true)]
+    pub step_budget: Option<u64>,
+}
+
+/// Combine sweep or shard directories.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Sweep or shard directories (each with `summary.json`).
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Output directory.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
+    let cfg = SweepConfig::from_file(&a.config)?;
+    let shard = a.shard.as_deref().map(Shard::parse).transpose()?;
+    let n_jobs = cfg.jobs().len();
+    let mine = cfg
+        .jobs()
+        .iter()
+        .filter(|j| shard.is_none_or(|s| s.owns(j)))
+        .count();
+    println!(
+        "sweep `{}`: {mine} of {n_jobs} jobs{} -> {}",
+        cfg.name,
+        shard.map_or(String::new(), |s| format!(" (shard {}/{})", s.k, s.n)),
+        a.out.display()
+    );
+    let s = sweep::run_sweep(
+        &cfg,
+        &a.out,
+        &SweepOptions {
+            shard,
+            jobs: a.jobs,
+            progress: !a.quiet,
+            step_budget: a.step_budget,
+        },
+    )?;
+    let counts: Vec<String> = s
+        .label_counts
+        .iter()
+        .map(|(l, c)| format!("{l} {c}"))
+        .collect();
+    println!(
+        "sweep: {} jobs finished, {} not finished, {} ramp steps in {:.1} s; windows: {}",
+        s.jobs.len(),
+        s.missing.len(),
+        s.steps,
+        s.wall_seconds,
+        counts.join(", ")
+    );
+    if !s.missing.is_empty() {
+        println!(
+            "  run the same command again to continue jobs {:?}",
+            s.missing
+        );
+    }
+    Ok(())
+}
+
+pub fn merge(a: &MergeArgs) -> anyhow::Result<()> {
+    let s = sweep::merge(&a.dirs, &a.out)?;
+    println!(
+        "merge: {} of {} jobs -> {}{}",
+        s.jobs.len(),
+        s.total_jobs,
+        a.out.join("patterns.csv").display(),
+        if s.missing.is_empty() {
+            String::new()
+        } else {
+            format!(" (missing jobs {:?})", s.missing)
+        }
+    );
+    Ok(())
+}

@@ -1,0 +1,384 @@
+//! Sweep files (TOML): a base scenario and a list of slow ramps across the
+//! `(H^, V^)` plane, expanded into independent [`Job`]s.
+//!
+//! ```toml
+//! name = "pi3_0"
+//! settle = 1500.0            # time at the start point before the ramp
+//! coiling = "coiling.csv"    # optional Omega_c(H^) curve, relative to this file
+//!
+//! [base]                     # a scenario (setup.height/belt_speed/duration unused)
+//! fluid = { pi1 = 610.0, pi2 = 0.37, pi3 = 0.0 }
+//! numerics = { jitter = 1e-6 }
+//!
+//! [analysis]                 # sliding windows of the pattern analysis
+//! window = 2000
+//! hop = 500
+//!
+//! [[ramps]]                  # H^ ramps at fixed V^ (one job per value of `at`)
+//! vary = "h"
+//! at = [0.01, 0.02]
+//! from = 0.5
+//! to = 2.5
+//! rate = 1.2739e-4           # |dH^/dt|
+//! ```
+//!
+//! Jobs are numbered in file order (ramp blocks in order, `at` values in order); the
+//! number fixes the job's directory and its shard.
+
+use crate::analysis::AnalysisParams;
+use crate::error::{Result, StitchError, require_non_negative, require_positive};
+use crate::scenario::Scenario;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Which control a ramp varies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Vary {
+    /// Fall height `H^` at fixed belt speed.
+    H,
+    /// Belt speed `V^` at fixed fall height.
+    V,
+}
+
+/// A block of ramps: one per value of `at`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RampBlock {
+    pub vary: Vary,
+    /// Fixed values of the other control.
+    pub at: Vec<f64>,
+    /// Start and end of the varied control.
+    pub from: f64,
+    pub to: f64,
+    /// `|d(control)/dt|`.
+    pub rate: f64,
+}
+
+/// Analysis settings of a sweep (the defaults of `stitch analyze`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AnalysisSpec {
+    pub window: usize,
+    pub hop: usize,
+    pub peak_threshold: f64,
+    pub rest_amplitude: f64,
+}
+
+impl Default for AnalysisSpec {
+    fn default() -> Self {
+        let p = AnalysisParams::default();
+        AnalysisSpec {
+            window: p.window,
+            hop: p.hop,
+            peak_threshold: p.peak_threshold,
+            rest_amplitude: p.rules.rest_amplitude,
+        }
+    }
+}
+
+impl AnalysisSpec {
+    /// The analysis parameters.
+    pub fn params(&self) -> AnalysisParams {
+        let mut p = AnalysisParams {
+            window: self.window,
+            hop: self.hop,
+            peak_threshold: self.peak_threshold,
+            ..AnalysisParams::default()
+        };
+        p.rules.rest_amplitude = self.rest_amplitude;
+        p
+    }
+}
+
+/// A sweep file.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepConfig {
+    /// Name written into the outputs.
+    pub name: String,
+    /// Settling time at each ramp's start point.
+    pub settle: f64,
+    /// Surface tension switched on during settling at this `d gamma^/dt` (0: the
+    /// fluid's surface tension from the start). A vertical start with Pi3 = 1.84 fails
+    /// above H^ ~ 0.8; ramping gamma up on a coiling thread does not.
+    #[serde(default)]
+    pub settle_gamma_rate: f64,
+    /// Steady-coiling curve `Omega_c(H^)` (`coiling.csv` of `stitch coil`), relative
+    /// to the sweep file.
+    #[serde(default)]
+    pub coiling: Option<PathBuf>,
+    pub base: Scenario,
+    #[serde(default)]
+    pub analysis: AnalysisSpec,
+    pub ramps: Vec<RampBlock>,
+}
+
+/// One independent ramp of a sweep.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Job {
+    /// Position in the sweep (fixes the directory and the shard).
+    pub index: usize,
+    pub vary: Vary,
+    /// The fixed control's value.
+    pub at: f64,
+    pub from: f64,
+    pub to: f64,
+    pub rate: f64,
+}
+
+impl Job {
+    /// `(H^, V^)` at the start of the ramp.
+    pub fn start(&self) -> (f64, f64) {
+        match self.vary {
+            Vary::H => (self.from, self.at),
+            Vary::V => (self.at, self.from),
+        }
+    }
+
+    /// Duration of the ramp.
+    pub fn duration(&self) -> f64 {
+        (self.to - self.from).abs() / self.rate
+    }
+
+    /// Directory name, e.g. `job-003-h-at-0.02`.
+    pub fn dir_name(&self) -> String {
+        let v = match self.vary {
+            Vary::H => "h",
+            Vary::V => "v",
+        };
+        format!("job-{:03}-{v}-at-{}", self.index, self.at)
+    }
+}
+
+impl SweepConfig {
+    /// Read and validate a sweep file; `coiling` becomes relative to the working
+    /// directory.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| StitchError::io(path, e))?;
+        let mut c = Self::from_toml(&text, &path.display().to_string())?;
+        if let Some(f) = &c.coiling
+            && f.is_relative()
+        {
+            c.coiling = Some(path.parent().unwrap_or(Path::new("")).join(f));
+        }
+        Ok(c)
+    }
+
+    /// Parse and validate TOML text (`name` is used in error messages).
+    pub fn from_toml(text: &str, name: &str) -> Result<Self> {
+        let c: SweepConfig = toml::from_str(text).map_err(|e| StitchError::Parse {
+            path: name.to_string(),
+            reason: e.to_string().replace('\n', " ").trim().to_string(),
+        })?;
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// Check every value.
+    pub fn validate(&self) -> Result<()> {
+        require_positive("settle", self.settle)?;
+        require_non_negative("settle_gamma_rate", self.settle_gamma_rate)?;
+        self.base.validate()?;
+        if self.base.setup.checkpoint.is_some() {
+            return Err(StitchError::invalid(
+                "base.setup.checkpoint",
+                "a sweep starts every job from its own settled state; remove it",
+            ));
+        }
+        if self.settle_gamma_rate > 0.0 {
+            let g = self.base.fluid.dimensionless()?.gamma;
+            if g / self.settle_gamma_rate > self.settle {
+                return Err(StitchError::invalid(
+                    "settle_gamma_rate",
+                    format!(
+                        "reaches gamma^ = {g:.4} after {:.0} time units, longer than settle = {}",
+                        g / self.settle_gamma_rate,
+                        self.settle
+                    ),
+                ));
+            }
+        }
+        self.analysis.params().validate()?;
+        if self.ramps.is_empty() {
+            return Err(StitchError::invalid(
+                "ramps",
+                "at least one [[ramps]] block",
+            ));
+        }
+        for (i, r) in self.ramps.iter().enumerate() {
+            let f = |s: &str| format!("ramps[{i}].{s}");
+            if r.at.is_empty() {
+                return Err(StitchError::invalid(
+                    &f("at"),
+                    "must list at least one value",
+                ));
+            }
+            require_positive(&f("rate"), r.rate)?;
+            if !(r.from.is_finite() && r.to.is_finite()) || r.from == r.to {
+                return Err(StitchError::invalid(
+                    &f("to"),
+                    "from and to must be finite and different",
+                ));
+            }
+            let (hs, vs): (Vec<f64>, Vec<f64>) = match r.vary {
+                Vary::H => (vec![r.from, r.to], r.at.clone()),
+                Vary::V => (r.at.clone(), vec![r.from, r.to]),
+            };
+            for h in hs {
+                require_positive(&f(if r.vary == Vary::H { "from/to" } else { "at" }), h)?;
+            }
+            for v in vs {
+                if !v.is_finite() {
+                    return Err(StitchError::invalid(&f("at"), "must be finite"));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The jobs, numbered in file order.
+    pub fn jobs(&self) -> Vec<Job> {
+        let mut out = Vec::new();
+        for r in &self.ramps {
+            for &at in &r.at {
+                out.push(Job {
+                    index: out.len(),
+                    vary: r.vary,
+                    at,
+                    from: r.from,
+                    to: r.to,
+                    rate: r.rate,
+                });
+            }
+        }
+        out
+    }
+
+    /// Settling scenario of `job`: the base at the job's start point.
+    pub fn settle_scenario(&self, job: &Job) -> Result<Scenario> {
+        let mut sc = self.base.clone();
+        let (h, v) = job.start();
+        sc.setup.height = h;
+        sc.setup.belt_speed = v;
+        sc.setup.duration = self.settle;
+        sc.ramp = Default::default();
+        if self.settle_gamma_rate > 0.0 {
+            sc.ramp.gamma_max = self.base.fluid.dimensionless()?.gamma;
+            sc.ramp.gamma_rate = self.settle_gamma_rate;
+            sc.fluid.pi3 = 0.0;
+            if let Some(p) = sc.fluid.physical.as_mut() {
+                p.gamma = 0.0;
+            }
+        }
+        sc.validate()?;
+        Ok(sc)
+    }
+
+    /// Ramp scenario of `job` (its start comes from the settled checkpoint).
+    pub fn ramp_scenario(&self, job: &Job) -> Scenario {
+        let mut sc = self.base.clone();
+        let (h, v) = job.start();
+        sc.setup.height = h;
+        sc.setup.belt_speed = v;
+        sc.setup.duration = job.duration();
+        sc.ramp = Default::default();
+        let rate = job.rate * (job.to - job.from).signum();
+        match job.vary {
+            Vary::H => sc.ramp.height_rate = rate,
+            Vary::V => sc.ramp.belt_rate = rate,
+        }
+        sc
+    }
+}
+
+/// `--shard K/N`: run the jobs whose index is `K - 1` modulo `N`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 1-based.
+    pub k: usize,
+    pub n: usize,
+}
+
+impl Shard {
+    /// Parse `K/N` with `1 <= K <= N`.
+    pub fn parse(s: &str) -> Result<Shard> {
+        let bad = || {
+            StitchError::invalid(
+                "--shard",
+                format!("`{s}` is not K/N with 1 <= K <= N (e.g. 2/8)"),
+            )
+        };
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let k: usize = k.trim().parse().map_err(|_| bad())?;
+        let n: usize = n.trim().parse().map_err(|_| bad())?;
+        if n == 0 || k == 0 || k > n {
+            return Err(bad());
+        }
+        Ok(Shard { k, n })
+    }
+
+    /// Whether this shard runs `job`.
+    pub fn owns(&self, job: &Job) -> bool {
+        job.index % self.n == self.k - 1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TOML: &str = "name = \"t\"\nsettle = 100.0\n[base]\n[[ramps]]\nvary = \"h\"\n\
+        at = [0.01, 0.02]\nfrom = 0.5\nto = 0.7\nrate = 1e-3\n[[ramps]]\nvary = \"v\"\n\
+        at = [0.6]\nfrom = 0.1\nto = 0.0\nrate = 1e-4\n";
+
+    #[test]
+    fn jobs_are_numbered_in_file_order() {
+        let c = SweepConfig::from_toml(TOML, "t.toml").unwrap();
+        let j = c.jobs();
+        assert_eq!(j.len(), 3);
+        assert_eq!(j[1].start(), (0.5, 0.02));
+        assert_eq!(j[2].start(), (0.6, 0.1));
+        assert!((j[2].duration() - 1000.0).abs() < 1e-9);
+        let r = c.ramp_scenario(&j[2]);
+        assert_eq!(r.ramp.belt_rate, -1e-4);
+        assert_eq!(j[1].dir_name(), "job-001-h-at-0.02");
+    }
+
+    #[test]
+    fn shards_partition_the_jobs() {
+        let c = SweepConfig::from_toml(TOML, "t.toml").unwrap();
+        let jobs = c.jobs();
+        let mut seen = vec![0; jobs.len()];
+        for k in 1..=2 {
+            let s = Shard::parse(&format!("{k}/2")).unwrap();
+            for j in jobs.iter().filter(|j| s.owns(j)) {
+                seen[j.index] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&c| c == 1));
+        for bad in ["0/2", "3/2", "1/0", "a/b", "2"] {
+            assert!(Shard::parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn bad_sweeps_name_the_field() {
+        let e = SweepConfig::from_toml(&TOML.replace("rate = 1e-4", "rate = 0.0"), "t")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("ramps[1].rate"), "{e}");
+        let e = SweepConfig::from_toml(&TOML.replace("at = [0.6]", "at = []"), "t")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("ramps[1].at"), "{e}");
+        let e = SweepConfig::from_toml(&TOML.replace("settle = 100.0", "settle = -1.0"), "t")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("settle"), "{e}");
+        let e = SweepConfig::from_toml(&format!("{TOML}bogus = 1\n"), "t")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("bogus"), "{e}");
+    }
+}

@@ -1,0 +1,284 @@
+//! One job of a sweep, in its own directory, resumable at any point:
+//!
+//! ```text
+//! job-NNN-.../job.json            the job (a different job here is an error)
+//!             settle/phase.json   end time of the phase; checkpoint.json; done.json
+//!             ramp/phase.json     the same, plus contact.csv (saved with each checkpoint)
+//!             patterns.csv        the job's windows (written last: marks it finished)
+//!             result.json         status, counters, label counts
+//! ```
+//!
+//! An interrupted phase restarts from its last checkpoint with the record cut at the
+//! checkpoint's time and runs to the phase's recorded end time, so the finished job is
+//! the same, bit for bit, as an uninterrupted one.
+
+use super::config::{Job, SweepConfig};
+use super::patterns::{PatternRow, write_rows};
+use crate::analysis::coiling::OmegaC;
+use crate::analysis::record::ContactRecord;
+use crate::analysis::report::{OmegaCInfo, analyze};
+use crate::error::{Result, StitchError};
+use crate::io::{ensure_dir, write_json};
+use crate::scenario::Scenario;
+use crate::sim::runner::{self, Progress, RunOptions, RunStats};
+use crate::sim::{Simulation, checkpoint};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// How a job ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// Ran to the end of its ramp.
+    Done,
+    /// A step failed (the record up to the failure is analysed).
+    Failed,
+    /// Stopped by a step budget; run the sweep again to continue.
+    Interrupted,
+}
+
+/// `result.json` of a job.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct JobResult {
+    pub job: Job,
+    pub status: Status,
+    /// The failing step's message (status `failed`).
+    pub failure: Option<String>,
+    /// Steps, wall time and mean vertex count of the ramp phase (this invocation).
+    pub ramp_steps: u64,
+    pub ramp_wall_seconds: f64,
+    pub settle_wall_seconds: f64,
+    pub mean_vertices: f64,
+    /// Whether a phase was resumed from a checkpoint.
+    pub resumed: bool,
+    /// `(H^, V^)` reached.
+    pub end_h: f64,
+    pub end_v: f64,
+    pub windows: usize,
+    pub label_counts: BTreeMap<String, usize>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct PhaseInfo {
+    end_time: f64,
+}
+
+#[derive(Serialize, Deserialize)]
+struct PhaseDone {
+    stats: RunStats,
+    resumed: bool,
+    end_h: f64,
+    end_v: f64,
+}
+
+fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
+    let text = std::fs::read_to_string(path).map_err(|e| StitchError::io(path, e))?;
+    serde_json::from_str(&text).map_err(|e| StitchError::Parse {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    })
+}
+
+/// Run (or continue) one phase in `dir`, starting from `start` when it has not begun.
+/// Returns the final simulation, the record (when `keep_record`) and how it ended.
+fn phase(
+    sc: &Scenario,
+    dir: &Path,
+    start: impl FnOnce() -> Result<Simulation>,
+    keep_record: bool,
+    progress: &Progress,
+    budget: &mut Option<u64>,
+) -> Result<(Simulation, ContactRecord, PhaseDone)> {
+    ensure_dir(dir)?;
+    let done_path = dir.join("done.json");
+    let cp = dir.join("checkpoint.json");
+    if done_path.exists() {
+        let done: PhaseDone = read_json(&done_path)?;
+        let csv = dir.join("contact.csv");
+        let rec = if keep_record && csv.exists() {
+            ContactRecord::read_csv(csv)?
+        } else {
+            ContactRecord::default()
+        };
+        return Ok((checkpoint::load(&cp)?, rec, done));
+    }
+    let info_path = dir.join("phase.json");
+    let (sim, record, end, resumed) = if info_path.exists() && cp.exists() {
+        let info: PhaseInfo = read_json(&info_path)?;
+        let sim = checkpoint::load(&cp)?;
+        let mut rec = ContactRecord::default();
+        let csv = dir.join("contact.csv");
+        if keep_record && csv.exists() {
+            let full = ContactRecord::read_csv(&csv)?;
+            for i in 0..full.len() {
+                if full.t[i] <= sim.time + 1e-9 {
+                    rec.push(full.t[i], full.x[i], full.y[i], full.h[i], full.v[i]);
+                }
+            }
+        }
+        (sim, rec, info.end_time, true)
+    } else {
+        let sim = start()?;
+        let end = sim.time + sc.setup.duration;
+        write_json(&info_path, &PhaseInfo { end_time: end })?;
+        (sim, ContactRecord::default(), end, false)
+    };
+    let res = runner::run_with(
+        sim,
+        sc,
+        RunOptions {
+            out: Some(dir),
+            progress: progress.clone(),
+            end_time: Some(end),
+            record,
+            record_with_checkpoint: keep_record,
+            step_budget: *budget,
+        },
+    )?;
+    if let Some(b) = budget.as_mut() {
+        *b = b.saturating_sub(res.stats.steps);
+    }
+    let done = PhaseDone {
+        end_h: res.sim.height(),
+        end_v: res.sim.belt.speed,
+        stats: res.stats,
+        resumed,
+    };
+    let interrupted = budget.is_some_and(|b| b == 0) && res.sim.time < end - 1e-6;
+    if !interrupted {
+        if keep_record && !res.record.is_empty() {
+            res.record.write_csv(dir.join("contact.csv"))?;
+        }
+        write_json(&done_path, &done)?;
+    }
+    Ok((res.sim, res.record, done))
+}
+
+/// Run or continue `job` of `cfg` in `dir`. `omega_c` classifies the windows.
+/// `budget` (tests) stops the job after that many steps, as an interruption would.
+pub fn run_job(
+    cfg: &SweepConfig,
+    job: &Job,
+    dir: &Path,
+    omega_c: &(OmegaC, OmegaCInfo),
+    progress: &Progress,
+    budget: Option<u64>,
+) -> Result<(JobResult, Vec<PatternRow>)> {
+    ensure_dir(dir)?;
+    let spec = dir.join("job.json");
+    if spec.exists() {
+        let old: Job = read_json(&spec)?;
+        if old != *job {
+            return Err(StitchError::invalid(
+                "--out",
+                format!(
+                    "{} holds a different job ({:?} {} at {}); use a new output directory",
+                    dir.display(),
+                    old.vary,
+                    old.from,
+                    old.at
+                ),
+            ));
+        }
+    } else {
+        write_json(&spec, job)?;
+    }
+    let mut budget = budget;
+    let settle = cfg.settle_scenario(job)?;
+    let (sim, _, sdone) = phase(
+        &settle,
+        &dir.join("settle"),
+        || settle.build(),
+        false,
+        progress,
+        &mut budget,
+    )?;
+    let mut result = JobResult {
+        job: *job,
+        status: Status::Done,
+        failure: None,
+        ramp_steps: 0,
+        ramp_wall_seconds: 0.0,
+        settle_wall_seconds: sdone.stats.wall_seconds,
+        mean_vertices: sdone.stats.mean_vertices,
+        resumed: sdone.resumed,
+        end_h: sdone.end_h,
+        end_v: sdone.end_v,
+        windows: 0,
+        label_counts: BTreeMap::new(),
+    };
+    if budget == Some(0) && !dir.join("settle/done.json").exists() {
+        result.status = Status::Interrupted;
+        return Ok((result, Vec::new()));
+    }
+    if let Some(f) = &sdone.stats.failure {
+        result.status = Status::Failed;
+        result.failure = Some(format!("settling: {f}"));
+        return finish(dir, result, Vec::new());
+    }
+    let ramp = cfg.ramp_scenario(job);
+    let (_, rec, rdone) = phase(
+        &ramp,
+        &dir.join("ramp"),
+        move || Ok(sim),
+        true,
+        progress,
+        &mut budget,
+    )?;
+    result.ramp_steps = rdone.stats.steps;
+    result.ramp_wall_seconds = rdone.stats.wall_seconds;
+    result.mean_vertices = rdone.stats.mean_vertices;
+    result.resumed |= rdone.resumed;
+    result.end_h = rdone.end_h;
+    result.end_v = rdone.end_v;
+    if !dir.join("ramp/done.json").exists() {
+        result.status = Status::Interrupted;
+        return Ok((result, Vec::new()));
+    }
+    if let Some(f) = &rdone.stats.failure {
+        result.status = Status::Failed;
+        result.failure = Some(format!("ramp: {f}"));
+    }
+    let params = cfg.analysis.params();
+    let rows = if rec.len() >= params.window {
+        let (an, _) = analyze(
+            &rec,
+            &params,
+            &omega_c.0,
+            omega_c.1.clone(),
+            &dir.join("ramp/contact.csv").display().to_string(),
+        )?;
+        result.label_counts = an.label_counts.clone();
+        let control = match job.vary {
+            super::Vary::H => crate::analysis::portrait::Control::Height,
+            super::Vary::V => crate::analysis::portrait::Control::BeltSpeed,
+        };
+        crate::plot::analysis::plot_portrait(&dir.join("portrait.png"), &an, control, &omega_c.0)?;
+        PatternRow::from_analysis(job.index, &an)
+    } else {
+        Vec::new()
+    };
+    result.windows = rows.len();
+    finish(dir, result, rows)
+}
+
+fn finish(
+    dir: &Path,
+    result: JobResult,
+    rows: Vec<PatternRow>,
+) -> Result<(JobResult, Vec<PatternRow>)> {
+    write_json(&dir.join("result.json"), &result)?;
+    write_rows(&dir.join("patterns.csv"), &rows)?;
+    Ok((result, rows))
+}
+
+/// A finished job's result and rows, if `dir` holds one.
+pub fn finished(dir: &Path) -> Result<Option<(JobResult, Vec<PatternRow>)>> {
+    let p = dir.join("patterns.csv");
+    let r = dir.join("result.json");
+    if !(p.exists() && r.exists()) {
+        return Ok(None);
+    }
+    Ok(Some((read_json(&r)?, super::patterns::read_rows(&p)?)))
+}

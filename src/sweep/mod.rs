@@ -1,0 +1,372 @@
+//! Sweeps of the `(H^, V^)` plane (issue 5): independent slow ramps run in
+//! parallel, each in its own resumable directory, merged into one table of
+//! labelled windows (`patterns.csv`).
+//!
+//! ```text
+//! OUT/sweep.json      the sweep (a different sweep in OUT is an error)
+//!     jobs/job-NNN-*/ one directory per job (see [`job`])
+//!     patterns.csv    the windows of every finished job, by job then time
+//!     summary.json    provenance, shard, jobs with status and timings, label counts
+//! ```
+//!
+//! `--shard K/N` runs the jobs whose number is `K - 1` modulo `N`; [`merge`] combines
+//! shard directories into the table a single process would have written.
+
+pub mod config;
+pub mod diagram;
+pub mod job;
+pub mod patterns;
+
+pub use config::{Job, Shard, SweepConfig, Vary};
+pub use job::{JobResult, Status};
+pub use patterns::PatternRow;
+
+use crate::analysis::coiling::{CoilingCurve, OmegaC};
+use crate::analysis::report::OmegaCInfo;
+use crate::error::{Result, StitchError};
+use crate::io::{ensure_dir, write_json};
+use crate::sim::runner::Progress;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// A job in a summary: its result and where its directory is.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct JobEntry {
+    /// Job directory (relative to the summary's directory for a sweep, as given to
+    /// `merge` for a merged one).
+    pub dir: PathBuf,
+    #[serde(flatten)]
+    pub result: JobResult,
+}
+
+/// `summary.json` of a sweep, a shard or a merge.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SweepSummary {
+    pub stitch_version: String,
+    pub command: String,
+    pub config: SweepConfig,
+    pub shard: Option<Shard>,
+    /// Number of jobs in the whole sweep.
+    pub total_jobs: usize,
+    /// The jobs present here, by number.
+    pub jobs: Vec<JobEntry>,
+    /// Jobs of the sweep (or shard) not finished here.
+    pub missing: Vec<usize>,
+    pub wall_seconds: f64,
+    pub steps: u64,
+    pub label_counts: BTreeMap<String, usize>,
+}
+
+/// `Omega^_c` for classification from the sweep's coiling curve (if any).
+pub fn omega_c_of(cfg: &SweepConfig) -> Result<(OmegaC, OmegaCInfo)> {
+    Ok(match &cfg.coiling {
+        Some(f) => {
+            let c = CoilingCurve::read_csv(f)?;
+            let branches = c.branches.iter().map(|b| b.direction.clone()).collect();
+            (
+                OmegaC::Curve(c),
+                OmegaCInfo {
+                    source: "coiling".into(),
+                    value: None,
+                    file: Some(f.display().to_string()),
+                    branches,
+                },
+            )
+        }
+        None => (
+            OmegaC::Unknown,
+            OmegaCInfo {
+                source: "unknown".into(),
+                value: None,
+                file: None,
+                branches: vec![],
+            },
+        ),
+    })
+}
+
+/// Options of [`run_sweep`].
+#[derive(Clone, Debug, Default)]
+pub struct SweepOptions {
+    pub shard: Option<Shard>,
+    /// Jobs run at once (0: all cores).
+    pub jobs: usize,
+    pub progress: bool,
+    /// Stop every job after this many steps (tests of resumption).
+    pub step_budget: Option<u64>,
+}
+
+fn check_same_sweep(out: &Path, cfg: &SweepConfig) -> Result<()> {
+    let path = out.join("sweep.json");
+    let now =
+        serde_json::to_value(cfg).map_err(|e| StitchError::invalid("sweep", e.to_string()))?;
+    if path.exists() {
+        let text = std::fs::read_to_string(&path).map_err(|e| StitchError::io(&path, e))?;
+        let old: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| StitchError::Parse {
+                path: path.display().to_string(),
+                reason: e.to_string(),
+            })?;
+        if old != now {
+            return Err(StitchError::invalid(
+                "--out",
+                format!(
+                    "{} holds the results of a different sweep; use a new output directory",
+                    out.display()
+                ),
+            ));
+        }
+        return Ok(());
+    }
+    write_json(&path, &now)
+}
+
+fn steps_of(cfg: &SweepConfig, job: &Job) -> u64 {
+    ((cfg.settle + job.duration()) / cfg.base.numerics.h).round() as u64
+}
+
+/// Run (or continue) a sweep in `out`; returns its summary (also written).
+pub fn run_sweep(cfg: &SweepConfig, out: &Path, opts: &SweepOptions) -> Result<SweepSummary> {
+    ensure_dir(&out.join("jobs"))?;
+    check_same_sweep(out, cfg)?;
+    let oc = omega_c_of(cfg)?;
+    let all = cfg.jobs();
+    let mine: Vec<Job> = all
+        .iter()
+        .filter(|j| opts.shard.is_none_or(|s| s.owns(j)))
+        .copied()
+        .collect();
+    let pending: u64 = mine
+        .iter()
+        .filter(|j| {
+            !out.join("jobs")
+                .join(j.dir_name())
+                .join("patterns.csv")
+                .exists()
+        })
+        .map(|j| steps_of(cfg, j))
+        .sum();
+    let bar = if opts.progress {
+        let b = ProgressBar::new(pending);
+        b.set_style(
+            ProgressStyle::with_template("{bar:40} {percent}% of {len} steps  eta {eta}  {msg}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    let progress = Progress::Shared(bar.clone());
+    let t0 = std::time::Instant::now();
+    let threads = if opts.jobs == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        opts.jobs
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| StitchError::invalid("--jobs", e.to_string()))?;
+    let results: Vec<(Job, Result<(JobResult, Vec<PatternRow>)>)> = pool.install(|| {
+        mine.par_iter()
+            .map(|j| {
+                let dir = out.join("jobs").join(j.dir_name());
+                let r = match job::finished(&dir) {
+                    Ok(Some(done)) => Ok(done),
+                    Ok(None) => job::run_job(cfg, j, &dir, &oc, &progress, opts.step_budget),
+                    Err(e) => Err(e),
+                };
+                if let Ok((res, _)) = &r {
+                    if bar.is_hidden() {
+                        println!("{}", describe(res));
+                    } else {
+                        bar.println(describe(res));
+                    }
+                }
+                (*j, r)
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    let mut entries = Vec::new();
+    let mut rows = Vec::new();
+    let mut missing = Vec::new();
+    let mut errors = Vec::new();
+    for (j, r) in results {
+        match r {
+            Ok((res, rws)) if res.status != Status::Interrupted => {
+                rows.extend(rws);
+                entries.push(JobEntry {
+                    dir: PathBuf::from("jobs").join(j.dir_name()),
+                    result: res,
+                });
+            }
+            Ok(_) => missing.push(j.index),
+            Err(e) => {
+                missing.push(j.index);
+                errors.push(format!("job {}: {e}", j.index));
+            }
+        }
+    }
+    let summary = summarize(
+        cfg,
+        "sweep",
+        opts.shard,
+        all.len(),
+        entries,
+        missing,
+        t0.elapsed().as_secs_f64(),
+    );
+    patterns::write_rows(&out.join("patterns.csv"), &rows)?;
+    write_json(&out.join("summary.json"), &summary)?;
+    if !errors.is_empty() {
+        return Err(StitchError::invalid("sweep", errors.join("; ")));
+    }
+    Ok(summary)
+}
+
+/// One line about a finished job.
+pub fn describe(r: &JobResult) -> String {
+    let j = &r.job;
+    let what = match j.vary {
+        Vary::H => format!("H^ {} -> {} at V^ = {}", j.from, j.to, j.at),
+        Vary::V => format!("V^ {} -> {} at H^ = {}", j.from, j.to, j.at),
+    };
+    let counts: Vec<String> = r
+        .label_counts
+        .iter()
+        .map(|(l, c)| format!("{l} {c}"))
+        .collect();
+    let status = match (&r.status, &r.failure) {
+        (Status::Failed, Some(f)) => {
+            format!("FAILED at H^ = {:.3}, V^ = {:.4}: {f}", r.end_h, r.end_v)
+        }
+        (s, _) => format!("{s:?}").to_lowercase(),
+    };
+    format!(
+        "job {} ({what}): {status}; {} steps in {:.1} s; {}",
+        j.index,
+        r.ramp_steps,
+        r.ramp_wall_seconds + r.settle_wall_seconds,
+        counts.join(", ")
+    )
+}
+
+fn summarize(
+    cfg: &SweepConfig,
+    command: &str,
+    shard: Option<Shard>,
+    total: usize,
+    mut jobs: Vec<JobEntry>,
+    mut missing: Vec<usize>,
+    wall: f64,
+) -> SweepSummary {
+    jobs.sort_by_key(|e| e.result.job.index);
+    missing.sort_unstable();
+    let mut label_counts = BTreeMap::new();
+    for e in &jobs {
+        for (l, c) in &e.result.label_counts {
+            *label_counts.entry(l.clone()).or_insert(0) += c;
+        }
+    }
+    SweepSummary {
+        stitch_version: env!("CARGO_PKG_VERSION").into(),
+        command: command.into(),
+        config: cfg.clone(),
+        shard,
+        total_jobs: total,
+        steps: jobs.iter().map(|e| e.result.ramp_steps).sum(),
+        jobs,
+        missing,
+        wall_seconds: wall,
+        label_counts,
+    }
+}
+
+/// Read `DIR/summary.json`.
+pub fn read_summary(dir: &Path) -> Result<SweepSummary> {
+    let path = dir.join("summary.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| StitchError::io(&path, e))?;
+    serde_json::from_str(&text).map_err(|e| StitchError::Parse {
+        path: path.display().to_string(),
+        reason: format!("not a sweep summary: {e}"),
+    })
+}
+
+/// Combine sweep or shard directories `dirs` into `out` (`patterns.csv`,
+/// `summary.json`). They must come from the same sweep and hold no job twice.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepSummary> {
+    if dirs.is_empty() {
+        return Err(StitchError::invalid(
+            "DIR",
+            "give at least one sweep directory",
+        ));
+    }
+    let mut cfg: Option<(SweepConfig, serde_json::Value, PathBuf)> = None;
+    let mut entries: Vec<JobEntry> = Vec::new();
+    let mut rows = Vec::new();
+    let mut wall = 0.0;
+    for d in dirs {
+        let s = read_summary(d)?;
+        let v = serde_json::to_value(&s.config)
+            .map_err(|e| StitchError::invalid("summary", e.to_string()))?;
+        match &cfg {
+            None => cfg = Some((s.config.clone(), v, d.clone())),
+            Some((_, v0, d0)) if *v0 != v => {
+                return Err(StitchError::invalid(
+                    "DIR",
+                    format!(
+                        "{} and {} come from different sweeps",
+                        d0.display(),
+                        d.display()
+                    ),
+                ));
+            }
+            _ => {}
+        }
+        wall += s.wall_seconds;
+        for mut e in s.jobs {
+            if let Some(other) = entries
+                .iter()
+                .find(|o| o.result.job.index == e.result.job.index)
+            {
+                return Err(StitchError::invalid(
+                    "DIR",
+                    format!(
+                        "job {} appears twice ({} and {})",
+                        e.result.job.index,
+                        other.dir.display(),
+                        d.join(&e.dir).display()
+                    ),
+                ));
+            }
+            let jd = d.join(&e.dir);
+            rows.extend(patterns::read_rows(&jd.join("patterns.csv"))?);
+            e.dir = std::fs::canonicalize(&jd).unwrap_or(jd);
+            entries.push(e);
+        }
+    }
+    let (cfg, _, _) = cfg.expect("at least one directory");
+    let total = cfg.jobs().len();
+    let missing: Vec<usize> = (0..total)
+        .filter(|i| !entries.iter().any(|e| e.result.job.index == *i))
+        .collect();
+    rows.sort_by_key(|r| r.job);
+    ensure_dir(out)?;
+    let summary = summarize(&cfg, "merge", None, total, entries, missing, wall);
+    patterns::write_rows(&out.join("patterns.csv"), &rows)?;
+    write_json(&out.join("summary.json"), &summary)?;
+    Ok(summary)
+}
+
+/// The directory of job entry `e` of the summary read from `dir`.
+pub fn job_dir(dir: &Path, e: &JobEntry) -> PathBuf {
+    if e.dir.is_absolute() {
+        e.dir.clone()
+    } else {
+        dir.join(&e.dir)
+    }
+}

@@ -1,0 +1,166 @@
+//! Sweeps: sharding and merging reproduce the single-process table byte for byte,
+//! an interrupted sweep resumes to the same table, and mismatched directories are
+//! refused. Uses `sweeps/tiny.toml` (three short ramps, about a second).
+
+use std::path::{Path, PathBuf};
+use stitch::cli::main_with_args;
+
+fn run(args: &[&str]) -> i32 {
+    let mut v = vec!["stitch"];
+    v.extend_from_slice(args);
+    main_with_args(v)
+}
+
+fn tmp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("stitch-sweep-{tag}-{}", std::process::id()));
+    std::fs::remove_dir_all(&d).ok();
+    d
+}
+
+fn table(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("patterns.csv")).unwrap()
+}
+
+const TINY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/sweeps/tiny.toml");
+
+#[test]
+fn three_shards_merge_to_the_single_process_table() {
+    let single = tmp("single");
+    let s = single.to_str().unwrap();
+    assert_eq!(
+        run(&["sweep", TINY, "--out", s, "--jobs", "2", "--quiet"]),
+        0
+    );
+    let whole = table(&single);
+    assert!(whole.lines().count() > 6, "{whole}");
+    let mut shards = Vec::new();
+    for k in 1..=3 {
+        let d = tmp(&format!("shard{k}"));
+        let ds = d.to_str().unwrap().to_string();
+        let sh = format!("{k}/3");
+        assert_eq!(
+            run(&["sweep", TINY, "--out", &ds, "--shard", &sh, "--quiet"]),
+            0
+        );
+        // Each shard holds only its own job.
+        let jobs = std::fs::read_dir(d.join("jobs")).unwrap().count();
+        assert_eq!(jobs, 1, "shard {k}");
+        shards.push(ds);
+    }
+    let merged = tmp("merged");
+    let m = merged.to_str().unwrap();
+    let mut args = vec!["merge"];
+    args.extend(shards.iter().map(|s| s.as_str()));
+    args.extend(["--out", m]);
+    assert_eq!(run(&args), 0);
+    assert_eq!(
+        table(&merged),
+        whole,
+        "merged shards differ from one process"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(merged.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["missing"].as_array().unwrap().len(), 0);
+    assert_eq!(summary["jobs"].as_array().unwrap().len(), 3);
+    // A job merged twice is refused.
+    let dup = tmp("dup");
+    assert_eq!(
+        run(&[
+            "merge",
+            &shards[0],
+            &shards[0],
+            "--out",
+            dup.to_str().unwrap()
+        ]),
+        2
+    );
+    // The phase diagram of the merge: picture, regions, one example per label.
+    assert_eq!(run(&["phase-diagram", m, "--compare", s]), 0);
+    let png = std::fs::read(merged.join("phase_diagram.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let pd: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(merged.join("phase_diagram.json")).unwrap())
+            .unwrap();
+    assert_eq!(pd["agreement"]["fraction"].as_f64(), Some(1.0));
+    let examples = pd["examples"].as_array().unwrap();
+    assert!(!examples.is_empty());
+    for e in examples {
+        let f = merged
+            .join("examples")
+            .join(format!("{}.png", e["label"].as_str().unwrap()));
+        assert!(f.exists(), "{}", f.display());
+    }
+    for d in shards
+        .iter()
+        .map(PathBuf::from)
+        .chain([single, merged, dup])
+    {
+        std::fs::remove_dir_all(d).ok();
+    }
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_to_the_same_table() {
+    let whole = tmp("whole");
+    assert_eq!(
+        run(&["sweep", TINY, "--out", whole.to_str().unwrap(), "--quiet"]),
+        0
+    );
+    // Budgets stopping every job in its settling phase (300 of 500 steps) and then
+    // in its ramp (300 steps in, after the checkpoint at 200).
+    for budget in ["300", "800"] {
+        let d = tmp(&format!("resume{budget}"));
+        let ds = d.to_str().unwrap();
+        let args = [
+            "sweep",
+            TINY,
+            "--out",
+            ds,
+            "--quiet",
+            "--step-budget",
+            budget,
+        ];
+        assert_eq!(run(&args), 0);
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(s["missing"].as_array().unwrap().len(), 3, "budget {budget}");
+        assert_eq!(run(&["sweep", TINY, "--out", ds, "--quiet"]), 0);
+        assert_eq!(table(&d), table(&whole), "budget {budget}");
+        let r: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(d.join("jobs/job-000-h-at-0.02/result.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(r["resumed"], true);
+        std::fs::remove_dir_all(&d).ok();
+    }
+    // A different sweep in the same directory is refused.
+    let other = whole.join("other.toml");
+    let text = std::fs::read_to_string(TINY)
+        .unwrap()
+        .replace("settle = 50.0", "settle = 60.0");
+    std::fs::write(&other, text).unwrap();
+    assert_eq!(
+        run(&[
+            "sweep",
+            other.to_str().unwrap(),
+            "--out",
+            whole.to_str().unwrap(),
+            "--quiet"
+        ]),
+        2
+    );
+    assert_eq!(
+        run(&[
+            "sweep",
+            TINY,
+            "--out",
+            whole.to_str().unwrap(),
+            "--shard",
+            "4/3"
+        ]),
+        2
+    );
+    std::fs::remove_dir_all(&whole).ok();
+}
