@@ -184,6 +184,9 @@ pub struct Ramp {
     pub gamma_rate: f64,
     /// Largest surface tension `gamma^` the ramp reaches.
     pub gamma_max: f64,
+    /// Time at which the surface-tension ramp starts (e.g. once the start-up
+    /// transient has drained).
+    pub gamma_start: f64,
 }
 
 /// A complete scenario.
@@ -267,6 +270,9 @@ impl Scenario {
         }
         non_negative("ramp.gamma_rate", self.ramp.gamma_rate)?;
         non_negative("ramp.gamma_max", self.ramp.gamma_max)?;
+        if !self.ramp.gamma_start.is_finite() {
+            return Err(StitchError::invalid("ramp.gamma_start", "must be finite"));
+        }
         Ok(())
     }
 

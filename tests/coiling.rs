@@ -447,6 +447,14 @@ fn surface_tension_can_be_ramped_up() {
     let res = runner::run(&sc, None, false).unwrap();
     assert!(res.stats.failure.is_none());
     assert_eq!(res.sim.model.gamma, 5e-3, "gamma ramped up to gamma_max");
+    // A delayed ramp starts at gamma_start: 5 time units at 1e-3 by t = 10.
+    let sc = Scenario::from_toml(
+        "[setup]\nheight = 0.5\nduration = 10.0\n[ramp]\ngamma_rate = 1e-3\ngamma_max = 1.0\ngamma_start = 5.0\n[output]\nsnapshot_every = 0.0\n",
+        "test",
+    )
+    .unwrap();
+    let res = runner::run(&sc, None, false).unwrap();
+    assert!((res.sim.model.gamma - 5e-3).abs() < 1.5e-4, "{}", res.sim.model.gamma);
     let e = Scenario::from_toml("[ramp]\ngamma_rate = -1.0\n", "x.toml")
         .unwrap_err()
         .to_string();

@@ -135,6 +135,12 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
         assert_eq!(r["resumed"], true);
         std::fs::remove_dir_all(&d).ok();
     }
+    // A directory locked by a live process is refused; a stale lock is taken over.
+    std::fs::write(whole.join("sweep.lock"), format!("{} 1", hostname())).unwrap();
+    assert_eq!(run(&["sweep", TINY, "--out", whole.to_str().unwrap(), "--quiet"]), 2);
+    std::fs::write(whole.join("sweep.lock"), format!("{} 999999999", hostname())).unwrap();
+    assert_eq!(run(&["sweep", TINY, "--out", whole.to_str().unwrap(), "--quiet"]), 0);
+    assert!(!whole.join("sweep.lock").exists());
     // A different sweep in the same directory is refused.
     let other = whole.join("other.toml");
     let text = std::fs::read_to_string(TINY)
@@ -163,4 +169,50 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
         2
     );
     std::fs::remove_dir_all(&whole).ok();
+}
+
+/// The SLURM array script, driven by the variables SLURM sets, writes one shard per
+/// task; their merge equals the single-process table.
+#[test]
+fn the_slurm_array_script_runs_shards_that_merge() {
+    let out = tmp("slurm");
+    let single = tmp("slurm-single");
+    assert_eq!(
+        run(&["sweep", TINY, "--out", single.to_str().unwrap(), "--quiet"]),
+        0
+    );
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/slurm_sweep.sh");
+    for k in 1..=3 {
+        let st = std::process::Command::new("bash")
+            .arg(script)
+            .arg(TINY)
+            .arg(&out)
+            .env("SLURM_ARRAY_TASK_ID", k.to_string())
+            .env("SLURM_ARRAY_TASK_MIN", "1")
+            .env("SLURM_ARRAY_TASK_MAX", "3")
+            .env_remove("SLURM_ARRAY_TASK_COUNT")
+            .env("STITCH", env!("CARGO_BIN_EXE_stitch"))
+            .status()
+            .unwrap();
+        assert!(st.success(), "task {k}");
+    }
+    let shards: Vec<String> = (1..=3)
+        .map(|k| out.join(format!("shard-{k}")).display().to_string())
+        .collect();
+    let merged = out.join("merged");
+    let mut args = vec!["merge"];
+    args.extend(shards.iter().map(|s| s.as_str()));
+    let m = merged.display().to_string();
+    args.extend(["--out", m.as_str()]);
+    assert_eq!(run(&args), 0);
+    assert_eq!(table(&merged), table(&single));
+    std::fs::remove_dir_all(&out).ok();
+    std::fs::remove_dir_all(&single).ok();
+}
+
+fn hostname() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .unwrap_or_default()
+        .trim()
+        .to_string()
 }

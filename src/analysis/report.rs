@@ -132,9 +132,9 @@ pub struct WindowResult {
     pub score: Option<f64>,
     /// Locked frequency `omega_0` of the matching signature.
     pub omega0: Option<f64>,
-    /// Standard deviation of x over the window.
+    /// Standard deviation of x over the window, about its linear trend.
     pub std_x: f64,
-    /// Standard deviation of y over the window.
+    /// Standard deviation of y over the window, about its linear trend.
     pub std_y: f64,
     /// Bin width of the spectra.
     pub d_omega: f64,
@@ -229,10 +229,29 @@ pub fn phase_reference(x: &[Peak], y: &[Peak], min_rel: f64, d_omega: f64) -> Op
     }
 }
 
-fn std_dev(s: &[f64]) -> f64 {
-    let n = s.len().max(1) as f64;
-    let m = s.iter().sum::<f64>() / n;
-    (s.iter().map(|v| (v - m).powi(2)).sum::<f64>() / n).sqrt()
+/// Standard deviation of `s` about its least-squares straight line (a slow drift of
+/// the mean position under a ramp of `H^` or `V^` is not motion): with `k` centred on
+/// the window, `s_k = m + b k + r_k`, `b = sum k s_k / sum k^2`, returns `rms(r)`.
+pub fn detrended_std(s: &[f64]) -> f64 {
+    let n = s.len();
+    if n < 2 {
+        return 0.0;
+    }
+    let c = (n as f64 - 1.0) / 2.0;
+    let m = s.iter().sum::<f64>() / n as f64;
+    let (mut sks, mut skk) = (0.0, 0.0);
+    for (i, v) in s.iter().enumerate() {
+        let k = i as f64 - c;
+        sks += k * (v - m);
+        skk += k * k;
+    }
+    let b = sks / skk;
+    let r2: f64 = s
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (v - m - b * (i as f64 - c)).powi(2))
+        .sum();
+    (r2 / n as f64).sqrt()
 }
 
 fn median(s: &[f64]) -> f64 {
@@ -292,8 +311,8 @@ pub fn analyze(
             x: &px,
             y: &py,
             d_omega,
-            std_x: std_dev(&rec.x[r.clone()]),
-            std_y: std_dev(&rec.y[r.clone()]),
+            std_x: detrended_std(&rec.x[r.clone()]),
+            std_y: detrended_std(&rec.y[r.clone()]),
         };
         let cands = omega_c.candidates(h);
         let c = classify(&feats, &cands, &params.rules);

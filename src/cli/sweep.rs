@@ -19,6 +19,10 @@ pub struct SweepArgs {
     /// Jobs run at once (default: all cores).
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
+    /// Override the seeded nozzle jitter of the sweep file (`base.numerics.jitter`);
+    /// recorded in the outputs' config.
+    #[arg(long)]
+    pub jitter: Option<f64>,
     /// Hide the progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -39,7 +43,11 @@ pub struct MergeArgs {
 }
 
 pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
-    let cfg = SweepConfig::from_file(&a.config)?;
+    let mut cfg = SweepConfig::from_file(&a.config)?;
+    if let Some(j) = a.jitter {
+        cfg.base.numerics.jitter = j;
+        cfg.validate()?;
+    }
     let shard = a.shard.as_deref().map(Shard::parse).transpose()?;
     let n_jobs = cfg.jobs().len();
     let mine = cfg

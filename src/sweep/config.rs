@@ -104,6 +104,9 @@ pub struct SweepConfig {
     /// above H^ ~ 0.8; ramping gamma up on a coiling thread does not.
     #[serde(default)]
     pub settle_gamma_rate: f64,
+    /// Settling time before the surface-tension ramp starts.
+    #[serde(default)]
+    pub settle_gamma_start: f64,
     /// Steady-coiling curve `Omega_c(H^)` (`coiling.csv` of `stitch coil`), relative
     /// to the sweep file.
     #[serde(default)]
@@ -188,12 +191,13 @@ impl SweepConfig {
         }
         if self.settle_gamma_rate > 0.0 {
             let g = self.base.fluid.dimensionless()?.gamma;
-            if g / self.settle_gamma_rate > self.settle {
+            require_non_negative("settle_gamma_start", self.settle_gamma_start)?;
+            if self.settle_gamma_start + g / self.settle_gamma_rate > self.settle {
                 return Err(StitchError::invalid(
                     "settle_gamma_rate",
                     format!(
-                        "reaches gamma^ = {g:.4} after {:.0} time units, longer than settle = {}",
-                        g / self.settle_gamma_rate,
+                        "reaches gamma^ = {g:.4e} at t = {:.0}, later than settle = {}",
+                        self.settle_gamma_start + g / self.settle_gamma_rate,
                         self.settle
                     ),
                 ));
@@ -266,6 +270,7 @@ impl SweepConfig {
         if self.settle_gamma_rate > 0.0 {
             sc.ramp.gamma_max = self.base.fluid.dimensionless()?.gamma;
             sc.ramp.gamma_rate = self.settle_gamma_rate;
+            sc.ramp.gamma_start = self.settle_gamma_start;
             sc.fluid.pi3 = 0.0;
             if let Some(p) = sc.fluid.physical.as_mut() {
                 p.gamma = 0.0;

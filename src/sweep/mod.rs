@@ -124,6 +124,45 @@ fn check_same_sweep(out: &Path, cfg: &SweepConfig) -> Result<()> {
     write_json(&path, &now)
 }
 
+/// Holds `OUT/sweep.lock` while a sweep runs in `OUT`, so two processes never write
+/// the same directory. A lock left by a process that died on this host is taken
+/// over; one held by a live process (or written on another host) is an error.
+pub struct DirLock(PathBuf);
+
+impl DirLock {
+    pub fn acquire(out: &Path) -> Result<DirLock> {
+        let path = out.join("sweep.lock");
+        let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
+            .unwrap_or_default()
+            .trim()
+            .to_string();
+        let me = format!("{host} {}", std::process::id());
+        if let Ok(old) = std::fs::read_to_string(&path) {
+            let mut f = old.split_whitespace();
+            let (h, pid) = (f.next().unwrap_or(""), f.next().unwrap_or(""));
+            let alive = h != host || Path::new("/proc").join(pid).exists();
+            if alive && !pid.is_empty() {
+                return Err(StitchError::invalid(
+                    "--out",
+                    format!(
+                        "{} is in use by another stitch sweep (host {h}, pid {pid});                          wait for it, or delete {} if that process is gone",
+                        out.display(),
+                        path.display()
+                    ),
+                ));
+            }
+        }
+        std::fs::write(&path, &me).map_err(|e| StitchError::io(&path, e))?;
+        Ok(DirLock(path))
+    }
+}
+
+impl Drop for DirLock {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
 fn steps_of(cfg: &SweepConfig, job: &Job) -> u64 {
     ((cfg.settle + job.duration()) / cfg.base.numerics.h).round() as u64
 }
@@ -131,6 +170,7 @@ fn steps_of(cfg: &SweepConfig, job: &Job) -> u64 {
 /// Run (or continue) a sweep in `out`; returns its summary (also written).
 pub fn run_sweep(cfg: &SweepConfig, out: &Path, opts: &SweepOptions) -> Result<SweepSummary> {
     ensure_dir(&out.join("jobs"))?;
+    let _lock = DirLock::acquire(out)?;
     check_same_sweep(out, cfg)?;
     let oc = omega_c_of(cfg)?;
     let all = cfg.jobs();
