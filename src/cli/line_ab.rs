@@ -44,6 +44,15 @@ pub fn run(a: &LineAbArgs) -> anyhow::Result<()> {
         ..Scenario::default()
     };
     settle.numerics.jitter = a.jitter;
+    if a.pi3 > 0.0 {
+        // A vertical start with surface tension fails: settle without it, then switch
+        // it on gradually once the thread coils (gamma^ reached at t = 800).
+        let gamma = settle.fluid.dimensionless()?.gamma;
+        settle.fluid.pi3 = 0.0;
+        settle.ramp.gamma_start = 500.0;
+        settle.ramp.gamma_max = gamma;
+        settle.ramp.gamma_rate = gamma / 300.0;
+    }
     settle.output.snapshot_every = 0.0;
     settle.output.checkpoint_every = 500.0;
     settle.validate()?;
@@ -58,6 +67,8 @@ pub fn run(a: &LineAbArgs) -> anyhow::Result<()> {
         anyhow::bail!("settling: {f}");
     }
     let mut ramp = settle.clone();
+    ramp.ramp = Default::default();
+    ramp.fluid.pi3 = a.pi3; // recorded; the checkpoint carries the ramped-up gamma
     ramp.setup.checkpoint = Some(sdir.join("checkpoint.json"));
     ramp.setup.duration = (h1 - h0) / rate;
     ramp.ramp.height_rate = rate;

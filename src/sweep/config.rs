@@ -214,14 +214,14 @@ impl SweepConfig {
             let f = |s: &str| format!("ramps[{i}].{s}");
             if r.at.is_empty() {
                 return Err(StitchError::invalid(
-                    &f("at"),
+                    f("at"),
                     "must list at least one value",
                 ));
             }
             require_positive(&f("rate"), r.rate)?;
             if !(r.from.is_finite() && r.to.is_finite()) || r.from == r.to {
                 return Err(StitchError::invalid(
-                    &f("to"),
+                    f("to"),
                     "from and to must be finite and different",
                 ));
             }
@@ -234,7 +234,7 @@ impl SweepConfig {
             }
             for v in vs {
                 if !v.is_finite() {
-                    return Err(StitchError::invalid(&f("at"), "must be finite"));
+                    return Err(StitchError::invalid(f("at"), "must be finite"));
                 }
             }
         }

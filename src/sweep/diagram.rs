@@ -125,7 +125,8 @@ pub fn examples(rows: &[PatternRow], regions: &[Region]) -> Vec<Example> {
         .collect()
 }
 
-/// Agreement of two sweeps' labels, window by window (matched by job and start time).
+/// Agreement of two sweeps' labels, window by window (matched by job and start time
+/// to 1e-3).
 #[derive(Clone, Debug, Serialize)]
 pub struct Agreement {
     pub compared: usize,
@@ -137,7 +138,8 @@ pub struct Agreement {
 
 /// Compare `a` with `b`.
 pub fn compare(a: &[PatternRow], b: &[PatternRow]) -> Agreement {
-    let key = |r: &PatternRow| (r.job, r.t_start.to_bits());
+    // Window start times agree to rounding (time refinement may differ between runs).
+    let key = |r: &PatternRow| (r.job, (r.t_start * 1e3).round() as i64);
     let index: BTreeMap<_, &PatternRow> = b.iter().map(|r| (key(r), r)).collect();
     let (mut compared, mut same) = (0, 0);
     let mut per_label: BTreeMap<String, (usize, usize)> = BTreeMap::new();

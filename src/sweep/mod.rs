@@ -88,6 +88,9 @@ pub fn omega_c_of(cfg: &SweepConfig) -> Result<(OmegaC, OmegaCInfo)> {
     })
 }
 
+/// A finished job: its result and its windows.
+pub type JobOutcome = (JobResult, Vec<PatternRow>);
+
 /// Options of [`run_sweep`].
 #[derive(Clone, Debug, Default)]
 pub struct SweepOptions {
@@ -210,7 +213,7 @@ pub fn run_sweep(cfg: &SweepConfig, out: &Path, opts: &SweepOptions) -> Result<S
         .num_threads(threads)
         .build()
         .map_err(|e| StitchError::invalid("--jobs", e.to_string()))?;
-    let results: Vec<(Job, Result<(JobResult, Vec<PatternRow>)>)> = pool.install(|| {
+    let results: Vec<(Job, Result<JobOutcome>)> = pool.install(|| {
         mine.par_iter()
             .map(|j| {
                 let dir = out.join("jobs").join(j.dir_name());
