@@ -424,3 +424,22 @@ pub fn write_json(path: &Path, analysis: &Analysis) -> Result<()> {
     })?;
     std::fs::write(path, s + "\n").map_err(|e| StitchError::io(path, e))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::detrended_std;
+
+    #[test]
+    fn a_drift_is_not_motion() {
+        let n = 2000;
+        let ramp: Vec<f64> = (0..n).map(|i| 0.3 + 1e-5 * i as f64).collect();
+        assert!(detrended_std(&ramp) < 1e-12);
+        // A sine of amplitude A over whole periods on top of the drift: A / sqrt(2).
+        let s: Vec<f64> = (0..n)
+            .map(|i| ramp[i] + 0.01 * (2.0 * std::f64::consts::PI * i as f64 / 100.0).sin())
+            .collect();
+        let d = detrended_std(&s);
+        assert!((d - 0.01 / 2f64.sqrt()).abs() < 2e-4, "{d}");
+        assert_eq!(detrended_std(&[1.0]), 0.0);
+    }
+}

@@ -79,7 +79,7 @@ pub fn run(a: &PhaseDiagramArgs) -> anyhow::Result<()> {
         &fpts,
         curve.as_ref(),
         &format!(
-            "{}: Pi1 = {}, Pi2 = {}, Pi3 = {} ({} windows)",
+            "{}: Pi1 = {:.0}, Pi2 = {:.3}, Pi3 = {:.3} ({} windows)",
             s.config.name,
             g.pi1,
             g.pi2,
