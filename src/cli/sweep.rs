@@ -84,6 +84,17 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
         s.wall_seconds,
         counts.join(", ")
     );
+    let failed: Vec<usize> = s
+        .jobs
+        .iter()
+        .filter(|e| e.result.status == sweep::Status::Failed)
+        .map(|e| e.result.job.index)
+        .collect();
+    if !failed.is_empty() {
+        println!(
+            "  jobs {failed:?} failed (their records up to the failure are analysed; see summary.json)"
+        );
+    }
     if !s.missing.is_empty() {
         println!(
             "  run the same command again to continue jobs {:?}",
