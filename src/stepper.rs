@@ -74,6 +74,10 @@ pub struct Stepper {
     q_old: Vec<f64>,
     mass: Vec<f64>,
     free: Vec<bool>,
+    /// Whether `band` holds the factor of the last solve since `assemble`, and the
+    /// (sorted) unknowns it prescribed.
+    factor_valid: bool,
+    factor_ps: Vec<usize>,
     pub geom: Geometry,
 }
 
@@ -90,6 +94,8 @@ impl Default for Stepper {
             q_old: Vec::new(),
             mass: Vec::new(),
             free: Vec::new(),
+            factor_valid: false,
+            factor_ps: Vec::new(),
             geom: Geometry::default(),
         }
     }
@@ -121,6 +127,7 @@ impl Stepper {
         let n = d.len();
         self.h = h;
         self.inertia = inertia;
+        self.factor_valid = false;
         self.geom.update(th);
         let g = &self.geom;
         self.band_free.reset(n);
@@ -162,15 +169,51 @@ impl Stepper {
         );
         let (h, inertia) = (self.h, self.inertia);
         let g = &self.geom;
-        self.band.copy_from(&self.band_free);
+        // Roll-back re-solves the same matrix with a few more (or other) prescribed
+        // unknowns near the belt end. Prescribing `p` changes rows `p..` only, and row
+        // `i` of the Cholesky factor depends only on rows `0..=i`: the factor rows
+        // before the first prescribed unknown that differs from the previous solve's
+        // are kept (bit-identical to a full factorisation).
+        let mut ps: Vec<usize> = cons.fixed.iter().map(|c| c.0).collect();
+        ps.sort_unstable();
+        let r = if self.factor_valid && self.band.order() == n {
+            let common = ps
+                .iter()
+                .zip(&self.factor_ps)
+                .take_while(|(a, b)| a == b)
+                .count();
+            let next = |v: &[usize]| v.get(common).copied().unwrap_or(n);
+            next(&ps).min(next(&self.factor_ps))
+        } else {
+            0
+        };
+        self.factor_valid = false;
+        if r == 0 {
+            self.band.copy_from(&self.band_free);
+        } else {
+            self.band.copy_rows_from(&self.band_free, r);
+        }
         self.rhs.clone_from(&self.rhs_free);
         self.free.clear();
         self.free.resize(n, true);
+        let w = DofMap::BANDWIDTH;
         for &(p, v) in &cons.fixed {
-            self.band.prescribe(p, v, &mut self.rhs);
+            // `SymBanded::prescribe`, with its right-hand side update from the
+            // unconstrained matrix: `b -= A[:, p] v` over the not yet prescribed rows.
+            self.band.prescribe_rows(p, r);
+            if self.free[p] {
+                for i in p.saturating_sub(w)..=(p + w).min(n - 1) {
+                    if i != p && self.free[i] {
+                        self.rhs[i] -= self.band_free.get(i, p) * v;
+                    }
+                }
+            }
+            self.rhs[p] = v;
             self.free[p] = false;
         }
-        self.band.factor()?;
+        self.band.factor_from(r)?;
+        self.factor_valid = true;
+        self.factor_ps = ps;
         self.band.solve_in_place(&mut self.rhs);
         if self.rhs.iter().any(|v| !v.is_finite()) {
             return Err(StitchError::StepFailed {
@@ -211,6 +254,23 @@ impl Stepper {
         }
         th.unpack_q(q);
         Ok(rep)
+    }
+
+    /// Force the constraint on unknown `p` exerts in the last solve,
+    /// `(A q - b)_p` with the unconstrained system of the last
+    /// [`assemble`](Self::assemble) and the solution `q` of the last
+    /// [`solve_assembled`](Self::solve_assembled). For a vertical velocity row,
+    /// positive means the constraint pushes the vertex up: released alone, the
+    /// vertex would move further down than prescribed.
+    pub fn reaction(&self, p: usize) -> f64 {
+        let q = &self.rhs;
+        let w = DofMap::BANDWIDTH;
+        let (lo, hi) = (p.saturating_sub(w), (p + w).min(q.len() - 1));
+        let mut f = -self.rhs_free[p];
+        for (k, qk) in q.iter().enumerate().take(hi + 1).skip(lo) {
+            f += self.band_free.get(p, k) * qk;
+        }
+        f
     }
 
     /// Generalised velocity at the start of the last step.

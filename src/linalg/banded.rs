@@ -160,9 +160,14 @@ impl SymBanded {
     /// product runs over the full band without bounds arithmetic:
     /// `L[i, j] = (A[i, j] - sum_{o < W - d} row_i[o] row_j[o + d]) / L[j, j]`, `d = i - j`.
     fn factor_fixed<const W: usize, const S: usize>(&mut self) -> Result<()> {
+        self.factor_fixed_from::<W, S>(0)
+    }
+
+    /// [`factor_fixed`](Self::factor_fixed) from column `j0`: columns `0..j0` done.
+    fn factor_fixed_from<const W: usize, const S: usize>(&mut self, j0: usize) -> Result<()> {
         debug_assert_eq!(S, W + 1);
         let n = self.n;
-        for j in 0..n {
+        for j in j0..n {
             let (head, tail) = self.data.split_at_mut((j + 1) * S);
             let row_j: &mut [f64; S] = (&mut head[j * S..]).try_into().unwrap();
             let mut dsum = row_j[W];
@@ -195,6 +200,69 @@ impl SymBanded {
         }
         self.factored = true;
         Ok(())
+    }
+
+    /// Complete a factorisation whose rows `0..r` already hold the factor `L` of a
+    /// matrix agreeing with this one on those rows (`L` row `i` depends only on rows
+    /// `0..=i` of `A`), rows `r..` holding entries of `A`. Computes the same values,
+    /// in the same order of operations, as [`factor`](Self::factor) of the whole
+    /// matrix (row by row instead of column by column).
+    pub fn factor_from(&mut self, r: usize) -> Result<()> {
+        assert_eq!(self.w, 10, "factor_from needs half-bandwidth 10");
+        self.factor_head::<10, 11>(r);
+        self.factor_fixed_from::<10, 11>(r)
+    }
+
+    /// Entries `L[i, j]`, `j < r <= i`, of the rows that reach left of column `r`,
+    /// row by row (the column-by-column kernel then resumes at column `r`).
+    fn factor_head<const W: usize, const S: usize>(&mut self, r: usize) {
+        let n = self.n;
+        for i in r..(r + W).min(n) {
+            let (head, tail) = self.data.split_at_mut(i * S);
+            let row_i: &mut [f64; S] = (&mut tail[..S]).try_into().unwrap();
+            for d in ((i + 1 - r)..=W.min(i)).rev() {
+                let j = i - d;
+                let row_j: &[f64; S] = (&head[j * S..j * S + S]).try_into().unwrap();
+                let mut v = row_i[W - d];
+                for o in 0..W - d {
+                    v -= row_i[o] * row_j[o + d];
+                }
+                row_i[W - d] = v * (1.0 / row_j[W]);
+            }
+        }
+    }
+
+    /// Overwrite rows `r..` with those of `other` (same order and bandwidth), as not
+    /// yet factored entries: see [`factor_from`](Self::factor_from).
+    pub fn copy_rows_from(&mut self, other: &SymBanded, r: usize) {
+        assert!(
+            self.w == other.w && self.n == other.n,
+            "copy between different shapes"
+        );
+        let s = self.w + 1;
+        self.data[r * s..].copy_from_slice(&other.data[r * s..]);
+    }
+
+    /// The matrix part of [`prescribe`](Self::prescribe) restricted to rows `r..`:
+    /// zero row and column `p` there, unit diagonal if `p >= r`.
+    pub fn prescribe_rows(&mut self, p: usize, r: usize) {
+        let lo = p.saturating_sub(self.w);
+        let hi = (p + self.w).min(self.n - 1);
+        for i in lo..=hi {
+            if i == p || i.max(p) < r {
+                continue;
+            }
+            let k = if i > p {
+                self.idx(i, p)
+            } else {
+                self.idx(p, i)
+            };
+            self.data[k] = 0.0;
+        }
+        if p >= r {
+            let k = self.idx(p, p);
+            self.data[k] = 1.0;
+        }
     }
 
     fn factor_general(&mut self) -> Result<()> {
@@ -375,6 +443,29 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn partial_refactorisation_is_bit_identical() {
+        let n = 300;
+        let a = random_spd(n, 10, 3);
+        let mut full = a.clone();
+        full.factor().unwrap();
+        let mut rows = a.clone();
+        rows.factor_from(0).unwrap();
+        assert_eq!(full.data, rows.data);
+        // Change the lower rows (prescribe an unknown there), refactor only those.
+        let (p, r) = (270, 270);
+        let mut b = a.clone();
+        let mut rhs = vec![0.0; n];
+        b.prescribe(p, 0.0, &mut rhs);
+        let mut fb = b.clone();
+        fb.factor().unwrap();
+        let mut part = full.clone();
+        part.copy_rows_from(&a, r);
+        part.prescribe_rows(p, r);
+        part.factor_from(r).unwrap();
+        assert_eq!(fb.data, part.data);
     }
 
     #[test]
