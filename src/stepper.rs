@@ -64,6 +64,8 @@ pub struct SolveReport {
 /// Scratch buffers for the step; sized on first use, reused afterwards.
 #[derive(Clone, Debug)]
 pub struct Stepper {
+    /// The viscous matrix `H` alone (independent of `h`).
+    band_visc: SymBanded,
     band_free: SymBanded,
     rhs_free: Vec<f64>,
     h: f64,
@@ -84,6 +86,7 @@ pub struct Stepper {
 impl Default for Stepper {
     fn default() -> Self {
         Stepper {
+            band_visc: SymBanded::new(0, DofMap::BANDWIDTH),
             band_free: SymBanded::new(0, DofMap::BANDWIDTH),
             rhs_free: Vec::new(),
             h: 0.0,
@@ -123,15 +126,35 @@ impl Stepper {
     /// constraint; [`solve_assembled`](Self::solve_assembled) can then be called
     /// several times with different constraints (roll-back) without re-assembling.
     pub fn assemble(&mut self, model: &Model, th: &Thread, h: f64, inertia: bool) {
+        let n = th.dofs().len();
+        self.geom.update(th);
+        self.band_visc.reset(n);
+        model.assemble_viscous(th, &self.geom, &mut self.band_visc);
+        self.assemble_step(model, th, h, inertia);
+    }
+
+    /// [`assemble`](Self::assemble) for a new step length `h` at the same state
+    /// (positions, volumes and velocities unchanged since the last `assemble`, as
+    /// after a discarded solve): the viscous matrix, which does not depend on `h`,
+    /// is reused. Same result as `assemble`, bit for bit.
+    pub fn reassemble(&mut self, model: &Model, th: &Thread, h: f64) {
+        assert_eq!(
+            self.band_visc.order(),
+            th.dofs().len(),
+            "reassemble on a thread that changed since assemble"
+        );
+        self.assemble_step(model, th, h, self.inertia);
+    }
+
+    /// The `h`-dependent part of the assembly, on top of the viscous matrix.
+    fn assemble_step(&mut self, model: &Model, th: &Thread, h: f64, inertia: bool) {
         let d = th.dofs();
         let n = d.len();
         self.h = h;
         self.inertia = inertia;
         self.factor_valid = false;
-        self.geom.update(th);
         let g = &self.geom;
-        self.band_free.reset(n);
-        model.assemble_viscous(th, g, &mut self.band_free);
+        self.band_free.copy_from(&self.band_visc);
         model.add_implicit_stiffness(th, g, h, &mut self.band_free);
         model.masses(th, &mut self.mass);
         th.pack_q(&mut self.q_old);

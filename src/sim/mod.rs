@@ -38,6 +38,13 @@ pub enum Landing {
     RollBack,
     /// Naive: project penetrating vertices onto the belt after the step.
     Project,
+    /// Roll-back with predicted landings and a unilateral contact check: the first
+    /// solve already captures the vertices whose velocity at the start of the step
+    /// takes them below the belt; a capture whose constraint force pulls the vertex
+    /// down (it would not have reached the belt) is released, and a free vertex that
+    /// ends below the belt is captured, the step being redone until consistent.
+    /// Needs `capture = "exact"` (otherwise it is [`Landing::RollBack`]).
+    ActiveSet,
 }
 
 /// How a vertex caught by roll-back is constrained in the redone step.
@@ -216,7 +223,7 @@ impl Simulation {
             .map(|i| (th.lag[i], th.vel[i]))
             .collect();
         let h = self.numerics.h;
-        self.advance(h, 0, &mut rep)?;
+        self.advance(h, 0, false, &mut rep)?;
         let th = &self.thread;
         for (lag, u0) in low {
             if let Some(i) = th.lag.iter().rposition(|&l| l == lag)
@@ -257,13 +264,40 @@ impl Simulation {
         }
     }
 
-    fn advance(&mut self, h: f64, depth: u32, rep: &mut StepReport) -> Result<()> {
+    /// One (sub)step of length `h`; `same_state`: nothing changed since the last
+    /// assembly but the step length (a halved step's first half).
+    fn advance(
+        &mut self,
+        h: f64,
+        depth: u32,
+        same_state: bool,
+        rep: &mut StepReport,
+    ) -> Result<()> {
         self.landing_h = h;
         let vel0 = self.thread.vel.clone();
         let spin0 = self.thread.spin.clone();
-        let mut landing: Vec<usize> = Vec::new();
-        self.stepper
-            .assemble(&self.model, &self.thread, h, self.inertia);
+        let active =
+            self.numerics.landing == Landing::ActiveSet && self.numerics.capture == Capture::Exact;
+        let th = &self.thread;
+        // Active set: predict the landings from the velocities at the start of the
+        // step, so that the first solve is usually the right one.
+        // Only the lowest such vertex: its capture slows down the vertices above it.
+        let mut landing: Vec<usize> = if active {
+            (2..th.n_vertices())
+                .rev()
+                .find(|&i| !th.landed[i] && th.pos[i].z() + h * th.vel[i].z() < 0.0)
+                .into_iter()
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let mut released: Vec<usize> = Vec::new();
+        if same_state {
+            self.stepper.reassemble(&self.model, &self.thread, h);
+        } else {
+            self.stepper
+                .assemble(&self.model, &self.thread, h, self.inertia);
+        }
         loop {
             self.constrain(&landing);
             // A roll-back changes only the constraints: the assembled system is reused.
@@ -274,23 +308,35 @@ impl Simulation {
                 break;
             }
             let th = &self.thread;
+            let d = th.dofs();
+            // Unilateral contact: a capture the belt would have to pull down (the
+            // vertex would not reach the belt without it) is released, once.
+            let (keep, release): (Vec<usize>, Vec<usize>) = if active {
+                landing.iter().partition(|&&i| {
+                    released.contains(&i) || self.stepper.reaction(d.u(i, 2)) >= 0.0
+                })
+            } else {
+                (landing.clone(), Vec::new())
+            };
             let new: Vec<usize> = (2..th.n_vertices())
                 .filter(|&i| !th.landed[i] && !landing.contains(&i))
                 .filter(|&i| th.pos[i].z() + h * th.vel[i].z() < 0.0)
                 .collect();
-            if new.is_empty() {
+            if new.is_empty() && release.is_empty() {
                 break;
             }
             // Discard this solve.
             self.thread.vel.clone_from(&vel0);
             self.thread.spin.clone_from(&spin0);
             rep.rollbacks += 1;
-            if landing.len() + new.len() > self.numerics.max_captures
+            if keep.len() + new.len() > self.numerics.max_captures
                 && depth < self.numerics.max_halvings
             {
-                self.advance(0.5 * h, depth + 1, rep)?;
-                return self.advance(0.5 * h, depth + 1, rep);
+                self.advance(0.5 * h, depth + 1, true, rep)?;
+                return self.advance(0.5 * h, depth + 1, false, rep);
             }
+            released.extend(release);
+            landing = keep;
             landing.extend(new);
         }
         self.finish_substep(h, &landing, rep)
