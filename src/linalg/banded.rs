@@ -93,6 +93,12 @@ impl SymBanded {
             m <= self.w + 1 && start + m <= self.n,
             "block outside the band"
         );
+        if self.w == 10 && m == 11 && blk.len() == 121 {
+            return self.add_block_fixed::<11, 121, 121>(start, blk);
+        }
+        if self.w == 10 && m == 7 && blk.len() == 49 {
+            return self.add_block_fixed::<7, 77, 49>(start, blk);
+        }
         let s = self.w + 1;
         for a in 0..m {
             // Row start + a, columns start ..= start + a, at offsets w - a ..= w.
@@ -100,6 +106,24 @@ impl SymBanded {
             let row = &mut self.data[base..base + a + 1];
             for (dst, src) in row.iter_mut().zip(&blk[a * m..a * m + a + 1]) {
                 *dst += src;
+            }
+        }
+    }
+
+    /// [`add_block`](Self::add_block) for half-bandwidth 10 and a compile-time block
+    /// size `M` (`L = 11 M`, `B = M M`): fully unrolled, the same additions.
+    fn add_block_fixed<const M: usize, const L: usize, const B: usize>(
+        &mut self,
+        start: usize,
+        blk: &[f64],
+    ) {
+        let reg: &mut [f64; L] = (&mut self.data[start * 11..start * 11 + L])
+            .try_into()
+            .unwrap();
+        let blk: &[f64; B] = blk.try_into().unwrap();
+        for a in 0..M {
+            for b in 0..=a {
+                reg[a * 11 + 10 - a + b] += blk[a * M + b];
             }
         }
     }
