@@ -183,6 +183,13 @@ impl Stepper {
         th: &mut Thread,
         cons: &Constraints,
     ) -> Result<SolveReport> {
+        self.solve_velocities(th, cons)?;
+        Ok(self.report(model, th))
+    }
+
+    /// [`solve_assembled`](Self::solve_assembled) without the energy report (the
+    /// simulation loop does not use it): the same velocities.
+    pub fn solve_velocities(&mut self, th: &mut Thread, cons: &Constraints) -> Result<()> {
         let d = th.dofs();
         let n = d.len();
         assert_eq!(
@@ -190,8 +197,6 @@ impl Stepper {
             n,
             "solve_assembled on a thread that changed since assemble"
         );
-        let (h, inertia) = (self.h, self.inertia);
-        let g = &self.geom;
         // Roll-back re-solves the same matrix with a few more (or other) prescribed
         // unknowns near the belt end. Prescribing `p` changes rows `p..` only, and row
         // `i` of the Cholesky factor depends only on rows `0..=i`: the factor rows
@@ -244,6 +249,16 @@ impl Stepper {
                 cause: "non-finite velocity after the linear solve".into(),
             });
         }
+        th.unpack_q(&self.rhs);
+        Ok(())
+    }
+
+    /// The energy report of the last solve (its solution is `th`'s velocities).
+    fn report(&self, model: &Model, th: &Thread) -> SolveReport {
+        let d = th.dofs();
+        let n = d.len();
+        let (h, inertia) = (self.h, self.inertia);
+        let g = &self.geom;
         let q = &self.rhs;
         let mut rep = SolveReport {
             h,
@@ -275,8 +290,7 @@ impl Stepper {
                 rep.max_acceleration = rep.max_acceleration.max(dv2.sqrt() / h);
             }
         }
-        th.unpack_q(q);
-        Ok(rep)
+        rep
     }
 
     /// Force the constraint on unknown `p` exerts in the last solve,

@@ -302,7 +302,7 @@ impl Simulation {
             self.constrain(&landing);
             // A roll-back changes only the constraints: the assembled system is reused.
             self.stepper
-                .solve_assembled(&self.model, &mut self.thread, &self.cons)
+                .solve_velocities(&mut self.thread, &self.cons)
                 .map_err(|e| self.fail(e.to_string()))?;
             if self.numerics.landing == Landing::Project {
                 break;
