@@ -295,7 +295,8 @@ fn roll_back_removes_the_landing_acceleration_spikes() {
 #[test]
 #[ignore]
 fn print_turn_frequencies() {
-    let mut sim = scenario(0.86, "roll_back", 1.0).build().unwrap();
+    let landing = std::env::var("LANDING").unwrap_or("roll_back".into());
+    let mut sim = scenario(0.86, &landing, 1.0).build().unwrap();
     let (t, x, y) = advance(&mut sim, 1500.0);
     let est = coil::measure(&t[t.len() / 2..], &x[t.len() / 2..], &y[t.len() / 2..]).unwrap();
     let period = 2.0 * std::f64::consts::PI / est.omega;

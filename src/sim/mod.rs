@@ -6,7 +6,9 @@
 //! 3. **capture by roll-back**: if a free vertex would end below the belt, discard the
 //!    solve and redo it with that vertex captured ([`Capture`]): by default its
 //!    vertical velocity is prescribed so that it arrives exactly on the belt at the
-//!    end of the step (`u_z = -z / h`); repeat until no unexpected penetration remains. If more than `max_captures` vertices would
+//!    end of the step (`u_z = -z / h`); repeat until no unexpected penetration remains
+//!    ([`Landing::ActiveSet`] also predicts the first landing and releases captures
+//!    the belt would have to pull down). If more than `max_captures` vertices would
 //!    land in one step, the step is split in two halves (recursively, up to
 //!    `max_halvings` times): a linearised scheme captures only a few vertices per step
 //!    accurately. The naive alternative ([`Landing::Project`]) projects penetrating
