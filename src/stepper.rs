@@ -64,6 +64,8 @@ pub struct SolveReport {
 /// Scratch buffers for the step; sized on first use, reused afterwards.
 #[derive(Clone, Debug)]
 pub struct Stepper {
+    /// The viscous matrix `H` alone (independent of `h`).
+    band_visc: SymBanded,
     band_free: SymBanded,
     rhs_free: Vec<f64>,
     h: f64,
@@ -74,12 +76,17 @@ pub struct Stepper {
     q_old: Vec<f64>,
     mass: Vec<f64>,
     free: Vec<bool>,
+    /// Whether `band` holds the factor of the last solve since `assemble`, and the
+    /// (sorted) unknowns it prescribed.
+    factor_valid: bool,
+    factor_ps: Vec<usize>,
     pub geom: Geometry,
 }
 
 impl Default for Stepper {
     fn default() -> Self {
         Stepper {
+            band_visc: SymBanded::new(0, DofMap::BANDWIDTH),
             band_free: SymBanded::new(0, DofMap::BANDWIDTH),
             rhs_free: Vec::new(),
             h: 0.0,
@@ -90,6 +97,8 @@ impl Default for Stepper {
             q_old: Vec::new(),
             mass: Vec::new(),
             free: Vec::new(),
+            factor_valid: false,
+            factor_ps: Vec::new(),
             geom: Geometry::default(),
         }
     }
@@ -117,14 +126,35 @@ impl Stepper {
     /// constraint; [`solve_assembled`](Self::solve_assembled) can then be called
     /// several times with different constraints (roll-back) without re-assembling.
     pub fn assemble(&mut self, model: &Model, th: &Thread, h: f64, inertia: bool) {
+        let n = th.dofs().len();
+        self.geom.update(th);
+        self.band_visc.reset(n);
+        model.assemble_viscous(th, &self.geom, &mut self.band_visc);
+        self.assemble_step(model, th, h, inertia);
+    }
+
+    /// [`assemble`](Self::assemble) for a new step length `h` at the same state
+    /// (positions, volumes and velocities unchanged since the last `assemble`, as
+    /// after a discarded solve): the viscous matrix, which does not depend on `h`,
+    /// is reused. Same result as `assemble`, bit for bit.
+    pub fn reassemble(&mut self, model: &Model, th: &Thread, h: f64) {
+        assert_eq!(
+            self.band_visc.order(),
+            th.dofs().len(),
+            "reassemble on a thread that changed since assemble"
+        );
+        self.assemble_step(model, th, h, self.inertia);
+    }
+
+    /// The `h`-dependent part of the assembly, on top of the viscous matrix.
+    fn assemble_step(&mut self, model: &Model, th: &Thread, h: f64, inertia: bool) {
         let d = th.dofs();
         let n = d.len();
         self.h = h;
         self.inertia = inertia;
-        self.geom.update(th);
+        self.factor_valid = false;
         let g = &self.geom;
-        self.band_free.reset(n);
-        model.assemble_viscous(th, g, &mut self.band_free);
+        self.band_free.copy_from(&self.band_visc);
         model.add_implicit_stiffness(th, g, h, &mut self.band_free);
         model.masses(th, &mut self.mass);
         th.pack_q(&mut self.q_old);
@@ -153,6 +183,13 @@ impl Stepper {
         th: &mut Thread,
         cons: &Constraints,
     ) -> Result<SolveReport> {
+        self.solve_velocities(th, cons)?;
+        Ok(self.report(model, th))
+    }
+
+    /// [`solve_assembled`](Self::solve_assembled) without the energy report (the
+    /// simulation loop does not use it): the same velocities.
+    pub fn solve_velocities(&mut self, th: &mut Thread, cons: &Constraints) -> Result<()> {
         let d = th.dofs();
         let n = d.len();
         assert_eq!(
@@ -160,17 +197,51 @@ impl Stepper {
             n,
             "solve_assembled on a thread that changed since assemble"
         );
-        let (h, inertia) = (self.h, self.inertia);
-        let g = &self.geom;
-        self.band.copy_from(&self.band_free);
+        // Roll-back re-solves the same matrix with a few more (or other) prescribed
+        // unknowns near the belt end. Prescribing `p` changes rows `p..` only, and row
+        // `i` of the Cholesky factor depends only on rows `0..=i`: the factor rows
+        // before the first prescribed unknown that differs from the previous solve's
+        // are kept (bit-identical to a full factorisation).
+        let mut ps: Vec<usize> = cons.fixed.iter().map(|c| c.0).collect();
+        ps.sort_unstable();
+        let r = if self.factor_valid && self.band.order() == n {
+            let common = ps
+                .iter()
+                .zip(&self.factor_ps)
+                .take_while(|(a, b)| a == b)
+                .count();
+            let next = |v: &[usize]| v.get(common).copied().unwrap_or(n);
+            next(&ps).min(next(&self.factor_ps))
+        } else {
+            0
+        };
+        self.factor_valid = false;
+        if r == 0 {
+            self.band.copy_from(&self.band_free);
+        } else {
+            self.band.copy_rows_from(&self.band_free, r);
+        }
         self.rhs.clone_from(&self.rhs_free);
         self.free.clear();
         self.free.resize(n, true);
+        let w = DofMap::BANDWIDTH;
         for &(p, v) in &cons.fixed {
-            self.band.prescribe(p, v, &mut self.rhs);
+            // `SymBanded::prescribe`, with its right-hand side update from the
+            // unconstrained matrix: `b -= A[:, p] v` over the not yet prescribed rows.
+            self.band.prescribe_rows(p, r);
+            if self.free[p] {
+                for i in p.saturating_sub(w)..=(p + w).min(n - 1) {
+                    if i != p && self.free[i] {
+                        self.rhs[i] -= self.band_free.get(i, p) * v;
+                    }
+                }
+            }
+            self.rhs[p] = v;
             self.free[p] = false;
         }
-        self.band.factor()?;
+        self.band.factor_from(r)?;
+        self.factor_valid = true;
+        self.factor_ps = ps;
         self.band.solve_in_place(&mut self.rhs);
         if self.rhs.iter().any(|v| !v.is_finite()) {
             return Err(StitchError::StepFailed {
@@ -178,6 +249,16 @@ impl Stepper {
                 cause: "non-finite velocity after the linear solve".into(),
             });
         }
+        th.unpack_q(&self.rhs);
+        Ok(())
+    }
+
+    /// The energy report of the last solve (its solution is `th`'s velocities).
+    fn report(&self, model: &Model, th: &Thread) -> SolveReport {
+        let d = th.dofs();
+        let n = d.len();
+        let (h, inertia) = (self.h, self.inertia);
+        let g = &self.geom;
         let q = &self.rhs;
         let mut rep = SolveReport {
             h,
@@ -209,8 +290,24 @@ impl Stepper {
                 rep.max_acceleration = rep.max_acceleration.max(dv2.sqrt() / h);
             }
         }
-        th.unpack_q(q);
-        Ok(rep)
+        rep
+    }
+
+    /// Force the constraint on unknown `p` exerts in the last solve,
+    /// `(A q - b)_p` with the unconstrained system of the last
+    /// [`assemble`](Self::assemble) and the solution `q` of the last
+    /// [`solve_assembled`](Self::solve_assembled). For a vertical velocity row,
+    /// positive means the constraint pushes the vertex up: released alone, the
+    /// vertex would move further down than prescribed.
+    pub fn reaction(&self, p: usize) -> f64 {
+        let q = &self.rhs;
+        let w = DofMap::BANDWIDTH;
+        let (lo, hi) = (p.saturating_sub(w), (p + w).min(q.len() - 1));
+        let mut f = -self.rhs_free[p];
+        for (k, qk) in q.iter().enumerate().take(hi + 1).skip(lo) {
+            f += self.band_free.get(p, k) * qk;
+        }
+        f
     }
 
     /// Generalised velocity at the start of the last step.
