@@ -4,7 +4,7 @@
 use crate::analysis::coiling::CoilingCurve;
 use crate::analysis::record::ContactRecord;
 use crate::io::{ensure_dir, write_json};
-use crate::plot::analysis::plot_trace;
+use crate::plot::analysis::{plot_trace, trace_span};
 use crate::plot::diagram::plot_phase_diagram;
 use crate::sweep::diagram::{self, Agreement, Example, Region};
 use crate::sweep::{self, Status, patterns};
@@ -98,10 +98,18 @@ pub fn run(a: &PhaseDiagramArgs) -> anyhow::Result<()> {
         let csv = sweep::job_dir(&a.dir, e).join("ramp/contact.csv");
         let rec = ContactRecord::read_csv(&csv)?;
         let i0 = rec.t.partition_point(|&t| t < ex.t_start - 1e-9);
+        let i1 = (i0 + window).min(rec.len());
+        let win = ContactRecord {
+            t: rec.t[i0..i1].to_vec(),
+            x: rec.x[i0..i1].to_vec(),
+            y: rec.y[i0..i1].to_vec(),
+            h: rec.h[i0..i1].to_vec(),
+            v: rec.v[i0..i1].to_vec(),
+        };
         plot_trace(
             &ex_dir.join(format!("{}.png", ex.label)),
-            &rec,
-            i0..(i0 + window).min(rec.len()),
+            &win,
+            trace_span(&win, window),
             &format!("{} at H = {:.3}, V = {:.4}", ex.label, ex.h, ex.v),
         )?;
     }
