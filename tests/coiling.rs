@@ -470,7 +470,11 @@ fn surface_tension_can_be_ramped_up() {
     )
     .unwrap();
     let res = runner::run(&sc, None, false).unwrap();
-    assert!((res.sim.model.gamma - 5e-3).abs() < 1.5e-4, "{}", res.sim.model.gamma);
+    assert!(
+        (res.sim.model.gamma - 5e-3).abs() < 1.5e-4,
+        "{}",
+        res.sim.model.gamma
+    );
     let e = Scenario::from_toml("[ramp]\ngamma_rate = -1.0\n", "x.toml")
         .unwrap_err()
         .to_string();

@@ -137,9 +137,19 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
     }
     // A directory locked by a live process is refused; a stale lock is taken over.
     std::fs::write(whole.join("sweep.lock"), format!("{} 1", hostname())).unwrap();
-    assert_eq!(run(&["sweep", TINY, "--out", whole.to_str().unwrap(), "--quiet"]), 2);
-    std::fs::write(whole.join("sweep.lock"), format!("{} 999999999", hostname())).unwrap();
-    assert_eq!(run(&["sweep", TINY, "--out", whole.to_str().unwrap(), "--quiet"]), 0);
+    assert_eq!(
+        run(&["sweep", TINY, "--out", whole.to_str().unwrap(), "--quiet"]),
+        2
+    );
+    std::fs::write(
+        whole.join("sweep.lock"),
+        format!("{} 999999999", hostname()),
+    )
+    .unwrap();
+    assert_eq!(
+        run(&["sweep", TINY, "--out", whole.to_str().unwrap(), "--quiet"]),
+        0
+    );
     assert!(!whole.join("sweep.lock").exists());
     // A different sweep in the same directory is refused.
     let other = whole.join("other.toml");
