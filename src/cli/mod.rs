@@ -61,7 +61,8 @@ pub struct DemoArgs {
 }
 
 /// The default job: steady coiling at H^ = 0.86 (the paper's start, 1000 time
-/// units) with all the outputs of `stitch run`, then the drawn-thread validation.
+/// units) with all the outputs of `stitch run`, the drawn-thread validation, and a
+/// small sweep (`sweeps/demo.toml`, built in) with its phase diagram.
 fn demo(a: &DemoArgs) -> anyhow::Result<()> {
     let coil_dir = a.out.join("coiling");
     crate::io::ensure_dir(&coil_dir)?;
@@ -70,7 +71,7 @@ fn demo(a: &DemoArgs) -> anyhow::Result<()> {
         "demo",
     )?;
     std::fs::write(coil_dir.join("config.toml"), toml::to_string(&sc)?)?;
-    println!("demo 1/2: steady coiling, H^ = 0.86, V^ = 0, Pi1 = 610, Pi2 = 0.37, Pi3 = 0");
+    println!("demo 1/3: steady coiling, H^ = 0.86, V^ = 0, Pi1 = 610, Pi2 = 0.37, Pi3 = 0");
     let res = crate::sim::runner::run(&sc, Some(&coil_dir), true)?;
     run::write_outputs(&sc, "demo", &coil_dir, &res)?;
     if let Some(f) = &res.stats.failure {
@@ -92,12 +93,37 @@ fn demo(a: &DemoArgs) -> anyhow::Result<()> {
             coil_dir.display()
         );
     }
-    println!("demo 2/2: drawn-thread validation");
+    println!("demo 2/3: drawn-thread validation");
     draw::run(&draw::DrawArgs {
         out: a.out.join("drawn"),
         vertices: 100,
         height: 2.0,
         transits: 6.0,
+    })?;
+    println!(
+        "demo 3/3: a small sweep (part of line AB, a belt-speed ramp at H^ = 0.86) and its \
+         phase diagram"
+    );
+    let mut cfg = crate::sweep::SweepConfig::from_toml(
+        include_str!("../../sweeps/demo.toml"),
+        "sweeps/demo.toml",
+    )?;
+    let curve = a.out.join("coiling_pi3_0.csv");
+    std::fs::write(&curve, include_str!("../../data/coiling_pi3_0.csv"))?;
+    cfg.coiling = Some(curve);
+    let dir = a.out.join("sweep");
+    crate::sweep::run_sweep(
+        &cfg,
+        &dir,
+        &crate::sweep::SweepOptions {
+            progress: true,
+            ..Default::default()
+        },
+    )?;
+    phase_diagram::run(&phase_diagram::PhaseDiagramArgs {
+        dir,
+        coiling: None,
+        compare: None,
     })
 }
 
