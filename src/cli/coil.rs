@@ -73,7 +73,24 @@ pub fn run(a: &CoilArgs) -> anyhow::Result<()> {
     };
     sc.numerics.h = a.h;
     sc.validate()?;
+    // With surface tension: settle without it, switch it on between t = 500 and 800.
+    let settle_gamma = if a.pi3 > 0.0 {
+        let gamma = sc.fluid.dimensionless()?.gamma;
+        sc.fluid.pi3 = 0.0;
+        if a.settle < 1000.0 {
+            return Err(crate::StitchError::invalid(
+                "--settle",
+                "must be at least 1000 with --pi3 > 0 (surface tension is switched on \
+                 between t = 500 and 800)",
+            )
+            .into());
+        }
+        Some((500.0, gamma / 300.0, gamma))
+    } else {
+        None
+    };
     let ramp = CoilRamp {
+        settle_gamma,
         from: a.from,
         to: a.to,
         rate: a.rate,
@@ -84,6 +101,7 @@ pub fn run(a: &CoilArgs) -> anyhow::Result<()> {
     ramp.validate()?;
     ensure_dir(&a.out)?;
     let mut sim = sc.build()?;
+    sc.fluid.pi3 = a.pi3; // recorded; the settling ramp brings gamma up to it
     let total = ((a.settle + 2.0 * (a.to - a.from) / a.rate) / a.h) as u64;
     let bar = if a.quiet {
         ProgressBar::hidden()

@@ -26,6 +26,9 @@ pub struct CoilRamp {
     pub spacing: f64,
     /// Turns per measurement window.
     pub periods: f64,
+    /// Surface tension switched on while settling: `(start time, d gamma/dt, gamma)`
+    /// (a vertical start with surface tension fails; see the README).
+    pub settle_gamma: Option<(f64, f64, f64)>,
 }
 
 impl CoilRamp {
@@ -136,6 +139,11 @@ pub fn run(
     sim.nozzle.velocity = Vec3::ZERO;
     let settle_steps = (ramp.settle / h).round() as u64;
     for k in 0..settle_steps {
+        if let Some((start, rate, max)) = ramp.settle_gamma
+            && sim.time >= start - 1e-9
+        {
+            sim.model.gamma = (sim.model.gamma + rate * h).min(max);
+        }
         if let Err(e) = sim.step() {
             res.failure = Some(e.to_string());
             return Ok(res);
