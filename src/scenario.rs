@@ -105,6 +105,9 @@ pub struct NumericsSpec {
     /// Emission length `l_e` (converged default 0.0025: half the paper's 0.86/172).
     pub emission_length: f64,
     /// Inflow edge length after an emission, in units of `l_e` (see `Nozzle`).
+    /// Default 3: the inflow edge then varies between 3 and 4 `l_e` (not 1 and 2),
+    /// which cuts the emission-frequency ripple of a dragged thread's contact point
+    /// 6-14x (`tests/coiling.rs`, README "Known limitations").
     pub top_fraction: f64,
     pub landing: Landing,
     pub capture: Capture,
@@ -131,7 +134,7 @@ impl Default for NumericsSpec {
         NumericsSpec {
             h: n.h,
             emission_length: 0.0025,
-            top_fraction: 1.0,
+            top_fraction: 3.0,
             landing: n.landing,
             capture: n.capture,
             max_captures: n.max_captures,
@@ -236,10 +239,10 @@ impl Scenario {
         positive("numerics.h", n.h)?;
         positive("numerics.emission_length", n.emission_length)?;
         positive("numerics.top_fraction", n.top_fraction)?;
-        if n.top_fraction > 1.0 {
+        if n.top_fraction > 8.0 {
             return Err(StitchError::invalid(
                 "numerics.top_fraction",
-                "must be at most 1",
+                "must be at most 8",
             ));
         }
         non_negative("numerics.l_far", n.l_far)?;

@@ -505,3 +505,47 @@ fn coil_with_surface_tension_switches_it_on_while_settling() {
     assert_eq!(stitch::cli::main_with_args(short), 2);
     std::fs::remove_dir_all(&out).ok();
 }
+
+/// Largest amplitude of `x(t)` (mean removed) at frequencies within 0.03 of `w0`.
+fn amplitude_near(t: &[f64], x: &[f64], w0: f64) -> f64 {
+    let n = x.len() as f64;
+    let m = x.iter().sum::<f64>() / n;
+    (0..=30)
+        .map(|k| {
+            let w = w0 - 0.03 + 0.002 * k as f64;
+            let (mut c, mut s) = (0.0, 0.0);
+            for (ti, xi) in t.iter().zip(x) {
+                c += (xi - m) * (w * ti).cos();
+                s += (xi - m) * (w * ti).sin();
+            }
+            2.0 * (c * c + s * s).sqrt() / n
+        })
+        .fold(0.0, f64::max)
+}
+
+/// A thread dragged by a fast belt (H^ = 1, V^ = 0.15) transmits the emission to its
+/// contact point. With an inflow edge varying between 1 and 2 emission lengths
+/// (`top_fraction = 1`) the contact point ripples at the emission frequency with an
+/// amplitude of ~1.5e-3; the default (3: between 3 and 4) cuts it more than 5x.
+#[test]
+fn the_emission_ripple_of_a_dragged_thread_is_small() {
+    let amp = |top: f64| {
+        let sc = Scenario::from_toml(
+            &format!(
+                "[setup]\nheight = 1.0\nbelt_speed = 0.15\nduration = 1.0\n[numerics]\n\
+                 jitter = 1e-6\ntop_fraction = {top}\n[output]\nsnapshot_every = 0.0\n"
+            ),
+            "test",
+        )
+        .unwrap();
+        let mut sim = sc.build().unwrap();
+        advance(&mut sim, 500.0);
+        let (t, x, _) = advance(&mut sim, 300.0);
+        let w_e = 2.0 * std::f64::consts::PI * sim.nozzle.u0 / sim.nozzle.emission_length;
+        amplitude_near(&t, &x, w_e)
+    };
+    let (old, new) = (amp(1.0), amp(3.0));
+    eprintln!("emission ripple: top_fraction 1: {old:.3e}, 3: {new:.3e}");
+    assert!(old > 5e-4, "top_fraction = 1: {old:.2e}");
+    assert!(new < old / 5.0, "top_fraction = 3: {new:.2e} against {old:.2e}");
+}
