@@ -277,6 +277,20 @@ fn landing_accelerations(landing: &str) -> (f64, f64) {
 /// 0.033 = 0.090 (2.3x, not met); active set (`landing = "active_set"`, which
 /// captures only the vertices the belt must push up, about one every step) 0.045
 /// minus 0.035 = 0.010 (21x). On the raw maxima the ratios are 2.0x and 5.4x.
+/// With the inflow edge between 3 and 4 emission lengths (`top_fraction` = 3, the
+/// default since): peaks 0.312 (projection), 0.061 (roll-back, 5.1x) and 0.0098
+/// (active set, 32x); raw maxima 0.336, 0.099 (3.4x), 0.041 (8.2x)
+/// (`print_landing_spikes_of_every_method`).
+/// Diagnostic: the three landing methods side by side (`--ignored --nocapture`).
+#[test]
+#[ignore]
+fn print_landing_spikes_of_every_method() {
+    for m in ["project", "roll_back", "active_set"] {
+        let (med, max) = landing_accelerations(m);
+        eprintln!("{m}: median {med:.3e} max {max:.3e} peak {:.3e}", max - med);
+    }
+}
+
 #[test]
 fn roll_back_removes_the_landing_acceleration_spikes() {
     let (pm, px) = landing_accelerations("project");
@@ -547,5 +561,48 @@ fn the_emission_ripple_of_a_dragged_thread_is_small() {
     let (old, new) = (amp(1.0), amp(3.0));
     eprintln!("emission ripple: top_fraction 1: {old:.3e}, 3: {new:.3e}");
     assert!(old > 5e-4, "top_fraction = 1: {old:.2e}");
-    assert!(new < old / 5.0, "top_fraction = 3: {new:.2e} against {old:.2e}");
+    assert!(
+        new < old / 5.0,
+        "top_fraction = 3: {new:.2e} against {old:.2e}"
+    );
+}
+
+/// Issue 3: at H^ = 1.3 the lower coiling branch is a clean circle. Reached by
+/// raising the nozzle from H^ = 1.0 (a vertical start at 1.3 may land on either
+/// branch), then held: radius scatter below 5% in every 10-period window. MEASURED
+/// over 2000 time units: Omega 1.1516, R 0.1038, scatter 2.1% on average, 2.9% at most
+/// (5.5% with the former `top_fraction` = 1, whose emission disturbance fed a slow
+/// modulation of the coil).
+#[test]
+fn the_lower_branch_at_h_1_3_is_a_clean_circle() {
+    let sc = Scenario::from_toml(
+        "[setup]\nheight = 1.0\nduration = 2355.0\n[ramp]\nheight_rate = 1.2739e-4\n\
+         [output]\nsnapshot_every = 0.0\ncheckpoint_every = 0.0\n",
+        "test",
+    )
+    .unwrap();
+    let mut sim = runner::run(&sc, None, false).unwrap().sim;
+    assert!((sim.height() - 1.3).abs() < 1e-3, "{}", sim.height());
+    sim.nozzle.velocity = stitch::math::Vec3::ZERO;
+    advance(&mut sim, 300.0);
+    let (t, x, y) = advance(&mut sim, 800.0);
+    let m = coil::measure(&t, &x, &y).expect("a coil");
+    assert!(
+        m.omega > 1.1 && m.omega < 1.2,
+        "lower branch: omega {}",
+        m.omega
+    );
+    let period = 2.0 * std::f64::consts::PI / m.omega;
+    let win = (10.0 * period / sim.numerics.h) as usize;
+    let mut k = 0;
+    while k + win <= t.len() {
+        let w = coil::measure(&t[k..k + win], &x[k..k + win], &y[k..k + win]).unwrap();
+        assert!(
+            w.radius_scatter < 0.05,
+            "scatter {} at t = {}",
+            w.radius_scatter,
+            t[k]
+        );
+        k += win / 2;
+    }
 }
