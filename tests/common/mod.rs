@@ -1,9 +1,12 @@
-//! Shared helpers of the integration tests: seeded random threads.
+//! Shared helpers of the integration tests: seeded random threads, scenarios and
+//! runs of the belt and coiling tests.
 #![allow(dead_code)]
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use stitch::math::Vec3;
+use stitch::scenario::Scenario;
+use stitch::sim::Simulation;
 use stitch::thread::Thread;
 
 pub fn rng(seed: u64) -> ChaCha8Rng {
@@ -55,4 +58,29 @@ pub fn rel_err(a: &[f64], b: &[f64]) -> f64 {
         .sqrt();
     let den: f64 = b.iter().map(|y| y * y).sum::<f64>().sqrt().max(1e-300);
     num / den
+}
+
+pub fn scenario(height: f64, landing: &str, duration: f64) -> Scenario {
+    Scenario::from_toml(
+        &format!(
+            "[setup]\nheight = {height}\nduration = {duration}\n[numerics]\nlanding = \"{landing}\"\n[output]\nsnapshot_every = 0.0\n"
+        ),
+        "test",
+    )
+    .unwrap()
+}
+
+/// Run `sim` for `time`, returning the contact samples (t, x, y).
+pub fn advance(sim: &mut Simulation, time: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let steps = (time / sim.numerics.h).round() as usize;
+    let (mut t, mut x, mut y) = (vec![], vec![], vec![]);
+    for _ in 0..steps {
+        sim.step().unwrap();
+        if let Some(c) = sim.contact() {
+            t.push(sim.time);
+            x.push(c.point.x());
+            y.push(c.point.y());
+        }
+    }
+    (t, x, y)
 }
