@@ -162,6 +162,43 @@ pub struct OmegaCInfo {
     pub branches: Vec<String>,
 }
 
+/// `Omega^_c` for the classifier and its description for `analysis.json`: a constant
+/// (`--omega-c`), a coiling curve read from `file` (`--coiling`), or unknown.
+pub fn omega_c_source(
+    constant: Option<f64>,
+    file: Option<&Path>,
+) -> Result<(super::coiling::OmegaC, OmegaCInfo)> {
+    use super::coiling::{CoilingCurve, OmegaC};
+    let mut info = OmegaCInfo {
+        source: "unknown".into(),
+        value: None,
+        file: None,
+        branches: vec![],
+    };
+    let oc = match (constant, file) {
+        (Some(w), _) => {
+            if !(w.is_finite() && w > 0.0) {
+                return Err(StitchError::invalid(
+                    "--omega-c",
+                    format!("{w} must be positive"),
+                ));
+            }
+            info.source = "constant".into();
+            info.value = Some(w);
+            OmegaC::Constant(w)
+        }
+        (None, Some(f)) => {
+            let c = CoilingCurve::read_csv(f)?;
+            info.source = "coiling".into();
+            info.file = Some(f.display().to_string());
+            info.branches = c.branches.iter().map(|b| b.direction.clone()).collect();
+            OmegaC::Curve(c)
+        }
+        (None, None) => OmegaC::Unknown,
+    };
+    Ok((oc, info))
+}
+
 /// Parameters recorded in `analysis.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ParamsOut {

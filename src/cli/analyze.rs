@@ -1,12 +1,10 @@
 //! `stitch analyze DIR`: sliding-window spectra, peaks and pattern labels of
 //! `DIR/contact.csv`.
 
-use crate::analysis::coiling::{CoilingCurve, OmegaC};
 use crate::analysis::portrait::varying_control;
 use crate::analysis::record::ContactRecord;
-use crate::analysis::report::{OmegaCInfo, analyze, write_json, write_spectra_csv};
+use crate::analysis::report::{analyze, omega_c_source, write_json, write_spectra_csv};
 use crate::analysis::{AnalysisParams, Rules};
-use crate::error::StitchError;
 use crate::plot::analysis::{plot_nozzle, plot_portrait, plot_spectra, plot_trace, trace_span};
 use clap::Args;
 use std::path::PathBuf;
@@ -74,46 +72,7 @@ pub fn run(a: AnalyzeArgs) -> anyhow::Result<()> {
         ..AnalysisParams::default()
     };
     params.validate()?;
-    let (oc, info) = match (a.omega_c, &a.coiling) {
-        (Some(w), _) => {
-            if !(w.is_finite() && w > 0.0) {
-                return Err(
-                    StitchError::invalid("--omega-c", format!("{w} must be positive")).into(),
-                );
-            }
-            (
-                OmegaC::Constant(w),
-                OmegaCInfo {
-                    source: "constant".into(),
-                    value: Some(w),
-                    file: None,
-                    branches: vec![],
-                },
-            )
-        }
-        (None, Some(f)) => {
-            let c = CoilingCurve::read_csv(f)?;
-            let branches = c.branches.iter().map(|b| b.direction.clone()).collect();
-            (
-                OmegaC::Curve(c),
-                OmegaCInfo {
-                    source: "coiling".into(),
-                    value: None,
-                    file: Some(f.display().to_string()),
-                    branches,
-                },
-            )
-        }
-        (None, None) => (
-            OmegaC::Unknown,
-            OmegaCInfo {
-                source: "unknown".into(),
-                value: None,
-                file: None,
-                branches: vec![],
-            },
-        ),
-    };
+    let (oc, info) = omega_c_source(a.omega_c, a.coiling.as_deref())?;
     let csv = a.dir.join("contact.csv");
     let rec = ContactRecord::read_csv(&csv)?;
     let (analysis, spectra) = analyze(&rec, &params, &oc, info, &csv.display().to_string())?;

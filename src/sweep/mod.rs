@@ -21,7 +21,7 @@ pub use config::{Job, Shard, SweepConfig, Vary};
 pub use job::{JobResult, Status};
 pub use patterns::PatternRow;
 
-use crate::analysis::coiling::{CoilingCurve, OmegaC};
+use crate::analysis::coiling::OmegaC;
 use crate::analysis::report::OmegaCInfo;
 use crate::error::{Result, StitchError};
 use crate::io::{ensure_dir, write_json};
@@ -62,30 +62,7 @@ pub struct SweepSummary {
 
 /// `Omega^_c` for classification from the sweep's coiling curve (if any).
 pub fn omega_c_of(cfg: &SweepConfig) -> Result<(OmegaC, OmegaCInfo)> {
-    Ok(match &cfg.coiling {
-        Some(f) => {
-            let c = CoilingCurve::read_csv(f)?;
-            let branches = c.branches.iter().map(|b| b.direction.clone()).collect();
-            (
-                OmegaC::Curve(c),
-                OmegaCInfo {
-                    source: "coiling".into(),
-                    value: None,
-                    file: Some(f.display().to_string()),
-                    branches,
-                },
-            )
-        }
-        None => (
-            OmegaC::Unknown,
-            OmegaCInfo {
-                source: "unknown".into(),
-                value: None,
-                file: None,
-                branches: vec![],
-            },
-        ),
-    })
+    crate::analysis::report::omega_c_source(None, cfg.coiling.as_deref())
 }
 
 /// A finished job: its result and its windows.
