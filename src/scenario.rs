@@ -192,6 +192,36 @@ pub struct Ramp {
     pub gamma_start: f64,
 }
 
+impl Ramp {
+    /// Surface tension after one step of length `h` that starts at `time`: raised by
+    /// `gamma_rate h` once `time >= gamma_start`, up to `gamma_max`.
+    pub fn gamma_after_step(&self, gamma: f64, time: f64, h: f64) -> f64 {
+        step_gamma(
+            gamma,
+            time,
+            h,
+            self.gamma_start,
+            self.gamma_rate,
+            self.gamma_max,
+        )
+    }
+}
+
+/// `gamma` after one step `h` at `time` of a ramp from `start` at `rate` up to `max`.
+pub fn step_gamma(gamma: f64, time: f64, h: f64, start: f64, rate: f64, max: f64) -> f64 {
+    if rate > 0.0 && time >= start - 1e-9 && gamma < max {
+        (gamma + rate * h).min(max)
+    } else {
+        gamma
+    }
+}
+
+/// When surface tension is deferred by [`Scenario::defer_surface_tension`] with its
+/// defaults: switched on from t = 500 (the vertical start has drained and coils) ...
+pub const DEFERRED_GAMMA_START: f64 = 500.0;
+/// ... over 300 time units.
+pub const DEFERRED_GAMMA_SPAN: f64 = 300.0;
+
 /// A complete scenario.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -320,6 +350,22 @@ impl Scenario {
         }
     }
 
+    /// Start without surface tension and switch the fluid's on from `start` at `rate`
+    /// (default: reached [`DEFERRED_GAMMA_SPAN`] after `start`): a vertical start with
+    /// surface tension fails (README, "Known limitations"). Returns the fluid's
+    /// `gamma^`. The fluid is left as given, except that its surface tension is zero.
+    pub fn defer_surface_tension(&mut self, start: f64, rate: Option<f64>) -> Result<f64> {
+        let gamma = self.fluid.dimensionless()?.gamma;
+        self.fluid.pi3 = 0.0;
+        if let Some(p) = self.fluid.physical.as_mut() {
+            p.gamma = 0.0;
+        }
+        self.ramp.gamma_start = start;
+        self.ramp.gamma_max = gamma;
+        self.ramp.gamma_rate = rate.unwrap_or(gamma / DEFERRED_GAMMA_SPAN);
+        Ok(gamma)
+    }
+
     /// Build the simulation: from the checkpoint if one is named, else vertical.
     pub fn build(&self) -> Result<Simulation> {
         self.validate()?;
@@ -337,5 +383,36 @@ impl Scenario {
             self.sim_numerics(),
             self.model(),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deferred_surface_tension_starts_at_zero_and_reaches_the_fluids() {
+        let mut sc = Scenario {
+            fluid: FluidSpec::from_groups(610.0, 0.37, 1.84),
+            ..Scenario::default()
+        };
+        let g = sc
+            .defer_surface_tension(DEFERRED_GAMMA_START, None)
+            .unwrap();
+        assert!((g - 1.2026e-3).abs() < 1e-6, "{g}");
+        assert_eq!(sc.fluid.pi3, 0.0);
+        assert_eq!(sc.fluid.dimensionless().unwrap().gamma, 0.0);
+        let (mut gamma, mut t, h) = (0.0, 0.0, 0.1);
+        while t < DEFERRED_GAMMA_START + DEFERRED_GAMMA_SPAN + 1.0 {
+            let before = gamma;
+            gamma = sc.ramp.gamma_after_step(gamma, t, h);
+            if t < DEFERRED_GAMMA_START - 1e-6 {
+                assert_eq!(gamma, 0.0, "t = {t}");
+            } else {
+                assert!(gamma >= before && gamma <= g);
+            }
+            t += h;
+        }
+        assert_eq!(gamma, g, "reached after {DEFERRED_GAMMA_SPAN} time units");
     }
 }

@@ -160,6 +160,21 @@ fn bad_scenarios_name_the_field() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("bounce"), "{e}");
+    for (toml, field) in [
+        (
+            "[numerics]\ntop_fraction = 9.0\n",
+            "`numerics.top_fraction`",
+        ),
+        (
+            "[numerics]\ntop_fraction = 0.0\n",
+            "`numerics.top_fraction`",
+        ),
+        ("[ramp]\ngamma_start = nan\n", "`ramp.gamma_start`"),
+        ("[numerics]\njitter = -1e-6\n", "`numerics.jitter`"),
+    ] {
+        let e = Scenario::from_toml(toml, "x.toml").unwrap_err().to_string();
+        assert!(e.contains(field), "{toml}: {e}");
+    }
 }
 
 /// Write `toml` to a scenario file in a fresh temporary directory, run

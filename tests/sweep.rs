@@ -178,6 +178,8 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
         ]),
         2
     );
+    let w = whole.to_str().unwrap();
+    assert_eq!(run(&["sweep", TINY, "--out", w, "--jitter=-1e-6"]), 2);
     std::fs::remove_dir_all(&whole).ok();
 }
 

@@ -2,7 +2,7 @@
 
 use crate::io::{Provenance, ensure_dir, npy, write_csv, write_json};
 use crate::plot::lines::{Series, xy_plot};
-use crate::scenario::{FluidSpec, Scenario, Setup};
+use crate::scenario::{DEFERRED_GAMMA_START, FluidSpec, Scenario, Setup};
 use crate::sim::ramp::{self, CoilRamp};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -75,8 +75,6 @@ pub fn run(a: &CoilArgs) -> anyhow::Result<()> {
     sc.validate()?;
     // With surface tension: settle without it, switch it on between t = 500 and 800.
     let settle_gamma = if a.pi3 > 0.0 {
-        let gamma = sc.fluid.dimensionless()?.gamma;
-        sc.fluid.pi3 = 0.0;
         if a.settle < 1000.0 {
             return Err(crate::StitchError::invalid(
                 "--settle",
@@ -85,7 +83,8 @@ pub fn run(a: &CoilArgs) -> anyhow::Result<()> {
             )
             .into());
         }
-        Some((500.0, gamma / 300.0, gamma))
+        sc.defer_surface_tension(DEFERRED_GAMMA_START, None)?;
+        Some((sc.ramp.gamma_start, sc.ramp.gamma_rate, sc.ramp.gamma_max))
     } else {
         None
     };

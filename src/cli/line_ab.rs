@@ -5,7 +5,7 @@
 use super::analyze::{self, AnalyzeArgs};
 use super::run::write_outputs;
 use crate::io::ensure_dir;
-use crate::scenario::{FluidSpec, Scenario, Setup};
+use crate::scenario::{DEFERRED_GAMMA_START, FluidSpec, Scenario, Setup};
 use crate::sim::runner;
 use clap::Args;
 use std::path::PathBuf;
@@ -45,13 +45,7 @@ pub fn run(a: &LineAbArgs) -> anyhow::Result<()> {
     };
     settle.numerics.jitter = a.jitter;
     if a.pi3 > 0.0 {
-        // A vertical start with surface tension fails: settle without it, then switch
-        // it on gradually once the thread coils (gamma^ reached at t = 800).
-        let gamma = settle.fluid.dimensionless()?.gamma;
-        settle.fluid.pi3 = 0.0;
-        settle.ramp.gamma_start = 500.0;
-        settle.ramp.gamma_max = gamma;
-        settle.ramp.gamma_rate = gamma / 300.0;
+        settle.defer_surface_tension(DEFERRED_GAMMA_START, None)?;
     }
     settle.output.snapshot_every = 0.0;
     settle.output.checkpoint_every = 500.0;

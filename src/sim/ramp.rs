@@ -9,6 +9,7 @@ use super::runner::sample;
 use crate::analysis::{ContactRecord, coil};
 use crate::error::{Result, StitchError};
 use crate::math::Vec3;
+use crate::scenario::step_gamma;
 use indicatif::ProgressBar;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -139,10 +140,8 @@ pub fn run(
     sim.nozzle.velocity = Vec3::ZERO;
     let settle_steps = (ramp.settle / h).round() as u64;
     for k in 0..settle_steps {
-        if let Some((start, rate, max)) = ramp.settle_gamma
-            && sim.time >= start - 1e-9
-        {
-            sim.model.gamma = (sim.model.gamma + rate * h).min(max);
+        if let Some((start, rate, max)) = ramp.settle_gamma {
+            sim.model.gamma = step_gamma(sim.model.gamma, sim.time, h, start, rate, max);
         }
         if let Err(e) = sim.step() {
             res.failure = Some(e.to_string());

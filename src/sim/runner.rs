@@ -171,12 +171,7 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
         }
         sim.nozzle.velocity = crate::math::Vec3::EZ * sc.ramp.height_rate;
         sim.belt.speed += sc.ramp.belt_rate * h;
-        if sc.ramp.gamma_rate > 0.0
-            && sim.time >= sc.ramp.gamma_start - 1e-9
-            && sim.model.gamma < sc.ramp.gamma_max
-        {
-            sim.model.gamma = (sim.model.gamma + sc.ramp.gamma_rate * h).min(sc.ramp.gamma_max);
-        }
+        sim.model.gamma = sc.ramp.gamma_after_step(sim.model.gamma, sim.time, h);
         match sim.step() {
             Ok(r) => {
                 stats.steps += 1;

@@ -268,13 +268,7 @@ impl SweepConfig {
         sc.setup.duration = self.settle;
         sc.ramp = Default::default();
         if self.settle_gamma_rate > 0.0 {
-            sc.ramp.gamma_max = self.base.fluid.dimensionless()?.gamma;
-            sc.ramp.gamma_rate = self.settle_gamma_rate;
-            sc.ramp.gamma_start = self.settle_gamma_start;
-            sc.fluid.pi3 = 0.0;
-            if let Some(p) = sc.fluid.physical.as_mut() {
-                p.gamma = 0.0;
-            }
+            sc.defer_surface_tension(self.settle_gamma_start, Some(self.settle_gamma_rate))?;
         }
         sc.validate()?;
         Ok(sc)
@@ -381,6 +375,17 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("settle"), "{e}");
+        let late = TOML
+            .replace(
+                "settle = 100.0",
+                "settle = 100.0\nsettle_gamma_rate = 1e-6\nsettle_gamma_start = 50.0",
+            )
+            .replace("[base]", "[base]\nfluid = { pi3 = 1.84 }");
+        let e = SweepConfig::from_toml(&late, "t").unwrap_err().to_string();
+        assert!(
+            e.contains("settle_gamma_rate") && e.contains("later than settle"),
+            "{e}"
+        );
         let e = SweepConfig::from_toml(&format!("{TOML}bogus = 1\n"), "t")
             .unwrap_err()
             .to_string();
