@@ -178,8 +178,13 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
         ]),
         2
     );
-    let w = whole.to_str().unwrap();
+    let fresh = tmp("badjitter");
+    let w = fresh.to_str().unwrap();
     assert_eq!(run(&["sweep", TINY, "--out", w, "--jitter=-1e-6"]), 2);
+    assert!(
+        !fresh.exists(),
+        "a bad --jitter is refused before anything is written"
+    );
     std::fs::remove_dir_all(&whole).ok();
 }
 
