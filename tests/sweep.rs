@@ -128,6 +128,16 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
         assert_eq!(s["missing"].as_array().unwrap().len(), 3, "budget {budget}");
         assert_eq!(run(&["sweep", TINY, "--out", ds, "--quiet"]), 0);
         assert_eq!(table(&d), table(&whole), "budget {budget}");
+        // The record saved piecewise with the checkpoints is the uninterrupted one.
+        for j in ["job-000-h-at-0.02", "job-001-h-at-0.04", "job-002-v-at-0.5"] {
+            let rec = |root: &Path| {
+                std::fs::read_to_string(root.join("jobs").join(j).join("ramp/contact.csv")).unwrap()
+            };
+            assert!(
+                rec(&d) == rec(&whole),
+                "budget {budget}: {j}/ramp/contact.csv differs"
+            );
+        }
         let r: serde_json::Value = serde_json::from_str(
             &std::fs::read_to_string(d.join("jobs/job-000-h-at-0.02/result.json")).unwrap(),
         )

@@ -207,13 +207,27 @@ impl ContactRecord {
 
     /// Write the record as CSV (header `t,x,y,h,v`, shortest round-trip decimals).
     pub fn write_csv(&self, path: impl AsRef<Path>) -> Result<()> {
+        self.append_csv(path, 0)
+    }
+
+    /// Write samples `from..` to `path`: the whole file (header included) when `from`
+    /// is 0, else appended to a file that holds the first `from` samples. Lets a run
+    /// save its record with every checkpoint without rewriting what is already saved.
+    pub fn append_csv(&self, path: impl AsRef<Path>, from: usize) -> Result<()> {
         let path = path.as_ref();
         self.validate()?;
-        let file = std::fs::File::create(path).map_err(|e| StitchError::io(path, e))?;
+        let file = if from == 0 {
+            std::fs::File::create(path)
+        } else {
+            std::fs::OpenOptions::new().append(true).open(path)
+        }
+        .map_err(|e| StitchError::io(path, e))?;
         let mut w = BufWriter::new(file);
         let io = |e| StitchError::io(path, e);
-        writeln!(w, "{}", COLUMNS.join(",")).map_err(io)?;
-        for i in 0..self.len() {
+        if from == 0 {
+            writeln!(w, "{}", COLUMNS.join(",")).map_err(io)?;
+        }
+        for i in from..self.len() {
             writeln!(
                 w,
                 "{},{},{},{},{}",

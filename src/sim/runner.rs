@@ -79,8 +79,10 @@ pub struct RunOptions<'a> {
     pub end_time: Option<f64>,
     /// Samples recorded before this run (a resumed phase's record so far).
     pub record: ContactRecord,
-    /// Also write the record so far as `contact.csv` with every checkpoint (before
-    /// the checkpoint, so a resumed run finds a record at least as long).
+    /// Also save the record as `out/contact.csv` with every checkpoint (appending
+    /// the samples since the last one, before the checkpoint, so a resumed run finds a
+    /// record at least as long). `contact.csv` must then hold exactly `record`'s
+    /// samples when the run starts (none: it is created).
     pub record_with_checkpoint: bool,
     /// Stop after this many steps, as an interruption would (tests of resumption).
     pub step_budget: Option<u64>,
@@ -134,15 +136,15 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
                 .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
     }
-    let save_cp = |sim: &Simulation, rec: &ContactRecord, cp: &Path| -> Result<()> {
+    // Samples already in `contact.csv` (record_with_checkpoint).
+    let mut saved = rec.len();
+    let mut save_cp = |sim: &Simulation, rec: &ContactRecord, cp: &Path| -> Result<()> {
         if opts.record_with_checkpoint
             && let Some(dir) = out
-            && !rec.is_empty()
+            && rec.len() > saved
         {
-            let tmp = dir.join("contact.csv.tmp");
-            rec.write_csv(&tmp)?;
-            let dst = dir.join("contact.csv");
-            std::fs::rename(&tmp, &dst).map_err(|e| crate::error::StitchError::io(&dst, e))?;
+            rec.append_csv(dir.join("contact.csv"), saved)?;
+            saved = rec.len();
         }
         checkpoint::save(sim, cp)
     };

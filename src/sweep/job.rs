@@ -116,6 +116,14 @@ fn phase(
                     rec.push(full.t[i], full.x[i], full.y[i], full.h[i], full.v[i]);
                 }
             }
+            // The runner appends to the file: cut it at the checkpoint too.
+            if rec.len() < full.len() {
+                if rec.is_empty() {
+                    std::fs::remove_file(&csv).map_err(|e| StitchError::io(&csv, e))?;
+                } else {
+                    rec.write_csv(&csv)?;
+                }
+            }
         }
         (sim, rec, info.end_time, true)
     } else {
@@ -147,7 +155,9 @@ fn phase(
     };
     let interrupted = budget.is_some_and(|b| b == 0) && res.sim.time < end - 1e-6;
     if !interrupted {
-        if keep_record && !res.record.is_empty() {
+        // A finished run saved its whole record with its last checkpoint; a failed one
+        // stopped at its last good checkpoint, so its record is written here.
+        if keep_record && done.stats.failure.is_some() && !res.record.is_empty() {
             res.record.write_csv(dir.join("contact.csv"))?;
         }
         write_json(&done_path, &done)?;
