@@ -71,13 +71,9 @@ impl CoilingCurve {
         let perr = |line: usize, reason: String| crate::io::line_error(name, line, reason);
         let mut cols: Option<(usize, usize, Option<usize>, usize)> = None;
         let mut branches: Vec<Branch> = Vec::new();
-        for (i, line) in reader.lines().enumerate() {
-            let lineno = i + 1;
-            let line = line.map_err(|e| perr(lineno, format!("cannot read: {e}")))?;
-            let line = line.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
+        for item in crate::io::data_lines(reader, name) {
+            let (lineno, line) = item?;
+            let line = line.as_str();
             let fields: Vec<&str> = line.split(',').map(str::trim).collect();
             let Some((ih, iw, id, nf)) = cols else {
                 let find = |c: &str| fields.iter().position(|f| *f == c);

@@ -135,13 +135,9 @@ impl ContactRecord {
         let mut rec = ContactRecord::default();
         let mut index: Option<[usize; 5]> = None;
         let mut ncols = 0;
-        for (i, line) in reader.lines().enumerate() {
-            let lineno = i + 1;
-            let line = line.map_err(|e| perr(lineno, format!("cannot read: {e}")))?;
-            let line = line.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
+        for item in crate::io::data_lines(reader, name) {
+            let (lineno, line) = item?;
+            let line = line.as_str();
             let fields: Vec<&str> = line.split(',').map(str::trim).collect();
             let Some(idx) = index else {
                 let mut idx = [usize::MAX; 5];

@@ -23,6 +23,24 @@ pub fn line_error(name: &str, line: usize, reason: String) -> StitchError {
     }
 }
 
+/// The data lines of a CSV text: `(1-based line number, trimmed line)`, skipping
+/// blank lines and `#` comments; a read error names the file and line.
+pub fn data_lines<R: std::io::BufRead>(
+    reader: R,
+    name: &str,
+) -> impl Iterator<Item = Result<(usize, String)>> {
+    reader
+        .lines()
+        .enumerate()
+        .filter_map(move |(i, line)| match line {
+            Err(e) => Some(Err(line_error(name, i + 1, format!("cannot read: {e}")))),
+            Ok(l) => {
+                let t = l.trim();
+                (!t.is_empty() && !t.starts_with('#')).then(|| Ok((i + 1, t.to_string())))
+            }
+        })
+}
+
 /// Create `dir` (and parents).
 pub fn ensure_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| StitchError::io(dir, e))

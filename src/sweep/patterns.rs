@@ -11,7 +11,7 @@ use crate::analysis::Label;
 use crate::analysis::report::Analysis;
 use crate::error::{Result, StitchError};
 use crate::io::{line_error, open_reader};
-use std::io::{BufRead, BufWriter, Write};
+use std::io::{BufWriter, Write};
 use std::path::Path;
 
 /// The header of `patterns.csv`.
@@ -90,13 +90,13 @@ pub fn write_rows(path: &Path, rows: &[PatternRow]) -> Result<()> {
 /// Read a table written by [`write_rows`].
 pub fn read_rows(path: &Path) -> Result<Vec<PatternRow>> {
     let name = path.display().to_string();
-    let mut lines = open_reader(path)?.lines();
+    let mut lines = crate::io::data_lines(open_reader(path)?, &name);
     let header = lines
         .next()
-        .transpose()
-        .map_err(|e| StitchError::io(path, e))?
+        .transpose()?
+        .map(|(_, h)| h)
         .unwrap_or_default();
-    if header.trim() != HEADER {
+    if header != HEADER {
         return Err(line_error(
             &name,
             1,
@@ -104,12 +104,8 @@ pub fn read_rows(path: &Path) -> Result<Vec<PatternRow>> {
         ));
     }
     let mut rows = Vec::new();
-    for (i, line) in lines.enumerate() {
-        let line = line.map_err(|e| StitchError::io(path, e))?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let n = i + 2;
+    for item in lines {
+        let (n, line) = item?;
         let f: Vec<&str> = line.split(',').collect();
         if f.len() != 9 {
             return Err(line_error(
