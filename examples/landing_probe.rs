@@ -1,6 +1,6 @@
 //! Diagnostic: which of the lowest free vertices carries the largest acceleration
 //! (by rank from the belt), and whether a capture preceded the step.
-//! `cargo run --release --example landing_probe -- [roll_back|active_set|project] [extra numerics toml]`
+//! `cargo run --release --example landing_probe -- [roll_back|roll_back_greedy|project] [extra numerics toml]`
 use stitch::scenario::Scenario;
 
 fn main() {

@@ -1,4 +1,4 @@
-//! The command line: outputs of `draw`, one-line errors with exit code 2.
+//! The command line: outputs of `draw` and `converge`, one-line errors with exit code 2.
 
 use stitch::cli::main_with_args;
 
@@ -35,6 +35,57 @@ fn draw_writes_profile_summary_and_plot() {
     }
     let png = std::fs::read(dir.join("profile.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `stitch converge`: one row per case, the default's changes zero, every case
+/// coiling (a short run at H^ = 0.5; the tables of the README use 1500 time units).
+#[test]
+fn converge_writes_one_row_per_case() {
+    let dir = std::env::temp_dir().join(format!("stitch-converge-{}", std::process::id()));
+    let out = dir.to_str().unwrap();
+    assert_eq!(
+        run(&[
+            "converge",
+            "--height",
+            "0.5",
+            "--duration",
+            "300",
+            "--out",
+            out
+        ]),
+        0
+    );
+    let csv = std::fs::read_to_string(dir.join("converge.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let cases: Vec<&str> = rows.iter().map(|r| r[0]).collect();
+    assert_eq!(
+        cases,
+        [
+            "default",
+            "h/2",
+            "edge lengths/2",
+            "emission length/2",
+            "all lengths/2"
+        ]
+    );
+    assert_eq!((rows[0][8], rows[0][9]), ("0.00000", "0.00000"));
+    for r in &rows {
+        let omega: f64 = r[5].parse().unwrap();
+        let change: f64 = r[8].parse().unwrap();
+        assert!((0.3..0.45).contains(&omega), "{r:?}");
+        assert!(change.abs() < 0.02, "{r:?}");
+    }
+    // h and the lengths are those of each case.
+    assert_eq!(rows[1][1], "0.05");
+    assert_eq!(
+        (rows[4][2], rows[4][3], rows[4][4]),
+        ("0.00125", "0.0025", "0.0025")
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

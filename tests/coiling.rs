@@ -404,33 +404,45 @@ fn amplitude_near(t: &[f64], x: &[f64], w0: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// A thread dragged by a fast belt (H^ = 1, V^ = 0.15) transmits the emission to its
-/// contact point. With an inflow edge varying between 1 and 2 emission lengths
-/// (`top_fraction = 1`) the contact point ripples at the emission frequency with an
-/// amplitude of ~1.5e-3; the default (3: between 3 and 4) cuts it more than 5x.
+/// A thread dragged by a fast belt (H^ = 1, V^ = 0.15) is a catenary whose contact
+/// point ripples at the emission frequency (the emission rate counted at the
+/// nozzle, 2.62 with the defaults: the inflow edge's lower end moves faster than the
+/// exit speed U0, so it is not 2 pi U0 / l_e = 2.09). The ripple is a numerical
+/// artefact: halving the emission length (the nominal edge lengths kept) moves the
+/// emission frequency to 4.66 and cuts the ripple. MEASURED over t = 1500–2100:
+/// 1.38e-3 with the defaults, 1.0e-4 with l_e / 2 (14x); with `top_fraction` = 1,
+/// 1.8e-3 to 2.6e-3 at 2.30 over 300-unit windows from t = 1500 to 2400
+/// (`print_dragged_ripple`). It grows over the first 2000 time units while the
+/// catenary settles.
 #[test]
-fn the_emission_ripple_of_a_dragged_thread_is_small() {
-    let amp = |top: f64| {
+fn the_emission_ripple_of_a_dragged_thread_shrinks_with_the_emission_length() {
+    let amp = |extra: &str| {
         let sc = Scenario::from_toml(
             &format!(
                 "[setup]\nheight = 1.0\nbelt_speed = 0.15\nduration = 1.0\n[numerics]\n\
-                 jitter = 1e-6\ntop_fraction = {top}\n[output]\nsnapshot_every = 0.0\n"
+                 jitter = 1e-6\n{extra}\n[output]\nsnapshot_every = 0.0\n"
             ),
             "test",
         )
         .unwrap();
         let mut sim = sc.build().unwrap();
-        advance(&mut sim, 500.0);
-        let (t, x, _) = advance(&mut sim, 300.0);
-        let w_e = 2.0 * std::f64::consts::PI * sim.nozzle.u0 / sim.nozzle.emission_length;
-        amplitude_near(&t, &x, w_e)
+        advance(&mut sim, 1500.0);
+        let e0 = sim.nozzle.emissions;
+        let (t, x, _) = advance(&mut sim, 600.0);
+        let w_e = 2.0 * std::f64::consts::PI * (sim.nozzle.emissions - e0) as f64 / 600.0;
+        (w_e, amplitude_near(&t, &x, w_e))
     };
-    let (old, new) = (amp(1.0), amp(3.0));
-    eprintln!("emission ripple: top_fraction 1: {old:.3e}, 3: {new:.3e}");
-    assert!(old > 5e-4, "top_fraction = 1: {old:.2e}");
+    let (w1, a1) = amp("");
+    let (w2, a2) = amp("emission_length = 0.00125\nl_far = 0.005");
+    eprintln!("emission ripple: {a1:.3e} at {w1:.3}; emission length / 2: {a2:.3e} at {w2:.3}");
+    assert!(w2 > 1.5 * w1, "emission frequencies {w1} and {w2}");
     assert!(
-        new < old / 5.0,
-        "top_fraction = 3: {new:.2e} against {old:.2e}"
+        a1 > 5e-4,
+        "the default's ripple {a1:.2e}: the measurement sees nothing"
+    );
+    assert!(
+        a2 < a1 / 3.0,
+        "emission length / 2: {a2:.2e} against {a1:.2e}"
     );
 }
 
@@ -471,5 +483,38 @@ fn the_lower_branch_at_h_1_3_is_a_clean_circle() {
             t[k]
         );
         k += win / 2;
+    }
+}
+
+/// Diagnostic (`--ignored --nocapture`, environment `TOP` = top_fraction): the
+/// contact-point ripple of a thread dragged at H^ = 1, V^ = 0.15, window by window.
+#[test]
+#[ignore]
+fn print_dragged_ripple() {
+    let top: f64 = std::env::var("TOP")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(3.0);
+    let extra = std::env::var("NUMERICS")
+        .unwrap_or_default()
+        .replace(';', "\n");
+    let sc = Scenario::from_toml(
+        &format!("[setup]\nheight = 1.0\nbelt_speed = 0.15\nduration = 1.0\n[numerics]\njitter = 1e-6\ntop_fraction = {top}\n{extra}\n[output]\nsnapshot_every = 0.0\n"),
+        "test",
+    )
+    .unwrap();
+    let mut sim = sc.build().unwrap();
+    let w_u0 = 2.0 * std::f64::consts::PI * sim.nozzle.u0 / sim.nozzle.emission_length;
+    for _ in 0..8 {
+        let e0 = sim.nozzle.emissions;
+        let (t, x, _) = advance(&mut sim, 300.0);
+        let rate = 2.0 * std::f64::consts::PI * (sim.nozzle.emissions - e0) as f64 / 300.0;
+        let n = x.len() as f64;
+        let m = x.iter().sum::<f64>() / n;
+        let sd = (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / n).sqrt();
+        println!(
+            "top {top} t {:.0}: 2 pi U0/l_e {w_u0:.4} emission rate {rate:.4} amp near it {:.2e} std_x {sd:.2e}",
+            t[0],
+            amplitude_near(&t, &x, rate),
+        );
     }
 }

@@ -30,28 +30,24 @@ fn landing_accelerations(landing: &str) -> (f64, f64) {
 /// rotating frame; and each landed vertex moves the thread's clamped end by one
 /// edge, so the acceleration of the lowest free vertices over one step is
 /// quantised, ~0.03 per vertex landed in that step. The median over the steps is
-/// that steady level (0.031 to 0.035 with every method); a spike is the excess of
-/// an acceleration over it, and the peak is max minus median. MEASURED (peak =
-/// max minus median): projection 0.241 minus 0.031 = 0.210; roll-back
-/// (`landing = "roll_back"`, the default, which captures every vertex the trial
-/// solve sends below the belt, in bursts of 2 or 3 every other step) 0.123 minus
-/// 0.033 = 0.090 (2.3x, not met); active set (`landing = "active_set"`, which
-/// captures only the vertices the belt must push up, about one every step) 0.045
-/// minus 0.035 = 0.010 (21x). On the raw maxima the ratios are 2.0x and 5.4x.
-/// With the inflow edge between 3 and 4 emission lengths (`top_fraction` = 3, the
-/// default since): peaks 0.312 (projection), 0.061 (roll-back, 5.1x) and 0.0098
-/// (active set, 32x); raw maxima 0.336, 0.099 (3.4x), 0.041 (8.2x)
-/// (`print_landing_spikes_of_every_method`).
+/// that steady level (0.024 to 0.038 with every method); a spike is the excess of
+/// an acceleration over it, and the peak is max minus median. MEASURED at h = 0.1
+/// (`print_landing_spikes_of_every_method`): projection 0.336 minus 0.024 = 0.312;
+/// roll-back (the default, which captures only the vertices the belt must push up,
+/// about one every step) 0.041 minus 0.031 = 0.0098 (32x); greedy roll-back
+/// (`landing = "roll_back_greedy"`, which captures every vertex the trial solve
+/// sends below the belt, in bursts of 2 or 3 every other step) 0.099 minus 0.038
+/// = 0.061 (5.1x). On the raw maxima the ratios are 8.2x and 3.4x.
 #[test]
 fn roll_back_removes_the_landing_acceleration_spikes() {
     let (pm, px) = landing_accelerations("project");
-    let (am, ax) = landing_accelerations("active_set");
+    let (am, ax) = landing_accelerations("roll_back");
     eprintln!(
-        "lowest free vertices: projection median {pm:.3e} max {px:.3e}; active set median {am:.3e} max {ax:.3e}"
+        "lowest free vertices: projection median {pm:.3e} max {px:.3e}; roll-back median {am:.3e} max {ax:.3e}"
     );
     assert!(
         px - pm > 10.0 * (ax - am),
-        "peak above the steady level: active set {:e} vs projection {:e}",
+        "peak above the steady level: roll-back {:e} vs projection {:e}",
         ax - am,
         px - pm
     );
@@ -61,7 +57,7 @@ fn roll_back_removes_the_landing_acceleration_spikes() {
 #[test]
 #[ignore]
 fn print_landing_spikes_of_every_method() {
-    for m in ["project", "roll_back", "active_set"] {
+    for m in ["project", "roll_back", "roll_back_greedy"] {
         let (med, max) = landing_accelerations(m);
         eprintln!("{m}: median {med:.3e} max {max:.3e} peak {:.3e}", max - med);
     }
@@ -88,7 +84,7 @@ fn print_turn_frequencies() {
 #[test]
 #[ignore]
 fn print_acceleration_statistics() {
-    for landing in ["roll_back", "active_set", "project"] {
+    for landing in ["roll_back", "roll_back_greedy", "project"] {
         let mut sim = scenario(0.86, landing, 1.0).build().unwrap();
         if let Ok(m) = std::env::var("MAXCAP") {
             sim.numerics.max_captures = m.parse().unwrap();
@@ -130,4 +126,46 @@ fn print_acceleration_statistics() {
             );
         }
     }
+}
+
+/// Diagnostic (`--ignored --nocapture`; environment `LANDING`, `H`, `HEIGHT`,
+/// `MAXCAP`): Omega and R over t = 1033–1500 and the landing accelerations over
+/// 100 time units after t = 700, for one landing method and time step.
+#[test]
+#[ignore]
+fn explore_landing() {
+    let landing = std::env::var("LANDING").unwrap_or("roll_back".into());
+    let height: f64 = std::env::var("HEIGHT")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(0.86);
+    let mut sim = scenario(height, &landing, 1.0).build().unwrap();
+    if let Ok(v) = std::env::var("H") {
+        sim.numerics.h = v.parse().unwrap();
+    }
+    if let Ok(m) = std::env::var("MAXCAP") {
+        sim.numerics.max_captures = m.parse().unwrap();
+    }
+    let h = sim.numerics.h;
+    let t0 = std::time::Instant::now();
+    advance(&mut sim, 700.0);
+    let n = (100.0 / h).round() as usize;
+    let reps: Vec<_> = (0..n).map(|_| sim.step().unwrap()).collect();
+    let mut a: Vec<f64> = reps.iter().map(|r| r.max_low_acceleration).collect();
+    a.sort_by(|p, q| p.partial_cmp(q).unwrap());
+    let caps: u32 = reps.iter().map(|r| r.captures).sum();
+    let rbs: u32 = reps.iter().map(|r| r.rollbacks).sum();
+    let subs: u32 = reps.iter().map(|r| r.substeps).sum();
+    let (t, x, y) = advance(&mut sim, 700.0);
+    let k = t.len() / 3;
+    let m = coil::measure(&t[k..], &x[k..], &y[k..]).unwrap();
+    println!(
+        "{landing} h={h} H={height}: omega {:.5} R {:.5} | acc median {:.3e} p99 {:.3e} max {:.3e} peak {:.3e} | caps {caps} rb {rbs} subs {subs} steps {n} | {:.1}s",
+        m.omega,
+        m.radius,
+        a[n / 2],
+        a[n * 99 / 100],
+        a[n - 1],
+        a[n - 1] - a[n / 2],
+        t0.elapsed().as_secs_f64()
+    );
 }

@@ -4,9 +4,11 @@
 //! Decision, in order:
 //!
 //! 1. **catenary** if the contact point is at rest: the standard deviations of x and y
-//!    over the window are both below [`Rules::rest_amplitude`], or the spectrum is
-//!    empty (no peak above the threshold and the noise floor on either axis: the paper's
-//!    "the FFT spectrum is then empty");
+//!    over the window are both below [`Rules::rest_amplitude`], or that of y is and
+//!    that of x is below [`Rules::planar_rest_amplitude`] (a dragged catenary's
+//!    ripple along the belt), or the spectrum is empty (no peak above the threshold
+//!    and the noise floor on either axis: the paper's "the FFT spectrum is then
+//!    empty");
 //! 2. otherwise every signature is tried (for every candidate `Omega^_c`, see
 //!    [`classify`]); a signature *matches* when
 //!    * the largest peak on the anchor's axis, taken as the anchor mode, gives
@@ -83,7 +85,8 @@ pub fn classify(w: &WindowFeatures, omega_c: &[f64], rules: &Rules) -> Classific
         omega0: None,
         omega_c_index: 0,
     };
-    let at_rest = w.std_x < rules.rest_amplitude && w.std_y < rules.rest_amplitude;
+    let at_rest = w.std_y < rules.rest_amplitude
+        && w.std_x < rules.rest_amplitude.max(rules.planar_rest_amplitude);
     if at_rest || (w.x.is_empty() && w.y.is_empty()) {
         return Classification {
             label: Label::Catenary,
@@ -282,6 +285,20 @@ mod tests {
         };
         assert_eq!(classify(&rest, &[1.0], &r).label, Label::Catenary);
         assert_eq!(c(&[], &[]), Label::Catenary);
+        // A ripple along the belt below `planar_rest_amplitude`, y at rest: catenary;
+        // the same in y, or a larger one in x (in-plane folding): not.
+        let ripple = [pk(2.62, 1.0, 0.0)];
+        let dragged = |sx: f64, sy: f64, x: &[Peak], y: &[Peak]| {
+            let f = WindowFeatures {
+                std_x: sx,
+                std_y: sy,
+                ..feats(x, y)
+            };
+            classify(&f, &[1.0], &r).label
+        };
+        assert_eq!(dragged(2e-3, 1e-8, &ripple, &[]), Label::Catenary);
+        assert_eq!(dragged(1e-8, 2e-3, &[], &ripple), Label::Unclassified);
+        assert_eq!(dragged(5e-2, 1e-8, &ripple, &[]), Label::Unclassified);
     }
 
     #[test]

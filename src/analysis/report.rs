@@ -84,6 +84,13 @@ impl AnalysisParams {
         if self.rules.rest_amplitude.is_nan() || self.rules.rest_amplitude < 0.0 {
             return Err(StitchError::invalid("rest_amplitude", "must be >= 0"));
         }
+        let pr = self.rules.planar_rest_amplitude;
+        if pr.is_nan() || pr < 0.0 {
+            return Err(StitchError::invalid(
+                "planar_rest_amplitude",
+                "must be >= 0",
+            ));
+        }
         Ok(())
     }
 }

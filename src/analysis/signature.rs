@@ -267,6 +267,14 @@ pub struct Rules {
     /// Catenary: the contact point is at rest when the standard deviation of both x and y
     /// over the window is below this (record length units).
     pub rest_amplitude: f64,
+    /// Catenary dragged by the belt: the transverse motion at rest (standard
+    /// deviation of y below `rest_amplitude`) and the longitudinal one below this
+    /// (record length units; default 5e-3, one nominal edge length at the belt). A
+    /// dragged thread's contact point ripples along the belt at the emission
+    /// frequency by up to ~3e-3 (a numerical artefact that shrinks with the
+    /// emission length, README "Results"), not a pattern; in-plane folding moves it
+    /// by ~5e-2.
+    pub planar_rest_amplitude: f64,
 }
 
 impl Default for Rules {
@@ -279,6 +287,7 @@ impl Default for Rules {
             disorder_min_peaks: 5,
             disorder_comparable: 0.2,
             rest_amplitude: 1e-3,
+            planar_rest_amplitude: 5e-3,
         }
     }
 }

@@ -36,6 +36,10 @@ pub struct AnalyzeArgs {
     /// Catenary when the standard deviations of x and y are below this.
     #[arg(long, default_value_t = 1e-3)]
     pub rest_amplitude: f64,
+    /// ... or when that of y is and that of x is below this (a dragged catenary's
+    /// ripple along the belt).
+    #[arg(long, default_value_t = 5e-3)]
+    pub planar_rest_amplitude: f64,
     /// Skip the PNG plots.
     #[arg(long)]
     pub no_plots: bool,
@@ -53,6 +57,7 @@ impl AnalyzeArgs {
             peak_threshold: 0.04,
             max_peaks: 8,
             rest_amplitude: 1e-3,
+            planar_rest_amplitude: 5e-3,
             no_plots: false,
         }
     }
@@ -67,6 +72,7 @@ pub fn run(a: AnalyzeArgs) -> anyhow::Result<()> {
         max_peaks: a.max_peaks,
         rules: Rules {
             rest_amplitude: a.rest_amplitude,
+            planar_rest_amplitude: a.planar_rest_amplitude,
             ..Rules::default()
         },
         ..AnalysisParams::default()

@@ -1,6 +1,7 @@
 //! `stitch converge`: the coiling frequency and radius at one height for the default
 //! numerics and with, in turn, the time step, the nominal edge lengths and the
-//! emission length halved (issue 3's convergence tables).
+//! emission length halved (issue 3's convergence tables), then with all three
+//! lengths halved together.
 
 use crate::analysis::coil;
 use crate::io::{Provenance, ensure_dir, write_json};
@@ -75,6 +76,14 @@ pub fn run(a: &ConvergeArgs) -> anyhow::Result<()> {
     s.numerics.emission_length *= 0.5;
     s.numerics.l_far = n.refine.l_far;
     cases.push(("emission length/2".into(), s));
+    // "edge lengths/2" puts l_far at the emission length, so that every emitted edge
+    // splits right below the nozzle; refining all three lengths together keeps the
+    // default's ratios (a uniformly finer mesh).
+    let mut s = base.clone();
+    s.numerics.emission_length *= 0.5;
+    s.numerics.l_far = 0.5 * n.refine.l_far;
+    s.numerics.l_near = 0.5 * n.refine.l_near;
+    cases.push(("all lengths/2".into(), s));
     let mut rows: Vec<Row> = Vec::new();
     for (name, mut sc) in cases {
         sc.output.snapshot_every = 0.0;

@@ -6,12 +6,13 @@
 //! 3. **capture by roll-back**: if a free vertex would end below the belt, discard the
 //!    solve and redo it with that vertex captured ([`Capture`]): by default its
 //!    vertical velocity is prescribed so that it arrives exactly on the belt at the
-//!    end of the step (`u_z = -z / h`); repeat until no unexpected penetration remains
-//!    ([`Landing::ActiveSet`] also predicts the first landing and releases captures
-//!    the belt would have to pull down). If more than `max_captures` vertices would
-//!    land in one step, the step is split in two halves (recursively, up to
-//!    `max_halvings` times): a linearised scheme captures only a few vertices per step
-//!    accurately. The naive alternative ([`Landing::Project`]) projects penetrating
+//!    end of the step (`u_z = -z / h`); a capture the belt would have to pull down
+//!    is released; repeat until no unexpected penetration remains and every capture
+//!    is pushed up ([`Landing::RollBack`]; the first landing is predicted from the
+//!    velocities at the start of the step, so the first solve is usually right).
+//!    If more than `max_captures` vertices would land in one step, the step is split
+//!    in two halves (recursively, up to `max_halvings` times): a linearised scheme
+//!    captures only a few vertices per step accurately. The naive alternative ([`Landing::Project`]) projects penetrating
 //!    vertices onto the belt after the step, for comparison;
 //! 4. advance positions; captured vertices become landed;
 //! 5. emission at the nozzle, refinement, truncation of the landed tail.
@@ -35,18 +36,25 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Landing {
-    /// Roll-back: redo the step with the landing vertices arriving exactly on the belt.
+    /// Roll-back with unilateral contact: the first solve already captures the
+    /// lowest vertex whose velocity at the start of the step takes it below the belt;
+    /// a capture whose constraint force pulls the vertex down (it would not have
+    /// reached the belt) is released, and a free vertex that ends below the belt is
+    /// captured, the step being discarded and redone until both hold: the captured
+    /// vertices are those the belt must push up, the complementarity solution of
+    /// the linearised step. A vertex is released at most once per step, so that the
+    /// loop ends (allowing any number of releases changes Omega at H^ = 0.86 by
+    /// 1e-5). With `capture = "stop"` no capture is predicted or released
+    /// ([`Landing::RollBackGreedy`]). Written `active_set` before 0.2.
     #[default]
+    #[serde(alias = "active_set")]
     RollBack,
+    /// Greedy roll-back (the default before 0.2): every vertex the trial solve sends
+    /// below the belt is captured and kept, including those that the capture of a
+    /// lower vertex would have held above it; they land in bursts.
+    RollBackGreedy,
     /// Naive: project penetrating vertices onto the belt after the step.
     Project,
-    /// Roll-back with predicted landings and a unilateral contact check: the first
-    /// solve already captures the vertices whose velocity at the start of the step
-    /// takes them below the belt; a capture whose constraint force pulls the vertex
-    /// down (it would not have reached the belt) is released, and a free vertex that
-    /// ends below the belt is captured, the step being redone until consistent.
-    /// Needs `capture = "exact"` (otherwise it is [`Landing::RollBack`]).
-    ActiveSet,
 }
 
 /// How a vertex caught by roll-back is constrained in the redone step.
@@ -278,13 +286,13 @@ impl Simulation {
         self.landing_h = h;
         let vel0 = self.thread.vel.clone();
         let spin0 = self.thread.spin.clone();
-        let active =
-            self.numerics.landing == Landing::ActiveSet && self.numerics.capture == Capture::Exact;
+        let unilateral =
+            self.numerics.landing == Landing::RollBack && self.numerics.capture == Capture::Exact;
         let th = &self.thread;
-        // Active set: predict the landings from the velocities at the start of the
-        // step, so that the first solve is usually the right one.
+        // Predict the landings from the velocities at the start of the step, so that
+        // the first solve is usually the right one.
         // Only the lowest such vertex: its capture slows down the vertices above it.
-        let mut landing: Vec<usize> = if active {
+        let mut landing: Vec<usize> = if unilateral {
             (2..th.n_vertices())
                 .rev()
                 .find(|&i| !th.landed[i] && th.pos[i].z() + h * th.vel[i].z() < 0.0)
@@ -313,7 +321,7 @@ impl Simulation {
             let d = th.dofs();
             // Unilateral contact: a capture the belt would have to pull down (the
             // vertex would not reach the belt without it) is released, once.
-            let (keep, release): (Vec<usize>, Vec<usize>) = if active {
+            let (keep, release): (Vec<usize>, Vec<usize>) = if unilateral {
                 landing.iter().partition(|&&i| {
                     released.contains(&i) || self.stepper.reaction(d.u(i, 2)) >= 0.0
                 })

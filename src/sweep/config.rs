@@ -63,6 +63,7 @@ pub struct AnalysisSpec {
     pub hop: usize,
     pub peak_threshold: f64,
     pub rest_amplitude: f64,
+    pub planar_rest_amplitude: f64,
 }
 
 impl Default for AnalysisSpec {
@@ -73,6 +74,7 @@ impl Default for AnalysisSpec {
             hop: p.hop,
             peak_threshold: p.peak_threshold,
             rest_amplitude: p.rules.rest_amplitude,
+            planar_rest_amplitude: p.rules.planar_rest_amplitude,
         }
     }
 }
@@ -87,6 +89,7 @@ impl AnalysisSpec {
             ..AnalysisParams::default()
         };
         p.rules.rest_amplitude = self.rest_amplitude;
+        p.rules.planar_rest_amplitude = self.planar_rest_amplitude;
         p
     }
 }

@@ -85,12 +85,12 @@ fn check_same_sweep(out: &Path, cfg: &SweepConfig) -> Result<()> {
         serde_json::to_value(cfg).map_err(|e| StitchError::invalid("sweep", e.to_string()))?;
     if path.exists() {
         let text = std::fs::read_to_string(&path).map_err(|e| StitchError::io(&path, e))?;
-        let old: serde_json::Value =
-            serde_json::from_str(&text).map_err(|e| StitchError::Parse {
-                path: path.display().to_string(),
-                reason: e.to_string(),
-            })?;
-        if old != now {
+        // Read back through `SweepConfig`, so that a field added since (with its
+        // default) does not make the same sweep look different.
+        let old = serde_json::from_str::<SweepConfig>(&text)
+            .ok()
+            .and_then(|c| serde_json::to_value(c).ok());
+        if old.as_ref() != Some(&now) {
             return Err(StitchError::invalid(
                 "--out",
                 format!(
