@@ -69,6 +69,10 @@ fn checkpoint_resume_is_bit_identical() {
     );
 }
 
+/// Issue 3: the vertical acceleration at a fixed depth 0.02 below the nozzle (steady
+/// coiling at H^ = 0.86) has no spectral peak at the emission frequency: its bin is
+/// below the 99th percentile of the spectrum and below the largest bin within 20
+/// bins of it. MEASURED: 6.5e-5 at 2.61, against 8.2e-5 and 1.6e-4 (median 1.7e-5).
 #[test]
 fn no_nozzle_artefact_in_the_acceleration_below_the_nozzle() {
     // Acceleration of the fluid at a fixed depth (0.02) below the nozzle, from the
@@ -131,10 +135,22 @@ fn no_nozzle_artefact_in_the_acceleration_below_the_nozzle() {
     let mut sorted = amp[1..].to_vec();
     sorted.sort_by(|a, b| a.partial_cmp(b).unwrap());
     let p99 = sorted[sorted.len() * 99 / 100];
-    eprintln!("emission omega {w_em:.3}: amplitude {at_emission:.3e}, noise p99 {p99:.3e}");
+    let median = sorted[sorted.len() / 2];
+    let near: Vec<f64> = (k - 20..=k + 20)
+        .filter(|j| j.abs_diff(k) > 2)
+        .map(|j| amp[j])
+        .collect();
+    let near_max = near.iter().cloned().fold(0.0, f64::max);
+    eprintln!(
+        "emission omega {w_em:.3}: amplitude {at_emission:.3e}, noise p99 {p99:.3e}, median {median:.3e}, largest within 20 bins {near_max:.3e}"
+    );
     assert!(
         at_emission < p99,
         "peak at the emission frequency: {at_emission:e} vs noise {p99:e}"
+    );
+    assert!(
+        at_emission < near_max,
+        "the emission frequency stands out of its neighbourhood: {at_emission:e} vs {near_max:e}"
     );
 }
 
@@ -449,8 +465,9 @@ fn the_emission_ripple_of_a_dragged_thread_shrinks_with_the_emission_length() {
 /// Issue 3: at H^ = 1.3 the lower coiling branch is a clean circle. Reached by
 /// raising the nozzle from H^ = 1.0 (a vertical start at 1.3 may land on either
 /// branch), then held: radius scatter below 5% in every 10-period window. MEASURED
-/// over 2000 time units: Omega 1.1516, R 0.1038, scatter 2.1% on average, 2.9% at most
-/// (5.5% with the former `top_fraction` = 1, whose emission disturbance fed a slow
+/// over the last 800 time units (28 windows): Omega 1.1509, R 0.1028, scatter 1.24%
+/// on average, 1.29% at most (2.1% and 2.9% with the greedy roll-back of 0.1.0; 5.5%
+/// with `top_fraction` = 1 as well, whose emission disturbance fed a slow
 /// modulation of the coil).
 #[test]
 fn the_lower_branch_at_h_1_3_is_a_clean_circle() {
@@ -474,6 +491,7 @@ fn the_lower_branch_at_h_1_3_is_a_clean_circle() {
     let period = 2.0 * std::f64::consts::PI / m.omega;
     let win = (10.0 * period / sim.numerics.h) as usize;
     let mut k = 0;
+    let mut scatters = Vec::new();
     while k + win <= t.len() {
         let w = coil::measure(&t[k..k + win], &x[k..k + win], &y[k..k + win]).unwrap();
         assert!(
@@ -482,8 +500,17 @@ fn the_lower_branch_at_h_1_3_is_a_clean_circle() {
             w.radius_scatter,
             t[k]
         );
+        scatters.push(w.radius_scatter);
         k += win / 2;
     }
+    let mean = scatters.iter().sum::<f64>() / scatters.len() as f64;
+    let max = scatters.iter().cloned().fold(0.0, f64::max);
+    eprintln!(
+        "H = 1.3 lower branch: omega {:.4}, R {:.4}, scatter mean {mean:.4}, max {max:.4} over {} windows",
+        m.omega,
+        m.radius,
+        scatters.len()
+    );
 }
 
 /// Diagnostic (`--ignored --nocapture`, environment `TOP` = top_fraction): the
