@@ -5,6 +5,7 @@ mod common;
 
 use common::{advance, scenario};
 use stitch::analysis::coil;
+use stitch::scenario::Scenario;
 
 /// Largest acceleration of the lowest free vertices ([`StepReport`]
 /// `max_low_acceleration`) over 1000 steps of steady coiling at H = 0.86, h = 0.1,
@@ -168,4 +169,25 @@ fn explore_landing() {
         a[n - 1] - a[n / 2],
         t0.elapsed().as_secs_f64()
     );
+}
+
+/// The landing methods by name: `active_set` (0.1.0's name of the unilateral
+/// roll-back) still reads as `roll_back`; the greedy variant captures in bursts, so
+/// it discards more solves than the default over the same steps.
+#[test]
+fn landing_names_and_the_greedy_variant() {
+    use stitch::sim::Landing;
+    let of = |name: &str| scenario(0.86, name, 1.0).numerics.landing;
+    assert_eq!(of("active_set"), Landing::RollBack);
+    assert_eq!(of("roll_back"), Landing::RollBack);
+    assert_eq!(of("roll_back_greedy"), Landing::RollBackGreedy);
+    assert!(Scenario::from_toml("[numerics]\nlanding = \"sticky\"\n", "test").is_err());
+    let rollbacks = |name: &str| {
+        let mut sim = scenario(0.86, name, 1.0).build().unwrap();
+        advance(&mut sim, 300.0);
+        (0..300).map(|_| sim.step().unwrap().rollbacks).sum::<u32>()
+    };
+    let (unilateral, greedy) = (rollbacks("roll_back"), rollbacks("roll_back_greedy"));
+    eprintln!("discarded solves over 300 steps: roll-back {unilateral}, greedy {greedy}");
+    assert!(greedy > unilateral, "{greedy} vs {unilateral}");
 }
