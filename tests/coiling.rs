@@ -429,7 +429,9 @@ fn amplitude_near(t: &[f64], x: &[f64], w0: f64) -> f64 {
 /// 1.38e-3 with the defaults, 1.0e-4 with l_e / 2 (14x); with `top_fraction` = 1,
 /// 1.8e-3 to 2.6e-3 at 2.30 over 300-unit windows from t = 1500 to 2400
 /// (`print_dragged_ripple`). It grows over the first 2000 time units while the
-/// catenary settles.
+/// catenary settles. It is born in the last few hundredths above the belt, where
+/// the mesh pattern of each emitted edge's descendants lands
+/// (`examples/ripple_probe.rs`), not carried down from the nozzle.
 #[test]
 fn the_emission_ripple_of_a_dragged_thread_shrinks_with_the_emission_length() {
     let amp = |extra: &str| {
