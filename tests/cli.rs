@@ -97,6 +97,11 @@ fn bad_arguments_exit_with_code_2() {
     assert_eq!(run(&["bench", "--vertices", "2"]), 2);
     assert_eq!(run(&["bench", "--h", "nan"]), 2);
     assert_eq!(run(&["no-such-command"]), 2);
+    assert_eq!(
+        run(&["analyze", "/tmp/x", "--planar-rest-amplitude", "-1"]),
+        2
+    );
+    assert_eq!(run(&["converge", "--height", "-0.5", "--out", "/tmp/x"]), 2);
 }
 
 #[test]
