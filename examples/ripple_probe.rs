@@ -69,10 +69,10 @@ fn main() {
         .find(|&i| th.landed[i])
         .unwrap_or(th.n_vertices());
     println!("edges above the belt (lowest first): z, length, volume / mean");
-    let js: Vec<usize> = (first_landed.saturating_sub(40)..first_landed)
+    let js: Vec<usize> = (first_landed.saturating_sub(40).max(1)..first_landed)
         .rev()
         .collect();
-    let mean = js.iter().map(|&j| th.vol[j - 1]).sum::<f64>() / js.len() as f64;
+    let mean = js.iter().map(|&i| th.vol[i - 1]).sum::<f64>() / js.len() as f64;
     for &i in &js {
         let j = i - 1;
         let l = (th.pos[j + 1] - th.pos[j]).norm();

@@ -107,7 +107,7 @@ pub struct NumericsSpec {
     /// Inflow edge length after an emission, in units of `l_e` (see `Nozzle`).
     /// Default 3: the inflow edge then varies between 3 and 4 `l_e` (not 1 and 2),
     /// which removes a slow modulation of the lower coiling branch at H^ = 1.3
-    /// (radius scatter 5.5% -> 2.1%) and shrinks the emission-frequency ripple of a
+    /// (radius scatter 5.5% -> 2.1% with 0.1.0's roll-back; 1.24% now) and shrinks the emission-frequency ripple of a
     /// dragged thread's contact point by ~0.7x (`tests/coiling.rs`, README).
     pub top_fraction: f64,
     pub landing: Landing,

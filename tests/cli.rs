@@ -97,11 +97,6 @@ fn bad_arguments_exit_with_code_2() {
     assert_eq!(run(&["bench", "--vertices", "2"]), 2);
     assert_eq!(run(&["bench", "--h", "nan"]), 2);
     assert_eq!(run(&["no-such-command"]), 2);
-    assert_eq!(
-        run(&["analyze", "/tmp/x", "--planar-rest-amplitude", "-1"]),
-        2
-    );
-    assert_eq!(run(&["converge", "--height", "-0.5", "--out", "/tmp/x"]), 2);
 }
 
 #[test]
@@ -148,5 +143,26 @@ fn errors_are_one_line_on_stderr() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
         assert!(err.starts_with("error: "), "{err}");
+    }
+    // A negative value given as a separate word reaches the validation, which names
+    // the field (clap alone would read it as an unknown flag).
+    for (args, field) in [
+        (
+            vec!["converge", "--height", "-0.5", "--out", "/tmp/x"],
+            "setup.height",
+        ),
+        (
+            vec!["analyze", "/tmp/x", "--planar-rest-amplitude", "-1"],
+            "planar_rest_amplitude",
+        ),
+        (vec!["draw", "--out", "/tmp/x", "--height", "-1"], "height"),
+    ] {
+        let o = std::process::Command::new(bin)
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(field), "{args:?}: {err}");
     }
 }

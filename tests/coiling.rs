@@ -428,8 +428,9 @@ fn amplitude_near(t: &[f64], x: &[f64], w0: f64) -> f64 {
 /// emission frequency to 4.66 and cuts the ripple. MEASURED over t = 1500–2100:
 /// 1.38e-3 with the defaults, 1.0e-4 with l_e / 2 (14x); with `top_fraction` = 1,
 /// 1.8e-3 to 2.6e-3 at 2.30 over 300-unit windows from t = 1500 to 2400
-/// (`print_dragged_ripple`). It grows over the first 2000 time units while the
-/// catenary settles. It is born in the last few hundredths above the belt, where
+/// (`print_dragged_ripple`). It still grows at t = 2400 (the default's, in
+/// 300-unit windows: 1.2e-3, 1.6e-3, 1.8e-3 from t = 1500, 1800, 2100; with l_e / 2
+/// 4.5e-5, 1.8e-4, 2.9e-4: the ratio falls to 6x). It is born in the last few hundredths above the belt, where
 /// the mesh pattern of each emitted edge's descendants lands
 /// (`examples/ripple_probe.rs`), not carried down from the nozzle.
 #[test]

@@ -1,5 +1,6 @@
 //! Belt capture: the acceleration of the lowest free vertices when the thread lands,
-//! with roll-back, the active set and the naive projection (issue 3).
+//! with the (unilateral) roll-back, the greedy roll-back and the naive projection
+//! (issue 3).
 
 mod common;
 
@@ -172,8 +173,9 @@ fn explore_landing() {
 }
 
 /// The landing methods by name: `active_set` (0.1.0's name of the unilateral
-/// roll-back) still reads as `roll_back`; the greedy variant captures in bursts, so
-/// it discards more solves than the default over the same steps.
+/// roll-back) still reads as `roll_back`; the greedy variant, which neither predicts
+/// the first landing nor releases captures, discards more solves than the default
+/// over the same steps (so the default's prediction is in use).
 #[test]
 fn landing_names_and_the_greedy_variant() {
     use stitch::sim::Landing;

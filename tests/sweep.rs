@@ -177,6 +177,18 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
         ]),
         2
     );
+    // The same sweep begun by another version (0.1.0 wrote no `stitch_version`) is
+    // refused; with the version stamped back, it is the same sweep again.
+    let sj = whole.join("sweep.json");
+    let stamped = std::fs::read_to_string(&sj).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&stamped).unwrap();
+    assert_eq!(v["stitch_version"], env!("CARGO_PKG_VERSION"));
+    v.as_object_mut().unwrap().remove("stitch_version");
+    std::fs::write(&sj, v.to_string()).unwrap();
+    let w = whole.to_str().unwrap();
+    assert_eq!(run(&["sweep", TINY, "--out", w, "--quiet"]), 2);
+    std::fs::write(&sj, &stamped).unwrap();
+    assert_eq!(run(&["sweep", TINY, "--out", w, "--quiet"]), 0);
     assert_eq!(
         run(&[
             "sweep",

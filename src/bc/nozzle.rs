@@ -6,8 +6,9 @@
 //! rates see the *fluid* velocity `u_nozzle - U0 e_z` at its upper end. This is done
 //! by prescribing the velocity unknowns of vertices 0 and 1 to the fluid velocity
 //! (edge 0 then has zero rates), while their positions follow the nozzle itself.
-//! When the inflow edge reaches twice the emission length, a vertex is inserted in
-//! third position at its middle: the lower child becomes an ordinary Lagrangian edge.
+//! When the inflow edge reaches `1 + top_fraction` emission lengths, a vertex is
+//! inserted in third position, `top_fraction` emission lengths below the exit: the
+//! lower child (one emission length) becomes an ordinary Lagrangian edge.
 //! The volume is shared between the children by the area-consistent rule of
 //! [`crate::adapt`], with the area `A0` known at the exit.
 

@@ -12,7 +12,7 @@ pub mod phase_diagram;
 pub mod run;
 pub mod sweep;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::ffi::OsString;
 
 /// The fluid-mechanical sewing machine: a discrete viscous thread simulator.
@@ -133,7 +133,21 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
-    let cli = match Cli::try_parse_from(args) {
+    // Values may be negative (`--height -0.5`), so that such input reaches the
+    // validation that names the field instead of reading as an unknown flag.
+    let cmd = Cli::command().mut_subcommands(|sc| {
+        sc.mut_args(|a| {
+            if a.get_action().takes_values() {
+                a.allow_negative_numbers(true)
+            } else {
+                a
+            }
+        })
+    });
+    let parsed = cmd
+        .try_get_matches_from(args)
+        .and_then(|m| Cli::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(c) => c,
         Err(e) => {
             if e.use_stderr() {

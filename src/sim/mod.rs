@@ -42,9 +42,9 @@ pub enum Landing {
     /// reached the belt) is released, and a free vertex that ends below the belt is
     /// captured, the step being discarded and redone until both hold: the captured
     /// vertices are those the belt must push up, the complementarity solution of
-    /// the linearised step. A vertex is released at most once per step, so that the
-    /// loop ends (allowing any number of releases changes Omega at H^ = 0.86 by
-    /// 1e-5). With `capture = "stop"` no capture is predicted or released
+    /// the linearised step up to one rule: a vertex is released at most once per
+    /// (sub-)step and kept if captured again, so that the loop ends (allowing any
+    /// number of releases changes Omega at H^ = 0.86 by 1e-5). With `capture = "stop"` no capture is predicted or released
     /// ([`Landing::RollBackGreedy`]). Written `active_set` before 0.2.
     #[default]
     #[serde(alias = "active_set")]
@@ -85,7 +85,8 @@ pub struct Numerics {
     pub max_captures: usize,
     /// Most successive halvings of one step.
     pub max_halvings: u32,
-    /// Nominal edge lengths against height (`l_far` is twice the emission length).
+    /// Nominal edge lengths against height (a scenario's default `l_far` is twice
+    /// its emission length).
     pub refine: RefineProfile,
     /// Height `z_c` defining the contact point (see [`contact`]).
     pub contact_height: f64,

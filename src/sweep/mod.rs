@@ -79,15 +79,39 @@ pub struct SweepOptions {
     pub step_budget: Option<u64>,
 }
 
+/// `OUT/sweep.json` holds the sweep and the stitch version that began it
+/// (`stitch_version`; absent before 0.2.0). Continuing needs the same sweep and the
+/// same version: jobs half run by another version would mix two sets of physics.
 fn check_same_sweep(out: &Path, cfg: &SweepConfig) -> Result<()> {
     let path = out.join("sweep.json");
+    let version = env!("CARGO_PKG_VERSION");
     let now =
         serde_json::to_value(cfg).map_err(|e| StitchError::invalid("sweep", e.to_string()))?;
     if path.exists() {
         let text = std::fs::read_to_string(&path).map_err(|e| StitchError::io(&path, e))?;
+        let mut old: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| StitchError::Parse {
+                path: path.display().to_string(),
+                reason: e.to_string(),
+            })?;
+        let old_version = old
+            .as_object_mut()
+            .and_then(|o| o.remove("stitch_version"))
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_else(|| "0.1.0".into());
+        if old_version != version {
+            return Err(StitchError::invalid(
+                "--out",
+                format!(
+                    "{} holds a sweep begun by stitch {old_version}; this is {version}, whose \
+                     results differ: use a new output directory (or finish it with {old_version})",
+                    out.display()
+                ),
+            ));
+        }
         // Read back through `SweepConfig`, so that a field added since (with its
         // default) does not make the same sweep look different.
-        let old = serde_json::from_str::<SweepConfig>(&text)
+        let old = serde_json::from_value::<SweepConfig>(old)
             .ok()
             .and_then(|c| serde_json::to_value(c).ok());
         if old.as_ref() != Some(&now) {
@@ -101,7 +125,11 @@ fn check_same_sweep(out: &Path, cfg: &SweepConfig) -> Result<()> {
         }
         return Ok(());
     }
-    write_json(&path, &now)
+    let mut stamped = now;
+    if let Some(o) = stamped.as_object_mut() {
+        o.insert("stitch_version".into(), version.into());
+    }
+    write_json(&path, &stamped)
 }
 
 /// Holds `OUT/sweep.lock` while a sweep runs in `OUT`, so two processes never write
