@@ -72,7 +72,10 @@ fn checkpoint_resume_is_bit_identical() {
 /// Issue 3: the vertical acceleration at a fixed depth 0.02 below the nozzle (steady
 /// coiling at H^ = 0.86) has no spectral peak at the emission frequency: its bin is
 /// below the 99th percentile of the spectrum and below the largest bin within 20
-/// bins of it. MEASURED: 6.5e-5 at 2.61, against 8.2e-5 and 1.6e-4 (median 1.7e-5).
+/// bins of it. MEASURED: 6.5e-5 at 2.61, against 8.2e-5 and 1.6e-4; the spectrum is
+/// higher around 2.6 than on average (median 1.7e-5 overall, 5.0e-5 within 20 bins),
+/// so the emission bin ranks at the 97.5th percentile overall but is 1.3x its
+/// neighbourhood's median: part of the noise there, not a peak.
 #[test]
 fn no_nozzle_artefact_in_the_acceleration_below_the_nozzle() {
     // Acceleration of the fluid at a fixed depth (0.02) below the nozzle, from the
@@ -141,8 +144,13 @@ fn no_nozzle_artefact_in_the_acceleration_below_the_nozzle() {
         .map(|j| amp[j])
         .collect();
     let near_max = near.iter().cloned().fold(0.0, f64::max);
+    let rank = sorted.partition_point(|&a| a < at_emission) as f64 / sorted.len() as f64;
+    let mut near_sorted = near.clone();
+    near_sorted.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let near_median = near_sorted[near_sorted.len() / 2];
     eprintln!(
-        "emission omega {w_em:.3}: amplitude {at_emission:.3e}, noise p99 {p99:.3e}, median {median:.3e}, largest within 20 bins {near_max:.3e}"
+        "emission omega {w_em:.3}: amplitude {at_emission:.3e} (percentile {:.1}), noise p99 {p99:.3e}, median {median:.3e}, within 20 bins: largest {near_max:.3e}, median {near_median:.3e}",
+        100.0 * rank
     );
     assert!(
         at_emission < p99,
