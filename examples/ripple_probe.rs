@@ -2,7 +2,9 @@
 //! emission frequency is largest. Records the x of the centre-line where it crosses
 //! fixed heights, then the amplitude at the (counted) emission frequency per height.
 //! `cargo run --release --example ripple_probe -- [extra numerics toml]`
+use stitch::analysis::spectrum::amplitude_near;
 use stitch::scenario::Scenario;
+use stitch::sim::contact;
 
 fn main() {
     let extra = std::env::args()
@@ -30,17 +32,10 @@ fn main() {
     let t0 = sim.time;
     for _ in 0..(600.0 / h) as usize {
         sim.step().unwrap();
-        let th = &sim.thread;
         t.push(sim.time);
         for (k, &z) in levels.iter().enumerate() {
-            let mut x = f64::NAN;
-            for j in 0..th.n_edges() {
-                let (a, b) = (th.pos[j], th.pos[j + 1]);
-                if a.z() > z && b.z() <= z {
-                    x = a.x() + (b.x() - a.x()) * (a.z() - z) / (a.z() - b.z());
-                    break;
-                }
-            }
+            // Where the centre-line first comes down to z: the contact point's rule.
+            let x = contact::locate(&sim.thread, z).map_or(f64::NAN, |c| c.point.x());
             xs[k].push(x);
         }
     }
@@ -48,19 +43,8 @@ fn main() {
     println!("emission frequency {w_e:.4}");
     for (k, &z) in levels.iter().enumerate() {
         let x = &xs[k];
-        let n = x.len() as f64;
-        let m = x.iter().sum::<f64>() / n;
-        let amp = |w: f64| {
-            let (mut c, mut s) = (0.0, 0.0);
-            for (ti, xi) in t.iter().zip(x) {
-                c += (xi - m) * (w * ti).cos();
-                s += (xi - m) * (w * ti).sin();
-            }
-            2.0 * (c * c + s * s).sqrt() / n
-        };
-        let a = (0..=30)
-            .map(|i| amp(w_e - 0.03 + 0.002 * i as f64))
-            .fold(0.0, f64::max);
+        let m = x.iter().sum::<f64>() / x.len() as f64;
+        let a = amplitude_near(&t, x, w_e);
         println!("z = {z:.2}: mean x {m:.4}, amplitude at the emission frequency {a:.3e}");
     }
     // The edges just above the belt: volume and length, lowest free edge first.

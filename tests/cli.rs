@@ -2,6 +2,18 @@
 
 use stitch::cli::main_with_args;
 
+/// Exit code and standard error of the `stitch` binary run with `args`.
+fn run_bin(args: &[&str]) -> (Option<i32>, String) {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_stitch"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
 fn run(args: &[&str]) -> i32 {
     let mut v = vec!["stitch"];
     v.extend_from_slice(args);
@@ -127,7 +139,6 @@ fn bench_prints_a_json_line() {
 
 #[test]
 fn errors_are_one_line_on_stderr() {
-    let bin = env!("CARGO_BIN_EXE_stitch");
     for args in [
         vec!["draw", "--out", "/tmp/x", "--vertices", "many"],
         vec!["coil", "--pi3", "0"],
@@ -135,12 +146,8 @@ fn errors_are_one_line_on_stderr() {
         vec!["run", "/no/such/file.toml", "--out", "/tmp/x"],
         vec!["frobnicate"],
     ] {
-        let o = std::process::Command::new(bin)
-            .args(&args)
-            .output()
-            .unwrap();
-        assert_eq!(o.status.code(), Some(2), "{args:?}");
-        let err = String::from_utf8_lossy(&o.stderr);
+        let (code, err) = run_bin(&args);
+        assert_eq!(code, Some(2), "{args:?}");
         assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
         assert!(err.starts_with("error: "), "{err}");
     }
@@ -157,12 +164,8 @@ fn errors_are_one_line_on_stderr() {
         ),
         (vec!["draw", "--out", "/tmp/x", "--height", "-1"], "height"),
     ] {
-        let o = std::process::Command::new(bin)
-            .args(&args)
-            .output()
-            .unwrap();
-        assert_eq!(o.status.code(), Some(2), "{args:?}");
-        let err = String::from_utf8_lossy(&o.stderr);
+        let (code, err) = run_bin(&args);
+        assert_eq!(code, Some(2), "{args:?}");
         assert!(err.contains(field), "{args:?}: {err}");
     }
 }

@@ -1,7 +1,9 @@
 //! Belt capture, nozzle emission, mass, checkpoints and steady coiling (issue 3).
 
 use stitch::analysis::coil;
+use stitch::analysis::spectrum::amplitude_near;
 use stitch::scenario::Scenario;
+use stitch::sim::Simulation;
 mod common;
 
 use common::{advance, scenario};
@@ -411,21 +413,28 @@ fn coil_with_surface_tension_switches_it_on_while_settling() {
     std::fs::remove_dir_all(&out).ok();
 }
 
-/// Largest amplitude of `x(t)` (mean removed) at frequencies within 0.03 of `w0`.
-fn amplitude_near(t: &[f64], x: &[f64], w0: f64) -> f64 {
-    let n = x.len() as f64;
-    let m = x.iter().sum::<f64>() / n;
-    (0..=30)
-        .map(|k| {
-            let w = w0 - 0.03 + 0.002 * k as f64;
-            let (mut c, mut s) = (0.0, 0.0);
-            for (ti, xi) in t.iter().zip(x) {
-                c += (xi - m) * (w * ti).cos();
-                s += (xi - m) * (w * ti).sin();
-            }
-            2.0 * (c * c + s * s).sqrt() / n
-        })
-        .fold(0.0, f64::max)
+/// A thread dragged by a fast belt (H^ = 1, V^ = 0.15, jitter 1e-6) with extra
+/// `[numerics]` lines.
+fn dragged(extra: &str) -> Simulation {
+    Scenario::from_toml(
+        &format!(
+            "[setup]\nheight = 1.0\nbelt_speed = 0.15\nduration = 1.0\n[numerics]\n\
+             jitter = 1e-6\n{extra}\n[output]\nsnapshot_every = 0.0\n"
+        ),
+        "test",
+    )
+    .unwrap()
+    .build()
+    .unwrap()
+}
+
+/// Advance `sim` by `duration`: the contact samples `(t, x)` and the emission rate
+/// counted at the nozzle meanwhile (rad per time unit).
+fn emitting(sim: &mut Simulation, duration: f64) -> (Vec<f64>, Vec<f64>, f64) {
+    let e0 = sim.nozzle.emissions;
+    let (t, x, _) = advance(sim, duration);
+    let w_e = 2.0 * std::f64::consts::PI * (sim.nozzle.emissions - e0) as f64 / duration;
+    (t, x, w_e)
 }
 
 /// A thread dragged by a fast belt (H^ = 1, V^ = 0.15) is a catenary whose contact
@@ -444,19 +453,9 @@ fn amplitude_near(t: &[f64], x: &[f64], w0: f64) -> f64 {
 #[test]
 fn the_emission_ripple_of_a_dragged_thread_shrinks_with_the_emission_length() {
     let amp = |extra: &str| {
-        let sc = Scenario::from_toml(
-            &format!(
-                "[setup]\nheight = 1.0\nbelt_speed = 0.15\nduration = 1.0\n[numerics]\n\
-                 jitter = 1e-6\n{extra}\n[output]\nsnapshot_every = 0.0\n"
-            ),
-            "test",
-        )
-        .unwrap();
-        let mut sim = sc.build().unwrap();
+        let mut sim = dragged(extra);
         advance(&mut sim, 1500.0);
-        let e0 = sim.nozzle.emissions;
-        let (t, x, _) = advance(&mut sim, 600.0);
-        let w_e = 2.0 * std::f64::consts::PI * (sim.nozzle.emissions - e0) as f64 / 600.0;
+        let (t, x, w_e) = emitting(&mut sim, 600.0);
         (w_e, amplitude_near(&t, &x, w_e))
     };
     let (w1, a1) = amp("");
@@ -535,17 +534,10 @@ fn print_dragged_ripple() {
     let extra = std::env::var("NUMERICS")
         .unwrap_or_default()
         .replace(';', "\n");
-    let sc = Scenario::from_toml(
-        &format!("[setup]\nheight = 1.0\nbelt_speed = 0.15\nduration = 1.0\n[numerics]\njitter = 1e-6\ntop_fraction = {top}\n{extra}\n[output]\nsnapshot_every = 0.0\n"),
-        "test",
-    )
-    .unwrap();
-    let mut sim = sc.build().unwrap();
+    let mut sim = dragged(&format!("top_fraction = {top}\n{extra}"));
     let w_u0 = 2.0 * std::f64::consts::PI * sim.nozzle.u0 / sim.nozzle.emission_length;
     for _ in 0..8 {
-        let e0 = sim.nozzle.emissions;
-        let (t, x, _) = advance(&mut sim, 300.0);
-        let rate = 2.0 * std::f64::consts::PI * (sim.nozzle.emissions - e0) as f64 / 300.0;
+        let (t, x, rate) = emitting(&mut sim, 300.0);
         let n = x.len() as f64;
         let m = x.iter().sum::<f64>() / n;
         let sd = (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / n).sqrt();

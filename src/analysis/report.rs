@@ -273,6 +273,15 @@ pub fn phase_reference(x: &[Peak], y: &[Peak], min_rel: f64, d_omega: f64) -> Op
     }
 }
 
+/// Label counts as one line, `label{sep}count` joined by commas (console summaries).
+pub fn format_counts(counts: &BTreeMap<String, usize>, sep: &str) -> String {
+    counts
+        .iter()
+        .map(|(l, c)| format!("{l}{sep}{c}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Standard deviation of `s` about its least-squares straight line (a slow drift of
 /// the mean position under a ramp of `H^` or `V^` is not motion): with `k` centred on
 /// the window, `s_k = m + b k + r_k`, `b = sum k s_k / sum k^2`, returns `rms(r)`.
@@ -471,7 +480,16 @@ pub fn write_json(path: &Path, analysis: &Analysis) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
-    use super::detrended_std;
+    use super::{detrended_std, format_counts};
+
+    #[test]
+    fn label_counts_on_one_line() {
+        let c: std::collections::BTreeMap<String, usize> =
+            [("meanders".to_string(), 3), ("catenary".to_string(), 12)].into();
+        assert_eq!(format_counts(&c, " "), "catenary 12, meanders 3");
+        assert_eq!(format_counts(&c, ": "), "catenary: 12, meanders: 3");
+        assert_eq!(format_counts(&Default::default(), " "), "");
+    }
 
     #[test]
     fn a_drift_is_not_motion() {

@@ -381,6 +381,26 @@ fn solve_dense(mat: &mut [f64], rhs: &mut [f64], m: usize) -> Option<Vec<f64>> {
     x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
+/// Largest amplitude of `x(t)` (mean removed; samples at any times) at the
+/// frequencies `w0 - 0.03 + 0.002 k`, `k = 0..=30`: the direct Fourier sum
+/// `A(w) = (2/n) |sum_i (x_i - xbar) e^{i w t_i}|`, zoomed on one known frequency
+/// (an emission rate, say) finer than an FFT bin of a short record.
+pub fn amplitude_near(t: &[f64], x: &[f64], w0: f64) -> f64 {
+    let n = x.len() as f64;
+    let m = x.iter().sum::<f64>() / n;
+    (0..=30)
+        .map(|k| {
+            let w = w0 - 0.03 + 0.002 * k as f64;
+            let (mut c, mut s) = (0.0, 0.0);
+            for (ti, xi) in t.iter().zip(x) {
+                c += (xi - m) * (w * ti).cos();
+                s += (xi - m) * (w * ti).sin();
+            }
+            2.0 * (c * c + s * s).sqrt() / n
+        })
+        .fold(0.0, f64::max)
+}
+
 /// Wrap an angle into `(-pi, pi]`.
 pub fn wrap_phase(a: f64) -> f64 {
     let w = a.rem_euclid(2.0 * PI);
@@ -406,6 +426,20 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn amplitude_near_finds_a_sine_between_bins() {
+        // 300 time units at dt = 0.1: FFT bins 0.021 apart; the sine sits between.
+        let t: Vec<f64> = (0..3000).map(|i| 0.1 * i as f64).collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|&t| 0.5 + 2e-3 * (2.618 * t + 0.3).sin())
+            .collect();
+        let a = amplitude_near(&t, &x, 2.61);
+        assert!((a - 2e-3).abs() < 2e-5, "{a}");
+        // Far from it, almost nothing.
+        assert!(amplitude_near(&t, &x, 4.66) < 5e-5);
+    }
 
     fn synth(
         modes: &[(f64, f64, f64)],

@@ -3,7 +3,9 @@
 
 use crate::analysis::portrait::varying_control;
 use crate::analysis::record::ContactRecord;
-use crate::analysis::report::{analyze, omega_c_source, write_json, write_spectra_csv};
+use crate::analysis::report::{
+    analyze, format_counts, omega_c_source, write_json, write_spectra_csv,
+};
 use crate::analysis::{AnalysisParams, Rules};
 use crate::plot::analysis::{plot_nozzle, plot_portrait, plot_spectra, plot_trace, trace_span};
 use clap::Args;
@@ -22,23 +24,23 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     pub coiling: Option<PathBuf>,
     /// Samples per window.
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = AnalysisParams::default().window)]
     pub window: usize,
     /// Samples between window starts.
-    #[arg(long, default_value_t = 500)]
+    #[arg(long, default_value_t = AnalysisParams::default().hop)]
     pub hop: usize,
     /// Peak threshold relative to the window's largest bin amplitude.
-    #[arg(long, default_value_t = 0.04)]
+    #[arg(long, default_value_t = AnalysisParams::default().peak_threshold)]
     pub peak_threshold: f64,
     /// Maximum number of peaks per axis.
-    #[arg(long, default_value_t = 8)]
+    #[arg(long, default_value_t = AnalysisParams::default().max_peaks)]
     pub max_peaks: usize,
     /// Catenary when the standard deviations of x and y are below this.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = Rules::default().rest_amplitude)]
     pub rest_amplitude: f64,
     /// ... or when that of y is and that of x is below this (a dragged catenary's
     /// ripple along the belt).
-    #[arg(long, default_value_t = 5e-3)]
+    #[arg(long, default_value_t = Rules::default().planar_rest_amplitude)]
     pub planar_rest_amplitude: f64,
     /// Skip the PNG plots.
     #[arg(long)]
@@ -48,16 +50,17 @@ pub struct AnalyzeArgs {
 impl AnalyzeArgs {
     /// The defaults of the command line for `dir`, with an optional coiling curve.
     pub fn for_dir(dir: PathBuf, coiling: Option<PathBuf>) -> Self {
+        let p = AnalysisParams::default();
         AnalyzeArgs {
             dir,
             omega_c: None,
             coiling,
-            window: 2000,
-            hop: 500,
-            peak_threshold: 0.04,
-            max_peaks: 8,
-            rest_amplitude: 1e-3,
-            planar_rest_amplitude: 5e-3,
+            window: p.window,
+            hop: p.hop,
+            peak_threshold: p.peak_threshold,
+            max_peaks: p.max_peaks,
+            rest_amplitude: p.rules.rest_amplitude,
+            planar_rest_amplitude: p.rules.planar_rest_amplitude,
             no_plots: false,
         }
     }
@@ -103,17 +106,12 @@ pub fn run(a: AnalyzeArgs) -> anyhow::Result<()> {
             plot_portrait(&a.dir.join("portrait.png"), &analysis, control, &oc)?;
         }
     }
-    let counts: Vec<String> = analysis
-        .label_counts
-        .iter()
-        .map(|(l, c)| format!("{l}: {c}"))
-        .collect();
     println!(
         "{}: {} ({} windows; {})",
         csv.display(),
         analysis.label,
         analysis.windows.len(),
-        counts.join(", ")
+        format_counts(&analysis.label_counts, ": ")
     );
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `stitch sweep CONFIG.toml --out DIR [--shard K/N] [--jobs J]` and
 //! `stitch merge DIR... --out DIR`.
 
+use crate::analysis::report::format_counts;
 use crate::sweep::{self, Shard, SweepConfig, SweepOptions};
 use clap::Args;
 use std::path::PathBuf;
@@ -71,18 +72,13 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
             step_budget: a.step_budget,
         },
     )?;
-    let counts: Vec<String> = s
-        .label_counts
-        .iter()
-        .map(|(l, c)| format!("{l} {c}"))
-        .collect();
     println!(
         "sweep: {} jobs finished, {} not finished, {} ramp steps in {:.1} s; windows: {}",
         s.jobs.len(),
         s.missing.len(),
         s.steps,
         s.wall_seconds,
-        counts.join(", ")
+        format_counts(&s.label_counts, " ")
     );
     let failed: Vec<usize> = s
         .jobs

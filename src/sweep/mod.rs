@@ -22,7 +22,7 @@ pub use job::{JobResult, Status};
 pub use patterns::PatternRow;
 
 use crate::analysis::coiling::OmegaC;
-use crate::analysis::report::OmegaCInfo;
+use crate::analysis::report::{OmegaCInfo, format_counts};
 use crate::error::{Result, StitchError};
 use crate::io::{ensure_dir, write_json};
 use crate::sim::runner::Progress;
@@ -283,11 +283,6 @@ pub fn describe(r: &JobResult) -> String {
         Vary::H => format!("H^ {} -> {} at V^ = {}", j.from, j.to, j.at),
         Vary::V => format!("V^ {} -> {} at H^ = {}", j.from, j.to, j.at),
     };
-    let counts: Vec<String> = r
-        .label_counts
-        .iter()
-        .map(|(l, c)| format!("{l} {c}"))
-        .collect();
     let status = match (&r.status, &r.failure) {
         (Status::Failed, Some(f)) => {
             format!("FAILED at H^ = {:.3}, V^ = {:.4}: {f}", r.end_h, r.end_v)
@@ -299,7 +294,7 @@ pub fn describe(r: &JobResult) -> String {
         j.index,
         r.ramp_steps,
         r.ramp_wall_seconds + r.settle_wall_seconds,
-        counts.join(", ")
+        format_counts(&r.label_counts, " ")
     )
 }
 
