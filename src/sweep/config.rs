@@ -393,5 +393,14 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("bogus"), "{e}");
+        for bad in ["-1e-3", "nan"] {
+            let text = TOML.replacen(
+                "[[ramps]]",
+                &format!("[analysis]\nplanar_rest_amplitude = {bad}\n\n[[ramps]]"),
+                1,
+            );
+            let e = SweepConfig::from_toml(&text, "t").unwrap_err().to_string();
+            assert!(e.contains("planar_rest_amplitude"), "{bad}: {e}");
+        }
     }
 }
