@@ -1,4 +1,5 @@
-//! Adaptive refinement: splitting an edge in two (model.md §9).
+//! Adaptive mesh: splitting an edge in two, and merging two edges into one
+//! (model.md §9).
 //!
 //! On a split of edge `j` at fraction `theta` of its length:
 //! - the new vertex's position and velocity come from a cubic (4th-order) Lagrange
@@ -15,6 +16,31 @@
 //! - the spin is shared the same way (linear profile, central slope);
 //! - the Lagrangian coordinate follows the volume exactly: `lag_new = lag_j - V_upper`
 //!   (it decreases downstream); the new vertex takes a fresh identity.
+//!
+//! Coarsening merges an edge that a compression has made shorter than
+//! `merge_fraction` times its nominal length with its shorter neighbour ([`coarsen`]):
+//! a retracting thread end or a pile above the belt would otherwise crush its edges
+//! without bound (lengths down to 1e-7 with radii 1e-2, a step matrix too
+//! ill-conditioned to factor). On a merge of edges `j`, `j+1` (vertex `j+1` removed):
+//! - the volume `V = V^j + V^{j+1}` is conserved exactly, and so are the positions
+//!   and Lagrangian coordinates of the other vertices (the coordinate drops by each
+//!   edge's volume, so `lag_j - lag_{j+2} = V` still holds), and their identities;
+//! - the merged edge's mean area `V / l` is the length-weighted mean of its parents'
+//!   (up to the chord being shorter than the two edges on a curved thread), and a
+//!   merge undoes a split exactly in positions, volumes, spins and coordinates;
+//! - the spin is the length-weighted mean of the two;
+//! - momentum `sum_i m_i u_i` (lumped masses `m_i = rho (V^{i-1} + V^i) / 2`) is
+//!   conserved exactly: the removed vertex's momentum minus what the neighbours' new
+//!   masses carry at their old velocities, `dP = V^{j+1}/2 (u_{j+1} - u_j) + V^j/2
+//!   (u_{j+1} - u_{j+2})`, is shared by the free neighbours as one velocity change
+//!   `dP / (m_j' + m_{j+2}')`. `dP` vanishes when the velocity is linear in the
+//!   Lagrangian coordinate, so the change is of second order in the edge length.
+//!
+//! Hysteresis: an edge is split above its nominal length (children of at least half
+//! of it) and merged below `merge_fraction < 1/2` of it; a merge that would give an
+//! edge longer than nominal re-splits it at once in the middle (the net effect is to
+//! move the shared vertex), so that no merge is undone by the next refinement; no
+//! edge is split or merged within two steps of its creation.
 
 use crate::math::Vec3;
 use crate::thread::Thread;
@@ -22,6 +48,15 @@ use serde::{Deserialize, Serialize};
 
 /// Largest relative deviation of the interpolated area from the mean at an edge end.
 pub const SLOPE_LIMIT: f64 = 0.8;
+
+/// Default [`RefineProfile::merge_fraction`]: an edge shorter than a quarter of its
+/// nominal length is merged. Steady coiling and dragged threads keep their edges
+/// above 0.49 nominal lengths (emitted edges start at one half), so they never merge.
+pub const MERGE_FRACTION: f64 = 0.25;
+
+fn default_merge_fraction() -> f64 {
+    MERGE_FRACTION
+}
 
 /// Area slope `dA/ds` at edge `j` from the neighbours' mean areas (zero at the ends).
 pub fn central_area_slope(th: &Thread, j: usize) -> f64 {
@@ -137,6 +172,10 @@ pub struct RefineProfile {
     /// refined without end, each split shrinking the volumes further.
     #[serde(default)]
     pub min_volume: f64,
+    /// Edges shorter than this fraction of their nominal length are merged with a
+    /// neighbour (0: never; below 1/2, default [`MERGE_FRACTION`]).
+    #[serde(default = "default_merge_fraction")]
+    pub merge_fraction: f64,
 }
 
 impl RefineProfile {
@@ -147,6 +186,7 @@ impl RefineProfile {
             l_near: l,
             decay: 1.0,
             min_volume: 0.0,
+            merge_fraction: MERGE_FRACTION,
         }
     }
 
@@ -184,6 +224,120 @@ pub fn refine(
         }
     }
     count
+}
+
+/// Merge edges `j` and `j + 1` of `th` into one by removing vertex `j + 1` (see the
+/// module documentation for what is conserved). A landed neighbour keeps its
+/// velocity (the belt takes its share of the momentum, as on landing).
+/// `step` stamps the merged edge's birth.
+pub fn merge_edges(th: &mut Thread, j: usize, step: u64) {
+    let k = j + 1;
+    assert!(
+        k + 1 < th.n_vertices(),
+        "merge of edge {j}: no edge below it"
+    );
+    let (va, vb) = (th.vol[j], th.vol[k]);
+    let (la, lb) = (
+        (th.pos[k] - th.pos[j]).norm(),
+        (th.pos[k + 1] - th.pos[k]).norm(),
+    );
+    let v = va + vb;
+    // Momentum defect at unchanged velocities, shared by the free neighbours.
+    let dp = (th.vel[k] - th.vel[j]) * (0.5 * vb) + (th.vel[k] - th.vel[k + 1]) * (0.5 * va);
+    let m_up = 0.5 * (if j > 0 { th.vol[j - 1] } else { 0.0 } + v);
+    let m_dn = 0.5 * (v + th.vol.get(k + 1).copied().unwrap_or(0.0));
+    let free_up = !th.landed[j];
+    let free_dn = !th.landed[k + 1];
+    let m_free = if free_up { m_up } else { 0.0 } + if free_dn { m_dn } else { 0.0 };
+    if m_free > 0.0 {
+        let du = dp * (1.0 / m_free);
+        if free_up {
+            th.vel[j] += du;
+        }
+        if free_dn {
+            th.vel[k + 1] += du;
+        }
+    }
+    th.spin[j] = (la * th.spin[j] + lb * th.spin[k]) / (la + lb);
+    th.born[j] = step;
+    // Volumes added; the removed vertex's position, velocity, coordinate and
+    // identity go with it.
+    th.remove_vertex(k);
+}
+
+/// What [`coarsen`] did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Coarsened {
+    /// Vertices removed by merges.
+    pub merges: usize,
+    /// Merges re-split at once because the merged edge exceeded its nominal length
+    /// (a vertex moved rather than removed; included in `merges`).
+    pub resplits: usize,
+}
+
+/// Merge every edge in `edges` shorter than `merge_fraction` times the nominal
+/// length at its mid-height `z - z_belt` with its shorter neighbour, unless it was
+/// created less than two steps ago. Both merged edges lie in `edges` (the caller
+/// leaves out the nozzle's and inflow edges), the removed vertex has not landed, and
+/// edges lying on the belt (both ends landed) never merge. A merged edge longer than
+/// nominal is split again in the middle.
+pub fn coarsen(
+    th: &mut Thread,
+    profile: &RefineProfile,
+    z_belt: f64,
+    edges: std::ops::Range<usize>,
+    step: u64,
+) -> Coarsened {
+    let mut out = Coarsened::default();
+    if profile.merge_fraction <= 0.0 {
+        return out;
+    }
+    let len = |th: &Thread, j: usize| (th.pos[j + 1] - th.pos[j]).norm();
+    let zmid = |th: &Thread, j: usize| 0.5 * (th.pos[j].z() + th.pos[j + 1].z()) - z_belt;
+    let on_belt = |th: &Thread, j: usize| th.landed[j] && th.landed[j + 1];
+    let lo = edges.start;
+    // The end of the range, moved as merges and re-splits renumber the edges below.
+    let mut end = edges.end.min(th.n_edges());
+    let mut j = end;
+    while j > lo {
+        j -= 1;
+        if j >= th.n_edges() || th.born[j] + 2 > step || on_belt(th, j) {
+            continue;
+        }
+        let l = len(th, j);
+        if l >= profile.merge_fraction * profile.nominal(zmid(th, j)) {
+            continue;
+        }
+        // Candidate partners: the edge above (removes vertex j), the edge below
+        // (removes vertex j + 1).
+        let above = (j > lo && !th.landed[j] && !on_belt(th, j - 1)).then(|| len(th, j - 1));
+        let below =
+            (j + 1 < end && !th.landed[j + 1] && !on_belt(th, j + 1)).then(|| len(th, j + 1));
+        let first = match (above, below) {
+            (Some(a), Some(b)) => {
+                if a < b {
+                    j - 1
+                } else {
+                    j
+                }
+            }
+            (Some(_), None) => j - 1,
+            (None, Some(_)) => j,
+            (None, None) => continue,
+        };
+        merge_edges(th, first, step);
+        out.merges += 1;
+        end -= 1;
+        if len(th, first) > profile.nominal(zmid(th, first)) {
+            let k = central_area_slope(th, first);
+            split_edge(th, first, 0.5, k, &[], step);
+            out.resplits += 1;
+            end += 1;
+        }
+        // Continue above the merged edge (its neighbours below are done).
+        j = first;
+    }
+    out
 }
 
 #[cfg(test)]

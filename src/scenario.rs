@@ -120,6 +120,10 @@ pub struct NumericsSpec {
     pub l_near: f64,
     /// Decay height of the nominal length near the belt.
     pub decay: f64,
+    /// Edges shorter than this fraction of their nominal length are merged with a
+    /// neighbour (default 0.25; 0 disables coarsening; must be below 1/2, the
+    /// shortest child of a split).
+    pub merge_fraction: f64,
     pub contact_height: f64,
     pub max_speed: f64,
     /// Seeded lateral nozzle jitter per step (keeps planar states from sticking).
@@ -143,6 +147,7 @@ impl Default for NumericsSpec {
             l_far: 0.0,
             l_near: n.refine.l_near,
             decay: n.refine.decay,
+            merge_fraction: n.refine.merge_fraction,
             contact_height: n.contact_height,
             max_speed: n.max_speed,
             jitter: n.jitter,
@@ -281,6 +286,16 @@ impl Scenario {
         non_negative("numerics.l_far", n.l_far)?;
         positive("numerics.l_near", n.l_near)?;
         positive("numerics.decay", n.decay)?;
+        non_negative("numerics.merge_fraction", n.merge_fraction)?;
+        if n.merge_fraction >= 0.5 {
+            return Err(StitchError::invalid(
+                "numerics.merge_fraction",
+                format!(
+                    "must be below 0.5 (a split's children are half their parent), got {}",
+                    n.merge_fraction
+                ),
+            ));
+        }
         positive("numerics.contact_height", n.contact_height)?;
         positive("numerics.max_speed", n.max_speed)?;
         non_negative("numerics.jitter", n.jitter)?;
@@ -330,6 +345,7 @@ impl Scenario {
                 l_near: n.l_near,
                 decay: n.decay,
                 min_volume: 0.0,
+                merge_fraction: n.merge_fraction,
             },
             contact_height: n.contact_height,
             max_speed: n.max_speed,

@@ -23,6 +23,9 @@ pub struct RunStats {
     pub rollbacks: u64,
     pub captures: u64,
     pub splits: u64,
+    /// Vertices removed by coarsening.
+    #[serde(default)]
+    pub merges: u64,
     pub emissions: u64,
     pub dropped: u64,
     pub mean_vertices: f64,
@@ -161,6 +164,7 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
                 stats.rollbacks += r.rollbacks as u64;
                 stats.captures += r.captures as u64;
                 stats.splits += r.splits as u64;
+                stats.merges += r.merges as u64;
                 stats.emissions += r.emissions as u64;
                 stats.dropped += r.dropped as u64;
                 nsum += r.vertices as f64;

@@ -21,8 +21,8 @@
 //!    vertices (`move_free_vertices`), *landing* of the captured ones (`land`),
 //!    *projection* (`project_onto_belt`, [`Landing::Project`] only);
 //! 5. *emission* at the nozzle (`emit`), the nozzle *jitter* ([`Nozzle::jitter`]),
-//!    *refinement* (`refine`), *truncation* of the landed tail (`truncate`), and a
-//!    check of the new state.
+//!    *refinement* (`refine`), *coarsening* (`coarsen`), *truncation* of the landed
+//!    tail (`truncate`), and a check of the new state.
 
 pub mod checkpoint;
 pub mod contact;
@@ -118,6 +118,7 @@ impl Default for Numerics {
                 l_near: 0.005,
                 decay: 0.1,
                 min_volume: 0.0,
+                merge_fraction: adapt::MERGE_FRACTION,
             },
             contact_height: 0.005,
             max_speed: 1e3,
@@ -138,8 +139,10 @@ pub struct StepReport {
     pub rollbacks: u32,
     /// Vertices captured by the belt.
     pub captures: u32,
-    /// Edges split by refinement, vertices emitted, vertices dropped.
+    /// Edges split by refinement, vertices removed by coarsening (merges), vertices
+    /// emitted, vertices dropped.
     pub splits: u32,
+    pub merges: u32,
     pub emissions: u32,
     pub dropped: u32,
     /// Vertices at the end of the step.
@@ -428,6 +431,7 @@ impl Simulation {
             self.substep,
         );
         self.refine(rep);
+        self.coarsen(rep);
         self.truncate(rep);
         self.check_state()
     }
@@ -499,6 +503,25 @@ impl Simulation {
             Nozzle::FIRST_FREE..first_landed_edge,
             self.substep,
         ) as u32;
+    }
+
+    /// **Coarsening** ([`adapt::coarsen`]) of the same edges: those crushed below
+    /// `merge_fraction` of their nominal length are merged.
+    fn coarsen(&mut self, rep: &mut StepReport) {
+        let th = &mut self.thread;
+        let ne = th.n_edges();
+        let first_landed_edge = (Nozzle::FIRST_FREE..ne)
+            .find(|&j| th.landed[j] && th.landed[j + 1])
+            .unwrap_or(ne);
+        let c = adapt::coarsen(
+            th,
+            &self.numerics.refine,
+            0.0,
+            Nozzle::FIRST_FREE..first_landed_edge,
+            self.substep,
+        );
+        rep.merges += c.merges as u32;
+        rep.splits += c.resplits as u32;
     }
 
     /// **Truncation** of the laid thread ([`Belt::truncate`]).
