@@ -10,8 +10,9 @@
 //! * [`StitchError`] — any of them, what the library's entry points return.
 //!
 //! Each level's message says only its own part; [`chain`] joins a whole chain on one
-//! line (`step failed at t = 37.5: Cholesky factorisation failed at u_14.z:
-//! non-positive pivot -3.1e-5 at row 58`), as the command line prints it.
+//! line (`step failed at t = 37.5: Cholesky factorisation failed at u_14.z (edges
+//! 13, 14: l = 3.0e-7, 1.1e0; a/l = 6.1e4, 1.3e-5): non-positive pivot -3.1e-5 at row
+//! 58`), as the command line prints it.
 //!
 //! The definitions live here, at the bottom of the layers (only [`LinalgError`] is
 //! the linear algebra's own), so that every layer can name them; the layers re-export
@@ -24,10 +25,13 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum SolveError {
     /// The banded Cholesky factorisation met a non-positive pivot.
-    #[error("Cholesky factorisation failed at {unknown}")]
+    #[error("Cholesky factorisation failed at {unknown} ({near})")]
     Factor {
         /// The unknown of the failing row (e.g. `u_14.z`, `w^3`).
         unknown: String,
+        /// The edges next to it and their shape (`edges 13, 14: l = ..; a/l = ..`,
+        /// [`crate::thread::Thread::edges_near`]): crushed edges have `a/l >> 1`.
+        near: String,
         /// The factorisation's error.
         #[source]
         source: LinalgError,
@@ -210,6 +214,7 @@ mod tests {
             time: 37.5,
             cause: StepCause::Solve(SolveError::Factor {
                 unknown: "u_14.z".into(),
+                near: "edges 13, 14: l = 3.0e-7, 1.1e0; a/l = 6.1e4, 1.3e-5".into(),
                 source: LinalgError::NonPositivePivot {
                     row: 58,
                     value: -3.1e-5,
@@ -218,8 +223,8 @@ mod tests {
         });
         assert_eq!(
             chain(&e),
-            "step failed at t = 37.5: Cholesky factorisation failed at u_14.z: \
-             non-positive pivot -3.1e-5 at row 58"
+            "step failed at t = 37.5: Cholesky factorisation failed at u_14.z (edges 13, \
+             14: l = 3.0e-7, 1.1e0; a/l = 6.1e4, 1.3e-5): non-positive pivot -3.1e-5 at row 58"
         );
         // The pivot's row survives the nesting.
         let StitchError::Step(s) = &e else {

@@ -247,6 +247,7 @@ impl Stepper {
             let LinalgError::NonPositivePivot { row, .. } = source;
             SolveError::Factor {
                 unknown: d.name(row),
+                near: th.edges_near(row),
                 source,
             }
         })?;

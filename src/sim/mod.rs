@@ -577,16 +577,22 @@ mod tests {
             panic!("{e:?}")
         };
         assert_eq!(*time, t);
-        let StepCause::Solve(SolveError::Factor { unknown, source }) = cause else {
+        let StepCause::Solve(SolveError::Factor {
+            unknown,
+            near,
+            source,
+        }) = cause
+        else {
             panic!("{cause:?}")
         };
         let row = s.thread.dofs().w(1);
         assert_eq!(unknown, "w^1");
+        assert!(near.starts_with("edge 1: l = "), "{near}");
         assert!(matches!(source, LinalgError::NonPositivePivot { row: r, .. } if *r == row));
         let line = chain(&e);
         assert!(
             line.starts_with(&format!(
-                "step failed at t = {t}: Cholesky factorisation failed at w^1: non-positive pivot"
+                "step failed at t = {t}: Cholesky factorisation failed at w^1 (edge 1: l = "
             )) && line.ends_with(&format!("at row {row}")),
             "{line}"
         );

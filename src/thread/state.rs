@@ -252,6 +252,50 @@ impl Thread {
         }
     }
 
+    /// The edges next to unknown `p` of the step matrix and their shape:
+    /// `"edges 185, 186: l = 3.0e-7, 1.1e0; a/l = 6.1e4, 1.3e-5"` for a velocity of
+    /// vertex 186, `"edge j: .."` for the spin of edge `j`. A failing factorisation
+    /// names its row; this says which part of the thread made the matrix singular
+    /// (crushed edges have `a/l >> 1`).
+    pub fn edges_near(&self, p: usize) -> String {
+        let d = self.dofs();
+        if p >= d.len() {
+            return format!("unknown {p} beyond the {} unknowns", d.len());
+        }
+        let (i, k) = (p / DofMap::BLOCK, p % DofMap::BLOCK);
+        let edges: Vec<usize> = if k == 3 {
+            vec![i]
+        } else {
+            [i.checked_sub(1), (i < self.n_edges()).then_some(i)]
+                .into_iter()
+                .flatten()
+                .collect()
+        };
+        let shape = |j: usize| {
+            let l = (self.pos[j + 1] - self.pos[j]).norm();
+            let a = (self.vol[j] / (std::f64::consts::PI * l)).sqrt();
+            (l, a / l)
+        };
+        let fmt = |f: &dyn Fn(usize) -> f64| {
+            edges
+                .iter()
+                .map(|&j| format!("{:.1e}", f(j)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        format!(
+            "edge{} {}: l = {}; a/l = {}",
+            if edges.len() > 1 { "s" } else { "" },
+            edges
+                .iter()
+                .map(|j| j.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            fmt(&|j| shape(j).0),
+            fmt(&|j| shape(j).1),
+        )
+    }
+
     /// Check that every stored number is finite and every volume positive.
     pub fn check(&self) -> std::result::Result<(), String> {
         for (i, (p, u)) in self.pos.iter().zip(&self.vel).enumerate() {
@@ -265,5 +309,26 @@ impl Thread {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_unknown_is_placed_by_the_edges_next_to_it_and_their_shape() {
+        let pos = (0..4)
+            .map(|i| Vec3::new(0.0, 0.0, -(i as f64) * 0.5))
+            .collect();
+        let th = Thread::from_polyline(pos, std::f64::consts::PI * 1e-2);
+        // a = 0.1 on every edge of length 0.5: a/l = 0.2.
+        assert_eq!(
+            th.edges_near(DofMap::BLOCK + 1),
+            "edges 0, 1: l = 5.0e-1, 5.0e-1; a/l = 2.0e-1, 2.0e-1"
+        );
+        assert_eq!(th.edges_near(3), "edge 0: l = 5.0e-1; a/l = 2.0e-1");
+        assert_eq!(th.edges_near(12), "edge 2: l = 5.0e-1; a/l = 2.0e-1");
+        assert!(th.edges_near(99).contains("beyond the 15 unknowns"));
     }
 }
