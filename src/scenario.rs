@@ -5,7 +5,7 @@ use crate::adapt::RefineProfile;
 use crate::error::{
     Result, StitchError, require_non_negative as non_negative, require_positive as positive,
 };
-use crate::model::{CapillaryMode, Model};
+use crate::model::{CapillaryArea, CapillaryMode, Model};
 use crate::sim::start::{self, VerticalStart};
 use crate::sim::{Capture, Landing, Numerics, Simulation};
 use crate::units::{Dimensionless, Groups, Physical};
@@ -131,6 +131,10 @@ pub struct NumericsSpec {
     pub seed: u64,
     pub twist: Twist,
     pub capillary: CapillaryMode,
+    /// Lateral area in the surface energy: `"frustums"` (default: radius linear
+    /// between edge midpoints, with the axial curvature) or `"cylinders"` (the
+    /// paper's slender limit; sheds spurious bulges from a vertical start).
+    pub capillary_area: CapillaryArea,
 }
 
 impl Default for NumericsSpec {
@@ -154,6 +158,7 @@ impl Default for NumericsSpec {
             seed: n.seed,
             twist: Twist::Physical,
             capillary: CapillaryMode::default(),
+            capillary_area: CapillaryArea::default(),
         }
     }
 }
@@ -365,6 +370,7 @@ impl Scenario {
         };
         Model {
             capillary: self.numerics.capillary,
+            capillary_area: self.numerics.capillary_area,
             ..base
         }
     }

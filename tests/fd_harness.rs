@@ -3,8 +3,9 @@
 
 mod common;
 use common::*;
+use rand::Rng;
 use stitch::linalg::SymBanded;
-use stitch::model::{bend_twist, gravity, stretch, surface_tension};
+use stitch::model::{CapillaryArea, bend_twist, gravity, stretch, surface_tension};
 use stitch::thread::{DofMap, Geometry, Thread};
 
 type Dfn<'a> = dyn Fn(&Thread, &Geometry, &[f64]) -> f64 + 'a;
@@ -120,78 +121,136 @@ fn positions(th: &Thread) -> Vec<f64> {
     x
 }
 
+/// A random thread whose radii jump by up to a factor 3 between neighbours (the
+/// frustum area's gradient terms matter) and vary over `[0.3, 3]` times the mean.
+fn lumpy_thread(n: usize, seed: u64) -> Thread {
+    let mut th = random_thread(n, seed);
+    let mut r = rng(seed + 1);
+    for v in th.vol.iter_mut() {
+        *v *= r.random_range(0.3f64..3.0).powi(2);
+    }
+    th
+}
+
 #[test]
 fn surface_tension_force_is_minus_energy_gradient_and_stiffness_its_jacobian() {
     let gamma = 0.8;
-    for (case, n) in [3usize, 5, 20, 50].into_iter().enumerate() {
-        let th = random_thread(n, 300 + case as u64);
-        let d = th.dofs();
-        let nd = d.len();
-        let x0 = positions(&th);
-        let energy = |x: &[f64]| {
-            let t = with_positions(&th, x);
-            surface_tension::energy(gamma, &t, &Geometry::new(&t))
-        };
-        let force = |x: &[f64]| {
-            let t = with_positions(&th, x);
-            let mut f = vec![0.0; nd];
-            surface_tension::add_force(gamma, &t, &Geometry::new(&t), &mut f);
-            f
-        };
-        let f0 = force(&x0);
-        let eps = 1e-6;
-        let mut fd = vec![0.0; nd];
-        let mut x = x0.clone();
-        for i in 0..th.n_vertices() {
-            for k in 0..3 {
-                let a = d.u(i, k);
-                x[a] = x0[a] + eps;
-                let ep = energy(&x);
-                x[a] = x0[a] - eps;
-                let em = energy(&x);
-                x[a] = x0[a];
-                fd[a] = -(ep - em) / (2.0 * eps);
-            }
-        }
-        let e = rel_err(&f0, &fd);
-        assert!(e < 1e-6, "surface tension N={n}: force error {e:e}");
-        // Full stiffness (h = 1) equals -dF/dr.
-        let mut band = SymBanded::new(nd, DofMap::BANDWIDTH);
-        surface_tension::add_stiffness(gamma, &th, &Geometry::new(&th), 1.0, true, &mut band);
-        let scale = (0..nd).map(|a| band.get(a, a).abs()).fold(0.0, f64::max);
-        for i in 0..th.n_vertices() {
-            for k in 0..3 {
-                let b = d.u(i, k);
-                x[b] = x0[b] + eps;
-                let fp = force(&x);
-                x[b] = x0[b] - eps;
-                let fm = force(&x);
-                x[b] = x0[b];
-                for a in 0..nd {
-                    let kab = -(fp[a] - fm[a]) / (2.0 * eps);
-                    let m = band.get(a, b);
-                    assert!(
-                        (kab - m).abs() < 1e-6 * scale,
-                        "stiffness[{a},{b}] {m:e} vs {kab:e}"
-                    );
-                }
-            }
-        }
-        // The transverse part alone is positive semi-definite and is the full
-        // stiffness minus its (negative) axial part: check on random vectors.
-        let mut tb = SymBanded::new(nd, DofMap::BANDWIDTH);
-        surface_tension::add_stiffness(gamma, &th, &Geometry::new(&th), 1.0, false, &mut tb);
-        for s in 0..5 {
-            let v = random_vec(nd, 900 + s);
-            let mut kv = vec![0.0; nd];
-            tb.mul_vec(&v, &mut kv);
-            let quad: f64 = kv.iter().zip(&v).map(|(a, b)| a * b).sum();
-            assert!(
-                quad >= -1e-12,
-                "transverse capillary stiffness not PSD: {quad}"
-            );
+    for area in [CapillaryArea::Cylinders, CapillaryArea::Frustums] {
+        for (case, n) in [2usize, 3, 5, 20, 50].into_iter().enumerate() {
+            let th = if case % 2 == 0 {
+                random_thread(n, 300 + case as u64)
+            } else {
+                lumpy_thread(n, 300 + case as u64)
+            };
+            check_surface_tension(gamma, area, &th);
         }
     }
+}
+
+fn check_surface_tension(gamma: f64, area: CapillaryArea, th: &Thread) {
+    let n = th.n_vertices();
+    let d = th.dofs();
+    let nd = d.len();
+    let x0 = positions(th);
+    let energy = |x: &[f64]| {
+        let t = with_positions(th, x);
+        surface_tension::energy(gamma, area, &t, &Geometry::new(&t))
+    };
+    let force = |x: &[f64]| {
+        let t = with_positions(th, x);
+        let mut f = vec![0.0; nd];
+        surface_tension::add_force(gamma, area, &t, &Geometry::new(&t), &mut f);
+        f
+    };
+    let f0 = force(&x0);
+    let eps = 1e-6;
+    let mut fd = vec![0.0; nd];
+    let mut x = x0.clone();
+    for i in 0..n {
+        for k in 0..3 {
+            let a = d.u(i, k);
+            x[a] = x0[a] + eps;
+            let ep = energy(&x);
+            x[a] = x0[a] - eps;
+            let em = energy(&x);
+            x[a] = x0[a];
+            fd[a] = -(ep - em) / (2.0 * eps);
+        }
+    }
+    let e = rel_err(&f0, &fd);
+    assert!(e < 1e-6, "{area:?} N={n}: force error {e:e}");
+    // Full stiffness (h = 1) equals -dF/dr.
+    let g0 = Geometry::new(th);
+    let mut band = SymBanded::new(nd, DofMap::BANDWIDTH);
+    surface_tension::add_stiffness(gamma, area, th, &g0, 1.0, true, &mut band);
+    let scale = (0..nd).map(|a| band.get(a, a).abs()).fold(0.0, f64::max);
+    for i in 0..n {
+        for k in 0..3 {
+            let b = d.u(i, k);
+            x[b] = x0[b] + eps;
+            let fp = force(&x);
+            x[b] = x0[b] - eps;
+            let fm = force(&x);
+            x[b] = x0[b];
+            for a in 0..nd {
+                let kab = -(fp[a] - fm[a]) / (2.0 * eps);
+                let m = band.get(a, b);
+                assert!(
+                    (kab - m).abs() < 1e-6 * scale,
+                    "{area:?} N={n}: stiffness[{a},{b}] {m:e} vs {kab:e}"
+                );
+            }
+        }
+    }
+    // The transverse part alone is positive semi-definite (on random vectors).
+    let mut tb = SymBanded::new(nd, DofMap::BANDWIDTH);
+    surface_tension::add_stiffness(gamma, area, th, &g0, 1.0, false, &mut tb);
+    for s in 0..5 {
+        let v = random_vec(nd, 900 + s);
+        let mut kv = vec![0.0; nd];
+        tb.mul_vec(&v, &mut kv);
+        let quad: f64 = kv.iter().zip(&v).map(|(a, b)| a * b).sum();
+        assert!(
+            quad >= -1e-12,
+            "{area:?}: transverse capillary stiffness not PSD: {quad}"
+        );
+    }
+}
+
+#[test]
+fn the_two_capillary_areas_agree_on_a_uniform_thread_and_frustums_resist_beading() {
+    use stitch::math::Vec3;
+    let gamma = 1.0;
+    let straight = |vols: &dyn Fn(usize) -> f64| {
+        let pos = (0..21)
+            .map(|i| Vec3::new(0.0, 0.0, -0.01 * i as f64))
+            .collect();
+        let mut th = Thread::from_polyline(pos, 1e-3);
+        for (j, v) in th.vol.iter_mut().enumerate() {
+            *v = vols(j);
+        }
+        th
+    };
+    // Edges of length 0.01 and radius 0.0178: l < 2a, where the frustums' odd-even
+    // mode is stable (the continuum's is for l < pi a).
+    let uniform = straight(&|_| 1e-5);
+    let g = Geometry::new(&uniform);
+    let ec = surface_tension::energy(gamma, CapillaryArea::Cylinders, &uniform, &g);
+    let ef = surface_tension::energy(gamma, CapillaryArea::Frustums, &uniform, &g);
+    assert!((ec - ef).abs() < 1e-15 * ec, "{ec} vs {ef}");
+    let tc = surface_tension::tensions(gamma, CapillaryArea::Cylinders, &uniform, &g);
+    let tf = surface_tension::tensions(gamma, CapillaryArea::Frustums, &uniform, &g);
+    assert!(rel_err(&tf, &tc) < 1e-14, "tensions {tf:?} vs {tc:?}");
+    // Odd-even beading at fixed volume: the cylinders' area falls (capillary
+    // instability at the mesh scale), the frustums' rises.
+    let beads = straight(&|j| 1e-5 * if j % 2 == 0 { 1.2 } else { 0.8 });
+    let gb = Geometry::new(&beads);
+    let ec_b = surface_tension::energy(gamma, CapillaryArea::Cylinders, &beads, &gb);
+    let ef_b = surface_tension::energy(gamma, CapillaryArea::Frustums, &beads, &gb);
+    assert!(
+        ec_b < ec && ef_b > ef,
+        "cylinders {ec} -> {ec_b}, frustums {ef} -> {ef_b}"
+    );
 }
 
 #[test]

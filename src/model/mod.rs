@@ -16,6 +16,7 @@ use crate::linalg::SymBanded;
 use crate::math::Vec3;
 use crate::thread::{Geometry, Thread};
 use serde::{Deserialize, Serialize};
+pub use surface_tension::CapillaryArea;
 
 /// How the capillary force enters the linearised step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -23,8 +24,9 @@ use serde::{Deserialize, Serialize};
 pub enum CapillaryMode {
     /// Force evaluated at the start of the step only.
     Explicit,
-    /// The stabilising transverse part of the capillary Hessian, `(T/l) (1 - t t^T)`,
-    /// is treated implicitly; the destabilising axial part stays explicit.
+    /// The transverse part of the capillary Hessian, `(T/l) (1 - t t^T)` (positive
+    /// semi-definite), is treated implicitly; the axial part, destabilising for the
+    /// cylinders' area, stays explicit.
     #[default]
     TransverseImplicit,
     /// The whole capillary Hessian is treated implicitly (may lose definiteness).
@@ -52,6 +54,14 @@ pub struct Model {
     pub spin_penalty: f64,
     /// Treatment of the capillary force in the step.
     pub capillary: CapillaryMode,
+    /// Discretisation of the lateral area in the surface energy (default frustums;
+    /// a checkpoint written before this field existed used cylinders).
+    #[serde(default = "cylinders")]
+    pub capillary_area: CapillaryArea,
+}
+
+fn cylinders() -> CapillaryArea {
+    CapillaryArea::Cylinders
 }
 
 impl Default for Model {
@@ -64,6 +74,7 @@ impl Default for Model {
             twist_factor: 1.0,
             spin_penalty: 0.0,
             capillary: CapillaryMode::default(),
+            capillary_area: CapillaryArea::default(),
         }
     }
 }
@@ -101,13 +112,14 @@ impl Model {
     pub fn add_external_force(&self, th: &Thread, g: &Geometry, f: &mut [f64]) {
         gravity::add_force(self.rho, self.gravity, th, f);
         if self.gamma != 0.0 {
-            surface_tension::add_force(self.gamma, th, g, f);
+            surface_tension::add_force(self.gamma, self.capillary_area, th, g, f);
         }
     }
 
     /// Potential energy of the external forces, `E_g + E_gamma`.
     pub fn potential_energy(&self, th: &Thread, g: &Geometry) -> f64 {
-        gravity::energy(self.rho, self.gravity, th) + surface_tension::energy(self.gamma, th, g)
+        gravity::energy(self.rho, self.gravity, th)
+            + surface_tension::energy(self.gamma, self.capillary_area, th, g)
     }
 
     /// Add `h` times the implicitly treated part of the external stiffness.
@@ -117,12 +129,24 @@ impl Model {
         }
         match self.capillary {
             CapillaryMode::Explicit => {}
-            CapillaryMode::TransverseImplicit => {
-                surface_tension::add_stiffness(self.gamma, th, g, h, false, band)
-            }
-            CapillaryMode::FullImplicit => {
-                surface_tension::add_stiffness(self.gamma, th, g, h, true, band)
-            }
+            CapillaryMode::TransverseImplicit => surface_tension::add_stiffness(
+                self.gamma,
+                self.capillary_area,
+                th,
+                g,
+                h,
+                false,
+                band,
+            ),
+            CapillaryMode::FullImplicit => surface_tension::add_stiffness(
+                self.gamma,
+                self.capillary_area,
+                th,
+                g,
+                h,
+                true,
+                band,
+            ),
         }
     }
 
