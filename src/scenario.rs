@@ -131,9 +131,10 @@ pub struct NumericsSpec {
     pub seed: u64,
     pub twist: Twist,
     pub capillary: CapillaryMode,
-    /// Lateral area in the surface energy: `"frustums"` (default: radius linear
-    /// between edge midpoints, with the axial curvature) or `"cylinders"` (the
-    /// paper's slender limit; sheds spurious bulges from a vertical start).
+    /// Lateral area in the surface energy: `"frustums"` (default: the edges'
+    /// cylinders joined by conical transitions, which adds the axial curvature) or
+    /// `"cylinders"` (the paper's slender limit; from a vertical start it sheds
+    /// bulges from the nozzle region).
     pub capillary_area: CapillaryArea,
 }
 

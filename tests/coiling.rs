@@ -383,28 +383,34 @@ fn surface_tension_can_be_ramped_up() {
     assert!(e.contains("`ramp.gamma_rate`"), "{e}");
 }
 
-/// `stitch coil --pi3 P > 0` settles without surface tension and switches it on
-/// between t = 500 and 800; the summary records both.
+/// `stitch coil --pi3 P > 0` starts vertical with surface tension by default; with
+/// `--defer-gamma` it settles without it and switches it on between t = 500 and 800.
+/// The summary records which.
 #[test]
-fn coil_with_surface_tension_switches_it_on_while_settling() {
+fn coil_with_surface_tension_starts_vertical_or_deferred() {
     let out = std::env::temp_dir().join(format!("stitch-coil184-{}", std::process::id()));
     let o = out.to_str().unwrap();
-    let args = [
+    let summary = || -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+    };
+    let base = [
         "coil", "--pi3", "1.84", "--from", "0.45", "--to", "0.47", "--rate", "1e-3", "--settle",
         "1000", "--out", o, "--quiet",
     ];
-    assert_eq!(common::stitch(args), 0);
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(common::stitch(base), 0);
+    let s = summary();
     assert_eq!(s["config"]["fluid"]["pi3"].as_f64(), Some(1.84));
-    let g = s["ramp"]["settle_gamma"].as_array().unwrap();
+    assert!(s["ramp"]["settle_gamma"].is_null(), "{}", s["ramp"]);
+    assert!(s["points"].as_u64().unwrap() > 0, "{}", s["points"]);
+    let mut deferred = base.to_vec();
+    deferred.push("--defer-gamma");
+    assert_eq!(common::stitch(deferred.clone()), 0);
+    let g = summary()["ramp"]["settle_gamma"].clone();
+    let g = g.as_array().unwrap();
     assert_eq!(g[0].as_f64(), Some(500.0));
     assert!((g[2].as_f64().unwrap() - 1.2026e-3).abs() < 1e-6, "{g:?}");
-    let short = [
-        "coil", "--pi3", "1.84", "--from", "0.45", "--to", "0.47", "--settle", "500", "--out", o,
-        "--quiet",
-    ];
-    assert_eq!(common::stitch(short), 2);
+    deferred[10] = "500";
+    assert_eq!(common::stitch(deferred), 2);
     std::fs::remove_dir_all(&out).ok();
 }
 

@@ -32,7 +32,7 @@ pub struct CoilArgs {
     /// Pi2 (default: Morris 2008, 0.37).
     #[arg(long, default_value_t = CoilingCurve::default().pi2)]
     pub pi2: f64,
-    /// Settling time at the lowest height (at least 1000 with --pi3 > 0).
+    /// Settling time at the lowest height (at least 1000 with --defer-gamma).
     #[arg(long, default_value_t = CoilingCurve::default().settle)]
     pub settle: f64,
     /// Spacing in H^ of the measurements.
@@ -41,6 +41,10 @@ pub struct CoilArgs {
     /// Time step.
     #[arg(long, default_value_t = CoilingCurve::default().h)]
     pub h: f64,
+    /// With --pi3 > 0: settle without surface tension and switch it on between
+    /// t = 500 and 800 (the deferred start) instead of starting vertical with it.
+    #[arg(long)]
+    pub defer_gamma: bool,
     /// Hide the progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -57,6 +61,7 @@ pub fn run(a: &CoilArgs) -> anyhow::Result<()> {
         settle: a.settle,
         spacing: a.spacing,
         h: a.h,
+        defer_gamma: a.defer_gamma,
         ..CoilingCurve::default()
     };
     let bar = Bar::steps(a.quiet);

@@ -27,6 +27,10 @@ pub struct LineAbArgs {
     /// Seeded nozzle jitter amplitude (keeps the planar catenary from sticking).
     #[arg(long, default_value_t = LineAb::default().jitter)]
     pub jitter: f64,
+    /// With --pi3 > 0: settle without surface tension and switch it on between
+    /// t = 500 and 800 (the deferred start) instead of starting vertical with it.
+    #[arg(long)]
+    pub defer_gamma: bool,
     /// Hide the progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -63,6 +67,7 @@ pub fn run(a: &LineAbArgs) -> anyhow::Result<()> {
     let ab = LineAb {
         pi3: a.pi3,
         jitter: a.jitter,
+        defer_gamma: a.defer_gamma,
     };
     let settle = ab.settle_scenario()?;
     let sdir = a.out.join("settle");

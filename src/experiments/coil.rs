@@ -2,10 +2,10 @@
 //! lowest height, ramp the nozzle up to the highest and back down
 //! ([`crate::drive::ramp`]), measuring the coil every `spacing` in `H^`.
 //!
-//! With surface tension (`pi3 > 0`) the thread settles without it and the fluid's is
-//! switched on from [`DEFERRED_GAMMA_START`] over [`crate::scenario::DEFERRED_GAMMA_SPAN`]
-//! (a vertical start with surface tension fails; see
-//! [`Scenario::defer_surface_tension`]); the settling must then last at least
+//! With surface tension (`pi3 > 0`) the thread starts vertical with it, unless
+//! `defer_gamma`: then it settles without surface tension and the fluid's is switched
+//! on from [`DEFERRED_GAMMA_START`] over [`crate::scenario::DEFERRED_GAMMA_SPAN`] (see
+//! [`Scenario::defer_surface_tension`]), and the settling must last at least
 //! [`MIN_SETTLE_WITH_SURFACE_TENSION`].
 //!
 //! Outputs in the output directory: `coiling.csv` (`h,omega,radius,a1,direction`,
@@ -50,6 +50,9 @@ pub struct CoilingCurve {
     pub periods: f64,
     /// Time step (default 0.1).
     pub h: f64,
+    /// With `pi3 > 0`: the deferred start (settle without surface tension, switch it
+    /// on from t = 500 to 800) instead of a vertical start with it (default false).
+    pub defer_gamma: bool,
 }
 
 impl Default for CoilingCurve {
@@ -65,6 +68,7 @@ impl Default for CoilingCurve {
             spacing: 0.02,
             periods: 5.0,
             h: 0.1,
+            defer_gamma: false,
         }
     }
 }
@@ -92,10 +96,10 @@ pub struct Summary<'a> {
 }
 
 impl CoilingCurve {
-    /// The scenario at the lowest height and the ramp: with `pi3 > 0` the scenario
-    /// starts without surface tension and the ramp switches it on while settling.
-    /// Errors name the field (`settle` shorter than
-    /// [`MIN_SETTLE_WITH_SURFACE_TENSION`] with surface tension, or any bad value).
+    /// The scenario at the lowest height and the ramp: with `pi3 > 0` and
+    /// `defer_gamma` the scenario starts without surface tension and the ramp switches
+    /// it on while settling. Errors name the field (`settle` shorter than
+    /// [`MIN_SETTLE_WITH_SURFACE_TENSION`] for the deferred start, or any bad value).
     pub fn plan(&self) -> Result<(Scenario, CoilRamp)> {
         let mut sc = Scenario {
             fluid: FluidSpec::from_groups(self.pi1, self.pi2, self.pi3),
@@ -107,12 +111,12 @@ impl CoilingCurve {
         };
         sc.numerics.h = self.h;
         sc.validate()?;
-        let settle_gamma = if self.pi3 > 0.0 {
+        let settle_gamma = if self.pi3 > 0.0 && self.defer_gamma {
             if self.settle < MIN_SETTLE_WITH_SURFACE_TENSION {
                 return Err(StitchError::invalid(
                     "settle",
                     format!(
-                        "must be at least {MIN_SETTLE_WITH_SURFACE_TENSION} with pi3 > 0 \
+                        "must be at least {MIN_SETTLE_WITH_SURFACE_TENSION} with the deferred start \
                          (surface tension is switched on between t = {DEFERRED_GAMMA_START} \
                          and {})",
                         DEFERRED_GAMMA_START + DEFERRED_GAMMA_SPAN
@@ -209,13 +213,22 @@ mod tests {
     use super::*;
 
     #[test]
-    fn surface_tension_is_deferred_and_needs_a_long_settling() {
+    fn surface_tension_starts_vertical_or_deferred_with_a_long_settling() {
         let dry = CoilingCurve::default().plan().unwrap();
         assert!(dry.1.settle_gamma.is_none());
         assert_eq!(dry.0.fluid.pi3, 0.0);
+        let vertical = CoilingCurve {
+            pi3: 1.84,
+            settle: 100.0,
+            ..CoilingCurve::default()
+        };
+        let (sc, ramp) = vertical.plan().unwrap();
+        assert_eq!(sc.fluid.pi3, 1.84, "the vertical start has surface tension");
+        assert!(ramp.settle_gamma.is_none());
         let wet = CoilingCurve {
             pi3: 1.84,
             settle: MIN_SETTLE_WITH_SURFACE_TENSION,
+            defer_gamma: true,
             ..CoilingCurve::default()
         };
         let (sc, ramp) = wet.plan().unwrap();

@@ -3,10 +3,10 @@
 //! steps of h = 0.1) from the settled checkpoint; the ramp's contact record is then
 //! analysed window by window.
 //!
-//! With surface tension (`pi3 > 0`) the settling starts without it and switches the
-//! fluid's on from [`DEFERRED_GAMMA_START`] (see
-//! [`Scenario::defer_surface_tension`]); the ramp continues from the checkpoint, which
-//! carries the ramped-up surface tension.
+//! With surface tension (`pi3 > 0`) the settling starts vertical with it, or, with
+//! `defer_gamma`, without it, switching the fluid's on from [`DEFERRED_GAMMA_START`]
+//! (see [`Scenario::defer_surface_tension`]); the ramp continues from the checkpoint,
+//! which carries the surface tension.
 
 use crate::error::Result;
 use crate::scenario::{DEFERRED_GAMMA_START, FluidSpec, Scenario, Setup};
@@ -31,6 +31,9 @@ pub struct LineAb {
     pub pi3: f64,
     /// Seeded nozzle jitter (default 1e-6: keeps the planar catenary from sticking).
     pub jitter: f64,
+    /// With `pi3 > 0`: the deferred start instead of a vertical start with surface
+    /// tension (default false).
+    pub defer_gamma: bool,
 }
 
 impl Default for LineAb {
@@ -38,6 +41,7 @@ impl Default for LineAb {
         LineAb {
             pi3: 0.0,
             jitter: 1e-6,
+            defer_gamma: false,
         }
     }
 }
@@ -56,7 +60,7 @@ impl LineAb {
             ..Scenario::default()
         };
         settle.numerics.jitter = self.jitter;
-        if self.pi3 > 0.0 {
+        if self.pi3 > 0.0 && self.defer_gamma {
             settle.defer_surface_tension(DEFERRED_GAMMA_START, None)?;
         }
         settle.output.snapshot_every = 0.0;
@@ -85,16 +89,22 @@ mod tests {
 
     #[test]
     fn the_ramp_continues_the_settling_from_a_to_b() {
-        for pi3 in [0.0, 1.84] {
+        for (pi3, defer_gamma) in [(0.0, false), (1.84, false), (1.84, true)] {
             let ab = LineAb {
                 pi3,
+                defer_gamma,
                 ..LineAb::default()
             };
             let s = ab.settle_scenario().unwrap();
             assert_eq!((s.setup.height, s.setup.belt_speed), (H_A, BELT_SPEED));
             assert_eq!(s.numerics.jitter, 1e-6);
-            assert_eq!(s.fluid.pi3, 0.0, "settles without surface tension");
-            assert_eq!(s.ramp.gamma_rate > 0.0, pi3 > 0.0);
+            let deferred = pi3 > 0.0 && defer_gamma;
+            let settle_pi3 = if deferred { 0.0 } else { pi3 };
+            assert_eq!(
+                s.fluid.pi3, settle_pi3,
+                "deferred: settles without surface tension"
+            );
+            assert_eq!(s.ramp.gamma_rate > 0.0, deferred);
             let r = ab.ramp_scenario(&s, "cp.json".into());
             assert_eq!(r.fluid.pi3, pi3);
             assert_eq!(r.ramp.gamma_rate, 0.0, "no second surface-tension ramp");

@@ -7,32 +7,38 @@
 //! pulls its ends together). Its Hessian on the positions is
 //!
 //! ```text
-//! K = sum_j (T_j / l^j) g_j^T (1 - t^j t^j^T) g_j  +  sum_{j,k} (d^2 E / dl^j dl^k) a_j a_k^T
+//! K = sum_j (T_j / l^j) P_j  +  sum_{j,k} (d^2 E / dl^j dl^k) (dl^j/dr) (dl^k/dr)^T
 //! ```
 //!
-//! (`a_j = dl^j/dr`, `g_j` the difference `r_{j+1} - r_j`): a transverse part,
-//! positive where the tensions are, and an axial part.
+//! with `P_j` the projector `1 - t^j t^j^T` acting on `r_{j+1} - r_j`: a transverse
+//! part, positive where the tensions are, and an axial part (edge `j` and its
+//! neighbours).
 //!
 //! - **Cylinders** (the paper's, the slender limit): `S = sum_j 2 pi a^j l^j
 //!   = sum_j 2 sqrt(pi V^j l^j)`, `T_j = pi gamma a^j` (the capillary tension of a
 //!   slender thread), `d^2E/dl^2 = -T_j / (2 l^j) < 0`. It has only the azimuthal
 //!   curvature: every wavelength of a radius modulation is capillary-unstable, down
 //!   to the mesh (the real thread is stable for `k a > 1`).
-//! - **Frustums** (default): `S` is the area of the surface of revolution whose radius
-//!   varies linearly between the edge midpoints (a conical frustum from the midpoint
-//!   of edge `i-1` to that of edge `i`, slant height `sqrt(lbar_i^2 + (a^i - a^{i-1})^2)`,
-//!   `lbar_i = (l^{i-1} + l^i) / 2`), and half-cylinders on the two end edges:
+//! - **Frustums** (default): the cylinders joined at each interior vertex by a
+//!   conical transition. Over a length `lambda_i` around vertex `i` the step from
+//!   `a^{i-1}` to `a^i` is replaced by a frustum of slant height
+//!   `sqrt(lambda_i^2 + D_i^2)`, `D_i = a^i - a^{i-1}`:
 //!
 //!   ```text
-//!   S = pi a^0 l^0 + pi a^{n-1} l^{n-1}
-//!     + sum_{i=1}^{n-1} pi (a^{i-1} + a^i) sqrt(lbar_i^2 + (a^i - a^{i-1})^2)
+//!   S = sum_j 2 pi a^j l^j + sum_i pi (a^{i-1} + a^i) (sqrt(lambda_i^2 + D_i^2) - lambda_i)
+//!   lambda_i = 2 l^{i-1} l^i / (l^{i-1} + l^i)
 //!   ```
 //!
-//!   Equal to the cylinders' on a uniform thread; its expansion adds
-//!   `pi gamma a (da/ds)^2 ds`, the axial curvature of the continuum area
-//!   `2 pi integral a sqrt(1 + a'^2) ds`, which restores the capillary stability of
-//!   short waves. With it a thread started vertical reaches steady coiling where the
-//!   cylinders' sheds periodic bulges from the nozzle region (docs/capillary.md).
+//!   The transition term is a penalty `>= 0`, zero on a uniform thread. For small
+//!   steps it is `pi abar D^2 / lambda`, the axial curvature of the continuum area
+//!   `2 pi integral a sqrt(1 + a'^2) ds` (`pi a a'^2 ds`), which restores the
+//!   capillary stability of short waves (on a uniform mesh the odd-even mode is
+//!   stable for `l < 2 a`, the continuum for `k a > 1`); for a step much taller than
+//!   `lambda` it tends to the area of the annulus, `pi |a_i^2 - a_{i-1}^2|`. The
+//!   harmonic mean `lambda` stays below twice the shorter edge, so that a thin
+//!   filament next to a thick edge (a pinched thread) keeps a thin filament's tension.
+//!   With it a thread started vertical reaches steady coiling where the cylinders'
+//!   area sheds periodic bulges from the nozzle region (docs/capillary.md).
 
 use crate::linalg::SymBanded;
 use crate::thread::{Geometry, Thread};
@@ -45,7 +51,7 @@ use std::f64::consts::PI;
 pub enum CapillaryArea {
     /// `sum_j 2 pi a^j l^j` (the paper's, slender limit).
     Cylinders,
-    /// Conical frustums between edge midpoints (adds the axial curvature).
+    /// Cylinders joined by conical transitions (adds the axial curvature).
     #[default]
     Frustums,
 }
@@ -64,38 +70,60 @@ fn radius(vol: f64, len: f64) -> (f64, f64, f64) {
     (a, -0.5 * a / len, 0.75 * a / (len * len))
 }
 
-/// One frustum term `S_i = pi (a_p + a_q) sqrt(L^2 + D^2)`, `L = (l_p + l_q) / 2`,
-/// `D = a_q - a_p`, as a function of the two edge lengths: `(S, dS/dl_p, dS/dl_q,
-/// [d2S/dl_p^2, d2S/dl_p dl_q, d2S/dl_q^2])`.
-fn frustum(vp: f64, lp: f64, vq: f64, lq: f64) -> (f64, f64, f64, [f64; 3]) {
+/// The transition term at a vertex between edges `p` (above) and `q` (below),
+/// `C = pi (a_p + a_q) (sqrt(lambda^2 + D^2) - lambda)`, `D = a_q - a_p`,
+/// `lambda = 2 l_p l_q / (l_p + l_q)`, as a function of the two edge lengths:
+/// `(C, dC/dl_p, dC/dl_q, [d2C/dl_p^2, d2C/dl_p dl_q, d2C/dl_q^2])`.
+fn transition(vp: f64, lp: f64, vq: f64, lq: f64) -> (f64, f64, f64, [f64; 3]) {
     let (ap, ap1, ap2) = radius(vp, lp);
     let (aq, aq1, aq2) = radius(vq, lq);
-    let l = 0.5 * (lp + lq);
+    let sum = lp + lq;
+    let lam = 2.0 * lp * lq / sum;
+    let (lam_p, lam_q) = (2.0 * lq * lq / (sum * sum), 2.0 * lp * lp / (sum * sum));
+    let sum3 = sum * sum * sum;
+    let (lam_pp, lam_pq, lam_qq) = (
+        -4.0 * lq * lq / sum3,
+        4.0 * lp * lq / sum3,
+        -4.0 * lp * lp / sum3,
+    );
     let d = aq - ap;
-    let sg = (l * l + d * d).sqrt();
+    let sg = (lam * lam + d * d).sqrt();
+    // sigma - lambda and sigma_lambda - 1 without cancellation.
+    let excess = d * d / (sg + lam);
     let s = ap + aq;
-    // Derivatives of sigma = sqrt(L^2 + D^2) in (a_p, a_q, L).
-    let (s_p, s_q, s_l) = (-d / sg, d / sg, l / sg);
+    let (s_p, s_q, s_lm1) = (-d / sg, d / sg, -excess / sg);
     let sg3 = sg * sg * sg;
-    let (s_dd, s_ll, s_dl) = (l * l / sg3, d * d / sg3, -l * d / sg3);
-    // S and its derivatives in (a_p, a_q, L).
-    let e = PI * s * sg;
-    let e_p = PI * (sg + s * s_p);
-    let e_q = PI * (sg + s * s_q);
-    let e_l = PI * s * s_l;
-    let e_pp = PI * (2.0 * s_p + s * s_dd);
-    let e_qq = PI * (2.0 * s_q + s * s_dd);
-    let e_pq = PI * (s_p + s_q - s * s_dd);
-    let e_pl = PI * (s_l - s * s_dl);
-    let e_ql = PI * (s_l + s * s_dl);
-    let e_ll = PI * s * s_ll;
-    // Chain rule to (l_p, l_q), with dL/dl = 1/2.
-    let d_p = e_p * ap1 + 0.5 * e_l;
-    let d_q = e_q * aq1 + 0.5 * e_l;
-    let h_pp = e_pp * ap1 * ap1 + e_pl * ap1 + 0.25 * e_ll + e_p * ap2;
-    let h_qq = e_qq * aq1 * aq1 + e_ql * aq1 + 0.25 * e_ll + e_q * aq2;
-    let h_pq = e_pq * ap1 * aq1 + 0.5 * (e_pl * ap1 + e_ql * aq1) + 0.25 * e_ll;
-    (e, d_p, d_q, [h_pp, h_pq, h_qq])
+    let (s_dd, s_ll, s_dl) = (lam * lam / sg3, d * d / sg3, -lam * d / sg3);
+    // C and its derivatives in (a_p, a_q, lambda).
+    let c = PI * s * excess;
+    let c_p = PI * (excess + s * s_p);
+    let c_q = PI * (excess + s * s_q);
+    let c_l = PI * s * s_lm1;
+    let c_pp = PI * (2.0 * s_p + s * s_dd);
+    let c_qq = PI * (2.0 * s_q + s * s_dd);
+    let c_pq = -PI * s * s_dd;
+    let c_pl = PI * (s_lm1 - s * s_dl);
+    let c_ql = PI * (s_lm1 + s * s_dl);
+    let c_ll = PI * s * s_ll;
+    // Chain rule to (l_p, l_q).
+    let d_p = c_p * ap1 + c_l * lam_p;
+    let d_q = c_q * aq1 + c_l * lam_q;
+    let h_pp = c_pp * ap1 * ap1
+        + 2.0 * c_pl * ap1 * lam_p
+        + c_ll * lam_p * lam_p
+        + c_p * ap2
+        + c_l * lam_pp;
+    let h_qq = c_qq * aq1 * aq1
+        + 2.0 * c_ql * aq1 * lam_q
+        + c_ll * lam_q * lam_q
+        + c_q * aq2
+        + c_l * lam_qq;
+    let h_pq = c_pq * ap1 * aq1
+        + c_pl * ap1 * lam_q
+        + c_ql * aq1 * lam_p
+        + c_ll * lam_p * lam_q
+        + c_l * lam_pq;
+    (c, d_p, d_q, [h_pp, h_pq, h_qq])
 }
 
 /// The area as a function of the edge lengths: `S`, the tensions `dS/dl^j` (into
@@ -125,22 +153,16 @@ fn area_and_derivatives(
         t[j] += 0.5 * PI * a;
         hd[j] -= 0.25 * PI * a / l;
     };
+    for j in 0..ne {
+        half_cylinder(j, t, hd);
+        half_cylinder(j, t, hd);
+    }
     match area {
-        CapillaryArea::Cylinders => {
-            for j in 0..ne {
-                half_cylinder(j, t, hd);
-                half_cylinder(j, t, hd);
-            }
-        }
+        CapillaryArea::Cylinders => {}
         CapillaryArea::Frustums => {
-            if ne == 0 {
-                return 0.0;
-            }
-            half_cylinder(0, t, hd);
-            half_cylinder(ne - 1, t, hd);
             for i in 1..ne {
                 let (p, q) = (i - 1, i);
-                let (e, dp, dq, h) = frustum(th.vol[p], g.len[p], th.vol[q], g.len[q]);
+                let (e, dp, dq, h) = transition(th.vol[p], g.len[p], th.vol[q], g.len[q]);
                 s += e;
                 t[p] += dp;
                 t[q] += dq;
