@@ -80,7 +80,8 @@ fn converge_writes_one_row_per_case() {
             "h/2",
             "edge lengths/2",
             "emission length/2",
-            "all lengths/2"
+            "all lengths/2",
+            "no coarsening"
         ]
     );
     assert_eq!((rows[0][8], rows[0][9]), ("0.00000", "0.00000"));

@@ -36,18 +36,23 @@ pub fn run(a: &ConvergeArgs) -> anyhow::Result<()> {
         pi2: a.pi2,
         pi3: a.pi3,
     };
-    study.run(&a.out, &mut |row| {
-        println!(
-            "{:<18} omega {:.4} ({:+.2}%)  R {:.4} ({:+.2}%)  scatter {:.3}  N {:.0}  {:.1} s",
-            row.case,
-            row.omega,
-            100.0 * row.omega_change,
-            row.radius,
-            100.0 * row.radius_change,
-            row.radius_scatter,
-            row.mean_vertices,
-            row.wall_seconds
-        );
-    })?;
+    study.run(
+        &a.out,
+        &mut |row| {
+            println!(
+                "{:<18} omega {:.4} ({:+.2}%)  R {:.4} ({:+.2}%)  scatter {:.3}  N {:.0}  merges {}  {:.1} s",
+                row.case,
+                row.omega,
+                100.0 * row.omega_change,
+                row.radius,
+                100.0 * row.radius_change,
+                row.radius_scatter,
+                row.mean_vertices,
+                row.merges,
+                row.wall_seconds
+            );
+        },
+        &mut |case, failure| println!("{case:<18} failed: {failure}"),
+    )?;
     Ok(())
 }

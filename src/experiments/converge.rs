@@ -1,16 +1,19 @@
 //! Convergence of steady coiling at one height (`stitch converge`): the coiling
 //! frequency and radius for the default numerics and with, in turn, the time step,
 //! the nominal edge lengths and the emission length halved, then with all three
-//! lengths halved together ([`cases`]). Each case is measured over the last third of
-//! its run ([`crate::analysis::coil::measure_last_third`]).
+//! lengths halved together; then, not refinements but to compare their effect with
+//! those errors, without coarsening and (with surface tension) with the cylinders'
+//! lateral area ([`cases`]). Each case is measured over the last third of its run
+//! ([`crate::analysis::coil::measure_last_third`]).
 //!
 //! Outputs in the output directory: `converge.csv` (one row per case, [`Row`]) and
-//! `summary.json` (provenance of the base scenario and the rows).
+//! `summary.json` (provenance of the base scenario, the rows and the failed cases).
 
 use crate::analysis::coil;
 use crate::drive::runner;
 use crate::error::{Result, StitchError};
 use crate::io::{Provenance, ensure_dir, write_json};
+use crate::model::CapillaryArea;
 use crate::scenario::{FluidSpec, Scenario, Setup};
 use serde::Serialize;
 use std::path::Path;
@@ -47,7 +50,7 @@ impl Default for Convergence {
 #[derive(Clone, Debug, Serialize)]
 pub struct Row {
     /// The case (`default`, `h/2`, `edge lengths/2`, `emission length/2`,
-    /// `all lengths/2`).
+    /// `all lengths/2`, `no coarsening`, `cylinder area`).
     pub case: String,
     /// Its time step, emission length and nominal edge lengths.
     pub h: f64,
@@ -64,11 +67,14 @@ pub struct Row {
     /// Mean vertex count and wall time of the run.
     pub mean_vertices: f64,
     pub wall_seconds: f64,
+    /// Vertices removed by coarsening over the run.
+    pub merges: u64,
 }
 
 /// The cases of the study from the base scenario: the base, then `h` halved, the
 /// nominal edge lengths halved, the emission length halved (at the base's `l_far`),
-/// all three lengths halved. Snapshots are off.
+/// all three lengths halved; then coarsening off (`merge_fraction = 0`) and, when the
+/// fluid has surface tension, the cylinders' lateral area. Snapshots are off.
 ///
 /// "edge lengths/2" puts `l_far` at the emission length, so that every emitted edge
 /// splits right below the nozzle; refining all three lengths together keeps the
@@ -92,6 +98,14 @@ pub fn cases(base: &Scenario) -> Vec<(String, Scenario)> {
     s.numerics.l_far = 0.5 * n.refine.l_far;
     s.numerics.l_near = 0.5 * n.refine.l_near;
     cases.push(("all lengths/2".into(), s));
+    let mut s = base.clone();
+    s.numerics.merge_fraction = 0.0;
+    cases.push(("no coarsening".into(), s));
+    if base.fluid.dimensionless().is_ok_and(|f| f.gamma > 0.0) {
+        let mut s = base.clone();
+        s.numerics.capillary_area = CapillaryArea::Cylinders;
+        cases.push(("cylinder area".into(), s));
+    }
     for (_, sc) in cases.iter_mut() {
         sc.output.snapshot_every = 0.0;
     }
@@ -114,20 +128,32 @@ impl Convergence {
         Ok(base)
     }
 
-    /// Run every case in turn (`on_row` sees each row as it is measured) and write
-    /// the outputs into `out`. A case that fails or does not coil is an error naming
-    /// the case.
-    pub fn run(&self, out: &Path, on_row: &mut dyn FnMut(&Row)) -> Result<Vec<Row>> {
+    /// Run every case in turn (`on_row` sees each row as it is measured, `on_failure`
+    /// each case whose run failed after the default's) and write the outputs into
+    /// `out`. A failing default, or a case that does not coil, is an error naming the
+    /// case.
+    pub fn run(
+        &self,
+        out: &Path,
+        on_row: &mut dyn FnMut(&Row),
+        on_failure: &mut dyn FnMut(&str, &str),
+    ) -> Result<Vec<Row>> {
         let base = self.base()?;
         ensure_dir(out)?;
         let mut rows: Vec<Row> = Vec::new();
+        let mut failures: Vec<String> = Vec::new();
         for (name, sc) in cases(&base) {
             let res = runner::run(&sc, None)?;
             if let Some(f) = &res.stats.failure {
-                return Err(StitchError::Study {
-                    part: format!("case {name}"),
-                    reason: f.clone(),
-                });
+                if rows.is_empty() {
+                    return Err(StitchError::Study {
+                        part: format!("case {name}"),
+                        reason: f.clone(),
+                    });
+                }
+                on_failure(&name, f);
+                failures.push(format!("{name}: {f}"));
+                continue;
             }
             let m = coil::measure_last_third(&res.record).ok_or_else(|| StitchError::Study {
                 part: format!("case {name}"),
@@ -150,6 +176,7 @@ impl Convergence {
                 radius_change: m.radius / r0 - 1.0,
                 mean_vertices: res.stats.mean_vertices,
                 wall_seconds: res.stats.wall_seconds,
+                merges: res.stats.merges,
             };
             on_row(&row);
             rows.push(row);
@@ -160,12 +187,15 @@ impl Convergence {
             #[serde(flatten)]
             provenance: Provenance<'a, Scenario>,
             rows: &'a [Row],
+            /// Cases whose run failed (not in `rows`).
+            failures: &'a [String],
         }
         write_json(
             &out.join("summary.json"),
             &Summary {
                 provenance: Provenance::new("converge", &base),
                 rows: &rows,
+                failures: &failures,
             },
         )?;
         Ok(rows)
@@ -175,11 +205,11 @@ impl Convergence {
 /// Write `converge.csv`.
 fn write_table(path: &Path, rows: &[Row]) -> Result<()> {
     let mut csv = String::from(
-        "case,h,emission_length,l_far,l_near,omega,radius,radius_scatter,omega_change,radius_change,mean_vertices,wall_seconds\n",
+        "case,h,emission_length,l_far,l_near,omega,radius,radius_scatter,omega_change,radius_change,mean_vertices,wall_seconds,merges\n",
     );
     for r in rows {
         csv.push_str(&format!(
-            "{},{},{},{},{},{:.6},{:.6},{:.5},{:.5},{:.5},{:.1},{:.2}\n",
+            "{},{},{},{},{},{:.6},{:.6},{:.5},{:.5},{:.5},{:.1},{:.2},{}\n",
             r.case,
             r.h,
             r.emission_length,
@@ -191,7 +221,8 @@ fn write_table(path: &Path, rows: &[Row]) -> Result<()> {
             r.omega_change,
             r.radius_change,
             r.mean_vertices,
-            r.wall_seconds
+            r.wall_seconds,
+            r.merges
         ));
     }
     std::fs::write(path, csv).map_err(|e| StitchError::io(path, e))
@@ -214,7 +245,8 @@ mod tests {
                 "h/2",
                 "edge lengths/2",
                 "emission length/2",
-                "all lengths/2"
+                "all lengths/2",
+                "no coarsening"
             ]
         );
         let num: Vec<_> = cs.iter().map(|(_, s)| s.sim_numerics()).collect();
@@ -229,7 +261,18 @@ mod tests {
         assert_eq!(le[4], 0.5 * e0);
         assert_eq!(num[4].refine.l_far, 0.5 * b.refine.l_far);
         assert_eq!(num[4].refine.l_near, 0.5 * b.refine.l_near);
+        assert_eq!(cs[5].1.sim_numerics().refine.merge_fraction, 0.0);
         assert!(cs.iter().all(|(_, s)| s.output.snapshot_every == 0.0));
+        let wet = Convergence {
+            pi3: 1.84,
+            ..Convergence::default()
+        }
+        .base()
+        .unwrap();
+        let cw = cases(&wet);
+        assert_eq!(cw.len(), 7);
+        assert_eq!(cw[6].0, "cylinder area");
+        assert_eq!(cw[6].1.model().capillary_area, CapillaryArea::Cylinders);
         assert!(
             Convergence {
                 height: -1.0,
