@@ -20,22 +20,22 @@
 //!   curvature: every wavelength of a radius modulation is capillary-unstable, down
 //!   to the mesh (the real thread is stable for `k a > 1`).
 //! - **Frustums** (default): the cylinders joined at each interior vertex by a
-//!   conical transition. Over a length `lambda_i` around vertex `i` the step from
+//!   conical transition. Over a length `beta_i` around vertex `i` the step from
 //!   `a^{i-1}` to `a^i` is replaced by a frustum of slant height
-//!   `sqrt(lambda_i^2 + D_i^2)`, `D_i = a^i - a^{i-1}`:
+//!   `sqrt(beta_i^2 + D_i^2)`, `D_i = a^i - a^{i-1}`:
 //!
 //!   ```text
-//!   S = sum_j 2 pi a^j l^j + sum_i pi (a^{i-1} + a^i) (sqrt(lambda_i^2 + D_i^2) - lambda_i)
-//!   lambda_i = 2 l^{i-1} l^i / (l^{i-1} + l^i)
+//!   S = sum_j 2 pi a^j l^j + sum_i pi (a^{i-1} + a^i) (sqrt(beta_i^2 + D_i^2) - beta_i)
+//!   beta_i = 2 l^{i-1} l^i / (l^{i-1} + l^i)
 //!   ```
 //!
 //!   The transition term is a penalty `>= 0`, zero on a uniform thread. For small
-//!   steps it is `pi abar D^2 / lambda`, the axial curvature of the continuum area
+//!   steps it is `pi abar D^2 / beta`, the axial curvature of the continuum area
 //!   `2 pi integral a sqrt(1 + a'^2) ds` (`pi a a'^2 ds`), which restores the
 //!   capillary stability of short waves (on a uniform mesh the odd-even mode is
 //!   stable for `l < 2 a`, the continuum for `k a > 1`); for a step much taller than
-//!   `lambda` it tends to the area of the annulus, `pi |a_i^2 - a_{i-1}^2|`. The
-//!   harmonic mean `lambda` stays below twice the shorter edge, so that a thin
+//!   `beta` it tends to the area of the annulus, `pi |a_i^2 - a_{i-1}^2|`. The
+//!   harmonic mean `beta` stays below twice the shorter edge, so that a thin
 //!   filament next to a thick edge (a pinched thread) keeps a thin filament's tension.
 //!   With it a thread started vertical reaches steady coiling where the cylinders'
 //!   area sheds periodic bulges from the nozzle region (docs/capillary.md).
@@ -71,8 +71,8 @@ fn radius(vol: f64, len: f64) -> (f64, f64, f64) {
 }
 
 /// The transition term at a vertex between edges `p` (above) and `q` (below),
-/// `C = pi (a_p + a_q) (sqrt(lambda^2 + D^2) - lambda)`, `D = a_q - a_p`,
-/// `lambda = 2 l_p l_q / (l_p + l_q)`, as a function of the two edge lengths:
+/// `C = pi (a_p + a_q) (sqrt(beta^2 + D^2) - beta)`, `D = a_q - a_p`,
+/// `beta = 2 l_p l_q / (l_p + l_q)`, as a function of the two edge lengths:
 /// `(C, dC/dl_p, dC/dl_q, [d2C/dl_p^2, d2C/dl_p dl_q, d2C/dl_q^2])`.
 fn transition(vp: f64, lp: f64, vq: f64, lq: f64) -> (f64, f64, f64, [f64; 3]) {
     let (ap, ap1, ap2) = radius(vp, lp);
@@ -88,13 +88,13 @@ fn transition(vp: f64, lp: f64, vq: f64, lq: f64) -> (f64, f64, f64, [f64; 3]) {
     );
     let d = aq - ap;
     let sg = (lam * lam + d * d).sqrt();
-    // sigma - lambda and sigma_lambda - 1 without cancellation.
+    // sigma - beta and sigma_beta - 1 without cancellation.
     let excess = d * d / (sg + lam);
     let s = ap + aq;
     let (s_p, s_q, s_lm1) = (-d / sg, d / sg, -excess / sg);
     let sg3 = sg * sg * sg;
     let (s_dd, s_ll, s_dl) = (lam * lam / sg3, d * d / sg3, -lam * d / sg3);
-    // C and its derivatives in (a_p, a_q, lambda).
+    // C and its derivatives in (a_p, a_q, beta).
     let c = PI * s * excess;
     let c_p = PI * (excess + s * s_p);
     let c_q = PI * (excess + s * s_q);
