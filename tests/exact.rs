@@ -2,6 +2,8 @@
 //! bending and twisting under end loads, the energy balance of implicit Euler, and
 //! the drawn thread.
 
+mod common;
+use common::{max_of, within};
 use stitch::bc::Nozzle;
 use stitch::experiments::drawn::{self, DrawnConfig};
 use stitch::math::Vec3;
@@ -48,19 +50,17 @@ fn trouton_stretching_of_a_hanging_thread() {
         let mut q = Vec::new();
         th.pack_q(&mut q);
         let d = th.dofs();
-        for j in 1..th.n_edges() {
+        let err = max_of((1..th.n_edges()).map(|j| {
             let s_mid = (j as f64 - 0.5) * length / n as f64;
             let expected = (length - s_mid) / (3.0 * nu);
-            let s = rates::stretch_rate(&d, &g, &q, j);
-            assert!(
-                (s / expected - 1.0).abs() < 1e-2,
-                "edge {j}: s = {s}, expected {expected}"
-            );
-            assert!(
-                (s / expected - 1.0).abs() < 1e-9,
-                "edge {j}: discrete solution is exact"
-            );
-        }
+            (rates::stretch_rate(&d, &g, &q, j) / expected - 1.0).abs()
+        }));
+        // The discrete solution is exact (see TROUTON_TOL).
+        within(
+            &format!("Trouton stretching N = {n}, rel. error"),
+            err,
+            TROUTON_TOL,
+        );
     }
 }
 
@@ -113,19 +113,20 @@ fn viscous_bending_under_an_end_couple() {
     let d = th.dofs();
     let inertia = g.inertia[2];
     let expected = m / (3.0 * inertia);
+    let (mut mag, mut axis, mut twist) = (0.0f64, 0.0f64, 0.0f64);
     for i in 1..th.n_vertices() - 1 {
         let (b, tw) = rates::bend_twist_rates(&d, &g, &q, i);
-        assert!(
-            (b.norm() / expected - 1.0).abs() < 1e-2,
-            "vertex {i}: |b| = {}, expected {expected}",
-            b.norm()
-        );
-        assert!(tw.abs() < 1e-9 * expected);
-        assert!(
-            (b.x() / expected - 1.0).abs() < 1e-2,
-            "bending about the couple's axis"
-        );
+        mag = mag.max((b.norm() / expected - 1.0).abs());
+        axis = axis.max((b.x() / expected - 1.0).abs());
+        twist = twist.max(tw.abs() / expected);
     }
+    within("end couple: |b| / (M / 3 mu I) - 1", mag, COUPLE_TOL);
+    within("end couple: b.e_x / (M / 3 mu I) - 1", axis, COUPLE_TOL);
+    within(
+        "end couple: |twist rate| / (M / 3 mu I)",
+        twist,
+        COUPLE_TWIST_TOL,
+    );
 }
 
 #[test]
@@ -143,20 +144,25 @@ fn viscous_twisting_under_an_end_torque() {
     let span = 0.5 * g.len[0] + length - 0.5 * g.len[last];
     let expected = torque * span / (2.0 * inertia);
     let dw = th.spin[last] - th.spin[0];
-    assert!(
-        (dw / expected - 1.0).abs() < 1e-2,
-        "spin difference {dw}, expected {expected}"
-    );
-    // And the twisting rate is uniform, T / (2 mu I).
     let d = th.dofs();
+    let (mut rate, mut bend) = (0.0f64, 0.0f64);
     for i in 1..th.n_vertices() - 1 {
         let (b, tw) = rates::bend_twist_rates(&d, &g, &q, i);
-        assert!(
-            (tw * 2.0 * inertia / torque - 1.0).abs() < 1e-2,
-            "vertex {i}"
-        );
-        assert!(b.norm() < 1e-9 * tw.abs());
+        rate = rate.max((tw * 2.0 * inertia / torque - 1.0).abs());
+        bend = bend.max(b.norm() / tw.abs());
     }
+    within(
+        "end torque: spin difference / (T L / 2 mu I) - 1",
+        (dw / expected - 1.0).abs(),
+        TORQUE_TOL,
+    );
+    // And the twisting rate is uniform, T / (2 mu I), with no bending.
+    within(
+        "end torque: twist rate / (T / 2 mu I) - 1",
+        rate,
+        TORQUE_TOL,
+    );
+    within("end torque: |b| / twist rate", bend, TORQUE_BEND_TOL);
 }
 
 /// A curved thread of `n` vertices clamped in the nozzle `noz` (two fixed vertices),
@@ -209,48 +215,77 @@ fn energy_balance_remainder_is_first_order() {
     let (r1, d1, diss) = energy_remainder(0.01, t_end);
     let (r2, d2, _) = energy_remainder(0.005, t_end);
     // The remainder is the numerical damping of implicit Euler, (1/2)|du|_M^2.
-    assert!((r1 - d1).abs() < 1e-8 * diss, "identity: {r1} vs {d1}");
-    assert!((r2 - d2).abs() < 1e-8 * diss, "identity: {r2} vs {d2}");
+    within(
+        "energy identity h = 0.01, |R - damping| / 2hD",
+        (r1 - d1).abs() / diss,
+        ENERGY_ID_TOL,
+    );
+    within(
+        "energy identity h = 0.005, |R - damping| / 2hD",
+        (r2 - d2).abs() / diss,
+        ENERGY_ID_TOL,
+    );
     assert!(r1 > 0.0 && r2 > 0.0);
-    let ratio = r1 / r2;
-    eprintln!("energy remainder: {r1:e} (h = 0.01), {r2:e} (h = 0.005), ratio {ratio:.3}");
-    assert!(
-        (1.7..=2.3).contains(&ratio),
-        "remainder ratio {ratio} (h halved)"
+    eprintln!("energy remainder: {r1:e} (h = 0.01), {r2:e} (h = 0.005)");
+    common::between(
+        "energy remainder ratio (h halved)",
+        r1 / r2,
+        ENERGY_RATIO.0,
+        ENERGY_RATIO.1,
     );
 }
 
+/// The drawn thread against `U(z) = U0 (1 + z/L)^2`, the error measured where the
+/// velocities are solved (at the start-of-step positions). MEASURED (largest
+/// relative error over the last transit; `cargo run --release --example
+/// drawn_convergence` prints the whole table): 2.07e-3 with 106 vertices, 1.01e-3
+/// with 214, first order in the emission length (1.03), as the take-up plane is: the
+/// volume between the exit and the plane fluctuates by ~0.1% each time the outflow
+/// edge is swallowed, and the error follows it. The time step is not what limits it
+/// (at 106 vertices, h = 0.025 emission periods gives 3.4e-3).
 #[test]
 fn drawn_thread_matches_the_exact_profile() {
-    let coarse = drawn::run(&DrawnConfig {
-        vertices: 50,
-        ..Default::default()
-    })
-    .unwrap();
-    let fine = drawn::run(&DrawnConfig {
-        vertices: 100,
-        ..Default::default()
-    })
-    .unwrap();
-    assert!(
-        (90..=130).contains(&fine.vertices),
-        "vertices {}",
-        fine.vertices
+    let run = |vertices| {
+        drawn::run(&DrawnConfig {
+            vertices,
+            ..Default::default()
+        })
+        .unwrap()
+    };
+    let (coarse, fine) = (run(100), run(200));
+    assert_eq!((coarse.vertices, fine.vertices), (106, 214));
+    // Bounds: the measured values x1.25 (deterministic discretisation errors).
+    within(
+        "drawn thread, 106 vertices: max rel. error",
+        coarse.max_rel_error,
+        2.6e-3,
     );
-    assert!(
-        fine.max_rel_error < 0.01,
-        "max relative error {}",
-        fine.max_rel_error
+    within(
+        "drawn thread, 214 vertices: max rel. error",
+        fine.max_rel_error,
+        1.27e-3,
     );
-    assert!(
-        fine.mean_max_rel_error < coarse.mean_max_rel_error,
-        "refinement must help"
+    within(
+        "drawn thread, 106 vertices: time-mean of max",
+        coarse.mean_max_rel_error,
+        1.35e-3,
     );
-    assert!(
-        fine.mass_defect.abs() < 1e-12,
-        "mass defect {}",
-        fine.mass_defect
+    within(
+        "drawn thread, 214 vertices: time-mean of max",
+        fine.mean_max_rel_error,
+        5.9e-4,
     );
+    let order = (coarse.max_rel_error / fine.max_rel_error).ln()
+        / (coarse.emission_length / fine.emission_length).ln();
+    common::between(
+        "drawn thread: order in the emission length (max error)",
+        order,
+        0.85,
+        1.25,
+    );
+    for r in [&coarse, &fine] {
+        within("drawn thread: |mass defect|", r.mass_defect.abs(), MASS_TOL);
+    }
 }
 
 /// Positions after a short fall of a curved thread, for a given twist factor.
@@ -307,38 +342,98 @@ fn twist_compliant_result_does_not_depend_on_the_regularisation() {
     let reg = diff(&a, &lo).max(diff(&a, &hi));
     let model_effect = diff(&a, &phys);
     eprintln!("regularisation effect {reg:e}, physical vs compliant {model_effect:e}");
-    assert!(
-        reg < 0.35 * model_effect,
-        "regularisation {reg:e} vs model {model_effect:e}"
+    // MEASURED 0.235 (bound x1.2: a change of the discretisation that makes the
+    // drift worse fails).
+    within(
+        "twist regularisation / model effect",
+        reg / model_effect,
+        0.28,
     );
 }
 
+/// The two regularisations of the twist-compliant model, a small twisting modulus
+/// (`twist_factor` = eps) and a spin penalty (`twist_factor` = 0, `spin_penalty` =
+/// eps), over eps = 1 .. 1e-7: the thread after 10 steps of a fall, against the
+/// twist factor 1e-8 (a near-singular reference). Both converge as eps -> 0 and to
+/// each other, but slowly: the distance to the reference falls by less than a
+/// third per decade down to 1e-4 (the drift of
+/// `twist_compliant_result_does_not_depend_on_the_regularisation`).
 #[test]
-#[ignore]
-fn print_twist_factor_sweep() {
+fn twist_regularisations_converge_slowly_and_together() {
     let steps = 10;
     let base = fall_steps(1e-8, steps);
-    let start = fall_steps(1e-8, 0);
-    let moved = start
-        .iter()
-        .zip(&base)
-        .map(|(a, b)| (*a - *b).norm())
-        .fold(0.0, f64::max);
-    println!("displacement {moved:e}");
-    for ct in [1.0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7] {
-        let p = fall_steps(ct, steps);
-        let q = fall_model(Model::twist_compliant(ct), steps);
-        let d2 = q
-            .iter()
-            .zip(&base)
-            .map(|(a, b)| (*a - *b).norm())
-            .fold(0.0, f64::max);
-        println!("eps={ct:e} diff to 1e-8: {d2:e}");
-        let d = p
-            .iter()
-            .zip(&base)
-            .map(|(a, b)| (*a - *b).norm())
-            .fold(0.0, f64::max);
-        println!("ct={ct:e} diff to 1e-6: {d:e}");
+    let diff = |x: &[Vec3], y: &[Vec3]| max_of(x.iter().zip(y).map(|(p, q)| (*p - *q).norm()));
+    let moved = diff(&fall_steps(1e-8, 0), &base);
+    eprintln!("displacement over {steps} steps {moved:.3e}; distance to twist factor 1e-8:");
+    eprintln!(
+        "{:>8} {:>12} {:>12} {:>12}",
+        "eps", "twist factor", "spin penalty", "between"
+    );
+    let mut rows = Vec::new();
+    for k in 0..8 {
+        let eps = 10f64.powi(-k);
+        let p = fall_steps(eps, steps);
+        let q = fall_model(
+            Model {
+                twist_factor: 0.0,
+                spin_penalty: eps,
+                ..Model::default()
+            },
+            steps,
+        );
+        let row = (eps, diff(&p, &base), diff(&q, &base), diff(&p, &q));
+        eprintln!(
+            "{:>8.0e} {:>12.3e} {:>12.3e} {:>12.3e}",
+            row.0, row.1, row.2, row.3
+        );
+        rows.push(row);
+    }
+    // The two regularisations agree (MEASURED: at most 1.4e-5 apart, 0.93% of
+    // their distance to the reference, at eps = 1; bound x1.6).
+    within(
+        "twist regularisations: largest (penalty - factor) / (factor - reference)",
+        max_of(rows.iter().map(|r| r.3 / r.1)),
+        1.5e-2,
+    );
+    // Monotone convergence to the reference, slowly: MEASURED per-decade ratios
+    // 0.974, 0.912, 0.917, 0.851 from eps = 1 to 1e-4 (bracket [0.83, 0.995]),
+    // faster below (0.578, 0.375, 0.270; bound 0.6).
+    for w in rows.windows(2).take(4) {
+        common::between(
+            &format!(
+                "twist factor {:.0e} -> {:.0e}: distance ratio",
+                w[0].0, w[1].0
+            ),
+            w[1].1 / w[0].1,
+            0.83,
+            0.995,
+        );
+    }
+    for w in rows.windows(2).skip(4) {
+        assert!(w[1].1 < 0.6 * w[0].1, "{:?}", w[1]);
     }
 }
+
+// Tolerances: MEASURED worst values, margin in brackets. The discrete solutions
+// of these problems are exact, so what remains is rounding, amplified by the
+// conditioning of the viscous matrix (stretching against bending, A / I ~ 1/A).
+/// Trouton stretching rate, relative: 1.6e-13 (x63).
+const TROUTON_TOL: f64 = 1e-11;
+/// End couple, curvature rate (magnitude and component about the couple's axis),
+/// relative: 5.1e-11 (x98).
+const COUPLE_TOL: f64 = 5e-9;
+/// End couple, twisting rate relative to the curvature rate: 0 (exact; bound 1e-12).
+const COUPLE_TWIST_TOL: f64 = 1e-12;
+/// End torque, spin difference and twisting rate, relative: 1.5e-14 (x68).
+const TORQUE_TOL: f64 = 1e-12;
+/// End torque, bending rate relative to the twisting rate: 0 (exact; bound 1e-12).
+const TORQUE_BEND_TOL: f64 = 1e-12;
+/// Energy identity (remainder = numerical damping of implicit Euler), relative to
+/// the dissipated energy: 7.5e-15 (x67).
+const ENERGY_ID_TOL: f64 = 5e-13;
+/// Ratio of the remainders when h halves: 1.9990 for first order (2 + O(h)); the
+/// bracket allows 20x the measured departure from 2.
+const ENERGY_RATIO: (f64, f64) = (1.98, 2.02);
+/// Mass balance of the drawn thread, relative to the emitted volume: 1.5e-13
+/// (x13; rounding accumulated over the steps).
+const MASS_TOL: f64 = 2e-12;

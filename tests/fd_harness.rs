@@ -3,6 +3,26 @@
 
 mod common;
 use common::*;
+
+// Tolerances: MEASURED worst values over the cases below, margin in brackets. The
+// finite differences (central, step 1e-6) are limited by rounding, ~1e-16 / 1e-6.
+/// Viscous forces against -dD/dq: 1.7e-9 (x12).
+const FORCE_TOL: f64 = 2e-8;
+/// Assembled matrix against the dense Hessian of D, relative to its largest
+/// diagonal entry: 5.3e-16, rounding (x19).
+const MATRIX_TOL: f64 = 1e-14;
+/// Capillary force against -dE/dr: 1.5e-9 (x13).
+const CAPILLARY_FORCE_TOL: f64 = 2e-8;
+/// Capillary stiffness against -dF/dr, relative to its largest diagonal entry:
+/// 2.2e-10 (x23).
+const CAPILLARY_STIFFNESS_TOL: f64 = 5e-9;
+/// Smallest eigenvalue of the transverse capillary stiffness, relative to its
+/// largest: -3.2e-16, rounding (x31).
+const PSD_TOL: f64 = 1e-14;
+/// Gravity force against -dE/dr: 1.1e-9 (x17).
+const GRAVITY_FORCE_TOL: f64 = 2e-8;
+/// Total weight against rho g V: 1.1e-16 (x90).
+const WEIGHT_TOL: f64 = 1e-14;
 use stitch::linalg::SymBanded;
 use stitch::model::{bend_twist, gravity, stretch, surface_tension};
 use stitch::thread::{DofMap, Geometry, Thread};
@@ -11,8 +31,9 @@ type Dfn<'a> = dyn Fn(&Thread, &Geometry, &[f64]) -> f64 + 'a;
 type Afn<'a> = dyn Fn(&Thread, &Geometry, &mut SymBanded) + 'a;
 
 /// Check one dissipative term: force = -dD/dq (central differences) and the
-/// assembled matrix equals the dense Hessian of D.
+/// assembled matrix equals the dense Hessian of D; prints the worst errors.
 fn check_viscous_term(name: &str, d: &Dfn, assemble: &Afn) {
+    let (mut worst_force, mut worst_matrix) = (0.0f64, 0.0f64);
     for (case, n) in [3usize, 4, 7, 20, 50].into_iter().enumerate() {
         let th = random_thread(n, 100 + case as u64);
         let g = Geometry::new(&th);
@@ -38,7 +59,8 @@ fn check_viscous_term(name: &str, d: &Dfn, assemble: &Afn) {
             f_fd[a] = -(dp - dmn) / (2.0 * eps);
         }
         let e = rel_err(&f_mat, &f_fd);
-        assert!(e < 1e-6, "{name} N={n}: force error {e:e}");
+        worst_force = worst_force.max(e);
+        assert!(e < FORCE_TOL, "{name} N={n}: force error {e:e}");
         // Dense Hessian: D is quadratic, so H_ab = D(e_a + e_b) - D(e_a) - D(e_b)
         // exactly (up to rounding), and H_aa = 2 D(e_a).
         let mut unit = vec![0.0; nd];
@@ -65,13 +87,24 @@ fn check_viscous_term(name: &str, d: &Dfn, assemble: &Afn) {
                     v
                 };
                 let m = band.get(a, b);
+                worst_matrix = worst_matrix.max((h_ab - m).abs() / scale);
                 assert!(
-                    (h_ab - m).abs() <= 1e-9 * scale,
+                    (h_ab - m).abs() <= MATRIX_TOL * scale,
                     "{name} N={n}: H[{a},{b}] = {m:e}, dense Hessian {h_ab:e}"
                 );
             }
         }
     }
+    within(
+        &format!("{name}: force vs -dD/dq, rel. error"),
+        worst_force,
+        FORCE_TOL,
+    );
+    within(
+        &format!("{name}: matrix vs dense Hessian / max diagonal"),
+        worst_matrix,
+        MATRIX_TOL,
+    );
 }
 
 #[test]
@@ -154,11 +187,16 @@ fn surface_tension_force_is_minus_energy_gradient_and_stiffness_its_jacobian() {
             }
         }
         let e = rel_err(&f0, &fd);
-        assert!(e < 1e-6, "surface tension N={n}: force error {e:e}");
+        within(
+            &format!("surface tension N = {n}: force vs -dE/dr"),
+            e,
+            CAPILLARY_FORCE_TOL,
+        );
         // Full stiffness (h = 1) equals -dF/dr.
         let mut band = SymBanded::new(nd, DofMap::BANDWIDTH);
         surface_tension::add_stiffness(gamma, &th, &Geometry::new(&th), 1.0, true, &mut band);
         let scale = (0..nd).map(|a| band.get(a, a).abs()).fold(0.0, f64::max);
+        let mut worst = 0.0f64;
         for i in 0..th.n_vertices() {
             for k in 0..3 {
                 let b = d.u(i, k);
@@ -170,27 +208,28 @@ fn surface_tension_force_is_minus_energy_gradient_and_stiffness_its_jacobian() {
                 for a in 0..nd {
                     let kab = -(fp[a] - fm[a]) / (2.0 * eps);
                     let m = band.get(a, b);
-                    assert!(
-                        (kab - m).abs() < 1e-6 * scale,
-                        "stiffness[{a},{b}] {m:e} vs {kab:e}"
-                    );
+                    worst = worst.max((kab - m).abs() / scale);
                 }
             }
         }
-        // The transverse part alone is positive semi-definite and is the full
-        // stiffness minus its (negative) axial part: check on random vectors.
+        within(
+            &format!("surface tension N = {n}: stiffness vs -dF/dr / max diagonal"),
+            worst,
+            CAPILLARY_STIFFNESS_TOL,
+        );
+        // The transverse part alone is positive semi-definite: its smallest
+        // eigenvalue (dense, nalgebra) is zero to rounding.
         let mut tb = SymBanded::new(nd, DofMap::BANDWIDTH);
         surface_tension::add_stiffness(gamma, &th, &Geometry::new(&th), 1.0, false, &mut tb);
-        for s in 0..5 {
-            let v = random_vec(nd, 900 + s);
-            let mut kv = vec![0.0; nd];
-            tb.mul_vec(&v, &mut kv);
-            let quad: f64 = kv.iter().zip(&v).map(|(a, b)| a * b).sum();
-            assert!(
-                quad >= -1e-12,
-                "transverse capillary stiffness not PSD: {quad}"
-            );
-        }
+        let dense = nalgebra::DMatrix::from_fn(nd, nd, |a, b| tb.get(a, b));
+        let eig = dense.symmetric_eigen().eigenvalues;
+        let (lo, hi) = (eig.min(), eig.max());
+        eprintln!("  transverse capillary stiffness N = {n}: eigenvalues in [{lo:.3e}, {hi:.3e}]");
+        within(
+            &format!("surface tension N = {n}: -(smallest eigenvalue) / largest of K_t"),
+            (-lo / hi).max(0.0),
+            PSD_TOL,
+        );
     }
 }
 
@@ -217,8 +256,16 @@ fn gravity_force_is_minus_energy_gradient() {
             fd[a] = -(ep - em) / (2.0 * eps);
         }
     }
-    assert!(rel_err(&f, &fd) < 1e-6);
+    within(
+        "gravity: force vs -dE/dr",
+        rel_err(&f, &fd),
+        GRAVITY_FORCE_TOL,
+    );
     // Total weight equals rho g times the total volume.
     let fz: f64 = (0..th.n_vertices()).map(|i| f[d.u(i, 2)]).sum();
-    assert!((fz + 1.5 * th.total_volume()).abs() < 1e-12);
+    within(
+        "gravity: total weight / (rho g V) + 1",
+        (fz / (1.5 * th.total_volume()) + 1.0).abs(),
+        WEIGHT_TOL,
+    );
 }

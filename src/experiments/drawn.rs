@@ -60,6 +60,12 @@ pub struct DrawnResult {
     pub mean_max_rel_error: f64,
     /// RMS relative error of the final profile.
     pub rms_rel_error: f64,
+    /// Largest, over the depths `z = k H / 10` (`k = 1..9`), of the magnitude of
+    /// the time mean over the last transit of the signed relative error there
+    /// (interpolated linearly between vertices): the steady part of the error,
+    /// without the fluctuation the take-up plane causes each time it swallows an
+    /// edge.
+    pub mean_profile_error: f64,
     /// Mass balance: emitted - (in thread + taken up - initial), relative to emitted.
     pub mass_defect: f64,
     /// Depth below the nozzle of each free vertex, with simulated and exact speed.
@@ -84,6 +90,36 @@ impl DrawnConfig {
         }
         Ok(())
     }
+}
+
+/// Largest relative error `|u_z + U(z)| / U(z)` over the free vertices (from the
+/// first vertex below the exit to the last above the take-up plane), `z` measured
+/// down from the exit at height `exit_z`.
+fn worst_rel_error(th: &crate::thread::Thread, exit_z: f64, exact: &impl Fn(f64) -> f64) -> f64 {
+    (Nozzle::FIRST_FREE..th.n_vertices() - 1)
+        .map(|i| {
+            let zi = exit_z - th.pos[i].z();
+            (-th.vel[i].z() - exact(zi)).abs() / exact(zi)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Signed relative error `(-u_z - U(z)) / U(z)` interpolated linearly at depth
+/// `depth` below the exit (`None` outside the free vertices).
+fn signed_rel_error_at(
+    th: &crate::thread::Thread,
+    exit_z: f64,
+    exact: &impl Fn(f64) -> f64,
+    depth: f64,
+) -> Option<f64> {
+    let err = |i: usize| {
+        let zi = exit_z - th.pos[i].z();
+        (zi, (-th.vel[i].z() - exact(zi)) / exact(zi))
+    };
+    (Nozzle::FIRST_FREE..th.n_vertices() - 2).find_map(|i| {
+        let ((za, ea), (zb, eb)) = (err(i), err(i + 1));
+        (za <= depth && depth < zb).then(|| ea + (eb - ea) * (depth - za) / (zb - za))
+    })
 }
 
 /// Run the drawn thread to a steady state and compare with the exact profile.
@@ -135,6 +171,7 @@ pub fn run(cfg: &DrawnConfig) -> Result<DrawnResult> {
     let mut cons = Constraints::default();
     let sample_from = steps.saturating_sub((transit / h).ceil() as u64);
     let mut sampled = Vec::new();
+    let mut depth_sums = [0.0; 9];
     for step in 1..=steps {
         cons.clear();
         nozzle.constrain(&th, &mut cons);
@@ -145,6 +182,25 @@ pub fn run(cfg: &DrawnConfig) -> Result<DrawnResult> {
                 time: (step - 1) as f64 * h,
                 cause: StepCause::Solve(e),
             })?;
+        if step > sample_from && step % 8 == 0 {
+            // Error of the velocities just solved, against the exact speed at the
+            // positions they were solved at (the start of the step): the solve is
+            // quasi-static (no inertia), so its velocities belong to these
+            // positions, not to the advanced ones.
+            sampled.push(worst_rel_error(&th, nozzle.exit.z(), &exact));
+            for (k, sum) in depth_sums.iter_mut().enumerate() {
+                let depth = (k + 1) as f64 * height / 10.0;
+                *sum +=
+                    signed_rel_error_at(&th, nozzle.exit.z(), &exact, depth).ok_or_else(|| {
+                        StepError {
+                            time: (step - 1) as f64 * h,
+                            cause: StepCause::BadState(format!(
+                                "depth {depth} is not between two free vertices"
+                            )),
+                        }
+                    })?;
+            }
+        }
         let n = th.n_vertices();
         advance_positions(&mut th, h, Nozzle::FIRST_FREE..n - 1);
         nozzle.after_step(&mut th, h, step);
@@ -155,16 +211,6 @@ pub fn run(cfg: &DrawnConfig) -> Result<DrawnResult> {
             time: (step - 1) as f64 * h,
             cause: StepCause::BadState(c),
         })?;
-        if step > sample_from && step % 8 == 0 {
-            // Error of the velocities solved at the start of this step.
-            let e = (Nozzle::FIRST_FREE..th.n_vertices() - 1)
-                .map(|i| {
-                    let zi = nozzle.exit.z() - th.pos[i].z();
-                    (-th.vel[i].z() - exact(zi)).abs() / exact(zi)
-                })
-                .fold(0.0, f64::max);
-            sampled.push(e);
-        }
     }
     // Final velocities at the final geometry.
     cons.clear();
@@ -194,7 +240,12 @@ pub fn run(cfg: &DrawnConfig) -> Result<DrawnResult> {
     let final_max = errs.iter().cloned().fold(0.0, f64::max);
     sampled.push(final_max);
     let max_rel_error = sampled.iter().cloned().fold(0.0, f64::max);
+    let samples = (sampled.len() - 1) as f64;
     let mean_max_rel_error = sampled.iter().sum::<f64>() / sampled.len() as f64;
+    let mean_profile_error = depth_sums
+        .iter()
+        .map(|s| (s / samples).abs())
+        .fold(0.0, f64::max);
     let rms_rel_error = (errs.iter().map(|e| e * e).sum::<f64>() / errs.len() as f64).sqrt();
     let mass_defect = (nozzle.emitted - (th.total_volume() - v_init + take.taken)) / nozzle.emitted;
     Ok(DrawnResult {
@@ -208,6 +259,7 @@ pub fn run(cfg: &DrawnConfig) -> Result<DrawnResult> {
         max_rel_error,
         mean_max_rel_error,
         rms_rel_error,
+        mean_profile_error,
         mass_defect,
         z,
         u_sim,

@@ -2,6 +2,9 @@
 //! runs of the belt and coiling tests.
 #![allow(dead_code)]
 
+mod measure;
+pub use measure::*;
+
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use stitch::math::Vec3;
