@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 mod measure;
+#[allow(unused_imports)]
 pub use measure::*;
 
 use rand::{Rng, SeedableRng};
