@@ -1,9 +1,10 @@
 //! Seeded confusion test of the pattern classifier on perturbed kinematic presets
 //! (issue 4). Run with `cargo test --release --test analysis_confusion -- --nocapture`
-//! to see the confusion matrix.
+//! to see the confusion matrices.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+mod common;
 use std::f64::consts::PI;
 use stitch::analysis::coiling::OmegaC;
 use stitch::analysis::kinematic::{Mode, ModeSet, PRESETS, default_dt, gaussian};
@@ -41,7 +42,7 @@ fn draw_preset(name: &str, rng: &mut ChaCha8Rng, k: Knobs) -> (ContactRecord, f6
     let ms = p.modes(omega_c).jittered(rng, k.freq, k.amp);
     let t_offset = rng.random_range(0.0..12.0 * PI / omega_c);
     let noise = if ms.max_amplitude() > 0.0 {
-        0.05 * ms.max_amplitude()
+        k.noise * ms.max_amplitude()
     } else {
         1e-6
     };
@@ -112,17 +113,41 @@ const ISSUE: Knobs = Knobs {
     dt: None,
 };
 
-#[test]
-fn confusion_matrix() {
-    let failures = confusion(ISSUE, 20240604);
-    assert!(failures.is_empty(), "below the required rate: {failures:?}");
+/// Correct labels of `row` (a pattern's counts over `Label::ALL`) out of `DRAWS`.
+fn correct(name: &str, row: &[usize]) -> usize {
+    let truth = Label::from_name(name).unwrap();
+    row[Label::ALL.iter().position(|&q| q == truth).unwrap()]
 }
 
-/// Margins: twice the issue's perturbations (not required; run with `--ignored`).
+/// Draws of `name` labelled `label`.
+fn count(rows: &[(String, Vec<usize>)], name: &str, label: Label) -> usize {
+    let row = &rows.iter().find(|(n, _)| n == name).unwrap().1;
+    row[Label::ALL.iter().position(|&q| q == label).unwrap()]
+}
+
+/// The issue's perturbations: required >= 95 % per preset, >= 90 % for disorder.
+/// MEASURED: every draw of every pattern right (200/200); guarded at 98 %.
 #[test]
-#[ignore]
+fn confusion_matrix() {
+    let rows = confusion(ISSUE, 20240604);
+    for (name, row) in &rows {
+        common::between(
+            &format!("confusion, {name}: fraction right"),
+            correct(name, row) as f64 / DRAWS as f64,
+            0.98,
+            1.0,
+        );
+    }
+}
+
+/// Margins: twice the issue's perturbations (4 % frequency, 40 % amplitude jitter,
+/// 10 % noise). MEASURED: 88–94 % of each preset right (catenary and disorder
+/// 100 %), the misses going to `unclassified` except between double meanders and
+/// the W pattern (14 and 10 of 200), whose amplitude ranges then overlap. Asserted:
+/// at least 85 % right, no other confusion, at most 10 % between those two.
+#[test]
 fn confusion_matrix_doubled_perturbations() {
-    let f = confusion(
+    let rows = confusion(
         Knobs {
             freq: 0.04,
             amp: 0.4,
@@ -131,30 +156,65 @@ fn confusion_matrix_doubled_perturbations() {
         },
         99,
     );
-    println!("below the required rate: {f:?}");
+    for (name, row) in &rows {
+        common::between(
+            &format!("doubled perturbations, {name}: fraction right"),
+            correct(name, row) as f64 / DRAWS as f64,
+            0.85,
+            1.0,
+        );
+        let truth = Label::from_name(name).unwrap();
+        for (k, &c) in row.iter().enumerate() {
+            let l = Label::ALL[k];
+            let allowed = l == truth
+                || l == Label::Unclassified
+                || matches!(
+                    (truth, l),
+                    (Label::DoubleMeanders, Label::WPattern)
+                        | (Label::WPattern, Label::DoubleMeanders)
+                );
+            assert!(allowed || c == 0, "{name} labelled {l:?} {c} times");
+        }
+    }
+    for (a, b) in [
+        ("double_meanders", Label::WPattern),
+        ("w_pattern", Label::DoubleMeanders),
+    ] {
+        common::within(
+            &format!("doubled perturbations: {a} labelled {b:?} (fraction)"),
+            count(&rows, a, b) as f64 / DRAWS as f64,
+            0.10,
+        );
+    }
 }
 
-/// The paper's fixed step `dt = 0.1` for every `Omega_c` in [0.5, 2.5] (a window then
-/// spans only ~5 periods of `Omega_c/3` when `Omega_c = 0.5`; run with `--ignored`).
+/// The paper's fixed step `dt = 0.1` for every `Omega_c` in [0.5, 2.5] (a window
+/// then spans only ~5 periods of `Omega_c/3` when `Omega_c = 0.5`). MEASURED: every
+/// draw right; guarded at 98 %.
 #[test]
-#[ignore]
 fn confusion_matrix_paper_step() {
-    let f = confusion(
+    let rows = confusion(
         Knobs {
             dt: Some(0.1),
             ..ISSUE
         },
         7,
     );
-    println!("below the required rate: {f:?}");
+    for (name, row) in &rows {
+        common::between(
+            &format!("paper step, {name}: fraction right"),
+            correct(name, row) as f64 / DRAWS as f64,
+            0.98,
+            1.0,
+        );
+    }
 }
 
-/// Print the confusion matrix of `DRAWS` draws per pattern; return the patterns below
-/// the required rate.
-fn confusion(k: Knobs, seed: u64) -> Vec<String> {
+/// Print the confusion matrix of `DRAWS` draws per pattern (rows: truth, columns:
+/// labels in the order of `Label::ALL`) and return it.
+fn confusion(k: Knobs, seed: u64) -> Vec<(String, Vec<usize>)> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut rows: Vec<(String, Vec<usize>)> = Vec::new();
-    let mut failures = Vec::new();
     let names: Vec<&str> = PRESETS.iter().map(|p| p.name).chain(["disorder"]).collect();
     for name in &names {
         let mut counts = vec![0usize; Label::ALL.len()];
@@ -167,33 +227,25 @@ fn confusion(k: Knobs, seed: u64) -> Vec<String> {
             let l = label_of(&rec, oc);
             counts[Label::ALL.iter().position(|&q| q == l).unwrap()] += 1;
         }
-        let truth = Label::from_name(name).unwrap();
-        let ok = counts[Label::ALL.iter().position(|&q| q == truth).unwrap()];
-        let need = if *name == "disorder" { 0.90 } else { 0.95 };
-        if (ok as f64) < need * DRAWS as f64 {
-            failures.push(format!("{name}: {ok}/{DRAWS}"));
-        }
         rows.push((name.to_string(), counts));
     }
-    // Print the confusion matrix (rows: truth, columns: label).
     let abbrev = ["TC", "M", "AL", "DC", "DM", "SC", "W", "Cat", "Dis", "Unc"];
-    println!(
-        "confusion matrix: {DRAWS} draws per pattern; frequency jitter {}, amplitude jitter {}, noise {}",
-        k.freq, k.amp, k.noise
+    let mut out = format!(
+        "confusion matrix: {DRAWS} draws per pattern; frequency jitter {}, amplitude jitter {}, noise {}, dt {:?}\n",
+        k.freq, k.amp, k.noise, k.dt
     );
-    let mut s = format!("{:<20}", "truth \\ label");
+    out += &format!("{:<20}", "truth \\ label");
     for a in abbrev {
-        s += &format!("{a:>5}");
+        out += &format!("{a:>5}");
     }
-    println!("{s}");
     for (name, counts) in &rows {
-        let mut s = format!("{name:<20}");
+        out += &format!("\n{name:<20}");
         for c in counts {
-            s += &format!("{c:>5}");
+            out += &format!("{c:>5}");
         }
-        println!("{s}");
     }
-    failures
+    eprintln!("{out}");
+    rows
 }
 
 #[test]

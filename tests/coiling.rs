@@ -6,15 +6,19 @@ use stitch::scenario::Scenario;
 use stitch::sim::Simulation;
 mod common;
 
-use common::{advance, scenario};
+use common::{advance, between, scenario, within};
 use stitch::drive::runner;
 use stitch::sim::checkpoint;
 
+/// Steady coils at H^ = 0.5 and 0.86: the radius scatter over the last 10 turns and
+/// the spread of the one-turn frequencies over the last 5. MEASURED: scatter
+/// 0.093% and 0.45%, frequency spread 0.069% and 0.40% (bounds x2: deterministic
+/// runs; a disturbance that makes the coils less clean fails).
 #[test]
 fn steady_coils_are_clean_circles() {
-    // Radius scatter over the last 10 turns below 5%, and the frequency steady to 1%
-    // over 5 turns.
-    for (height, settle) in [(0.5, 1000.0), (0.86, 1500.0)] {
+    for (height, settle, max_scatter, max_spread) in
+        [(0.5, 1000.0, 2e-3, 1.4e-3), (0.86, 1500.0, 9e-3, 8e-3)]
+    {
         let mut sim = scenario(height, "roll_back", 1.0).build().unwrap();
         let (t, x, y) = advance(&mut sim, settle);
         let est = coil::measure(&t[t.len() / 2..], &x[t.len() / 2..], &y[t.len() / 2..]).unwrap();
@@ -26,13 +30,32 @@ fn steady_coils_are_clean_circles() {
             m.omega, m.radius, m.radius_scatter
         );
         assert!(m.periods > 9.5);
-        assert!(
-            m.radius_scatter < 0.05,
-            "H = {height}: scatter {}",
-            m.radius_scatter
+        within(
+            &format!("H = {height}: radius scatter over 10 turns"),
+            m.radius_scatter,
+            max_scatter,
+        );
+        // One-turn frequencies over the last 5 turns, relative to their mean.
+        let period = 2.0 * std::f64::consts::PI / m.omega;
+        let te = t[t.len() - 1];
+        let omegas: Vec<f64> = (0..5)
+            .map(|k| {
+                let i0 = t.partition_point(|&v| v < te - (k as f64 + 1.0) * period);
+                let i1 = t.partition_point(|&v| v < te - k as f64 * period);
+                coil::measure(&t[i0..i1], &x[i0..i1], &y[i0..i1])
+                    .unwrap()
+                    .omega
+            })
+            .collect();
+        let mean = omegas.iter().sum::<f64>() / 5.0;
+        let spread = common::max_of(omegas.iter().map(|w| (w / mean - 1.0).abs()));
+        within(
+            &format!("H = {height}: one-turn frequency spread"),
+            spread,
+            max_spread,
         );
         assert!(
-            coil::steady(&t, &x, &y, 5.0, 0.01).is_some(),
+            coil::steady(&t, &x, &y, 5.0, max_spread).is_some(),
             "H = {height}: not steady"
         );
     }
@@ -48,10 +71,11 @@ fn mass_is_conserved_through_emission_refinement_and_truncation() {
         "{:?}",
         res.stats
     );
-    assert!(
-        res.stats.mass_defect.abs() < 1e-12,
-        "mass defect {}",
-        res.stats.mass_defect
+    // MEASURED 1.7e-14 (x60).
+    within(
+        "mass defect through emission, refinement, truncation",
+        res.stats.mass_defect.abs(),
+        1e-12,
     );
 }
 
@@ -156,13 +180,14 @@ fn no_nozzle_artefact_in_the_acceleration_below_the_nozzle() {
         "emission omega {w_em:.3}: amplitude {at_emission:.3e} (percentile {:.1}), noise p99 {p99:.3e}, median {median:.3e}, within 20 bins: largest {near_max:.3e}, median {near_median:.3e}",
         100.0 * rank
     );
-    assert!(
-        at_emission < p99,
-        "peak at the emission frequency: {at_emission:e} vs noise {p99:e}"
-    );
-    assert!(
-        at_emission < near_max,
-        "the emission frequency stands out of its neighbourhood: {at_emission:e} vs {near_max:e}"
+    // No peak: below the spectrum's 99th percentile and the largest bin nearby.
+    // MEASURED ratios 0.80 and 0.41; the bounds are the property (1), not the
+    // measured values, since the emission bin is part of the noise there.
+    within("emission bin / 99th percentile", at_emission / p99, 1.0);
+    within(
+        "emission bin / largest bin within 20",
+        at_emission / near_max,
+        1.0,
     );
 }
 
@@ -301,9 +326,17 @@ fn coil_ramp_writes_both_directions() {
         rows.iter().any(|r| r[4] == "up") && rows.iter().any(|r| r[4] == "down"),
         "{csv}"
     );
+    // Omega on the coiling curve at H^ = 0.45–0.5 (after a short settle of 300).
+    // MEASURED 0.296 .. 0.344 (the steady value at 0.5 is 0.3735; the ramp lags),
+    // bracket 5% wider.
     for r in &rows {
         let omega: f64 = r[1].parse().unwrap();
-        assert!(omega > 0.1 && omega < 1.0, "omega {omega}");
+        between(
+            &format!("coil ramp Omega at H^ = {}", r[0]),
+            omega,
+            0.28,
+            0.36,
+        );
     }
     assert!(out.join("coiling.png").exists() && out.join("summary.json").exists());
     // from >= to is a one-line error.
@@ -343,16 +376,10 @@ fn a_tiny_seeded_jitter_breaks_the_symmetry_of_a_straight_start() {
         "contact excursion: no jitter {:e}, jitter 1e-6 {:e}",
         spread[0], spread[1]
     );
-    assert!(
-        spread[0] < 1e-9,
-        "symmetric start should stay symmetric: {}",
-        spread[0]
-    );
-    assert!(
-        spread[1] > 0.02,
-        "the jittered thread should coil: {}",
-        spread[1]
-    );
+    // MEASURED: 0 exactly (the symmetric state is exact), and 0.379 with the
+    // jitter (the coil's transient excursion; a coil of radius 0.043 needs > 0.04).
+    within("contact excursion without jitter", spread[0], 1e-12);
+    between("contact excursion with jitter 1e-6", spread[1], 0.3, 0.45);
 }
 
 #[test]
@@ -372,10 +399,12 @@ fn surface_tension_can_be_ramped_up() {
     )
     .unwrap();
     let res = runner::run(&sc, None).unwrap();
-    assert!(
-        (res.sim.model.gamma - 5e-3).abs() < 1.5e-4,
-        "{}",
-        res.sim.model.gamma
+    // MEASURED exact (the ramp lands on 5e-3 to the last bit); bound a few
+    // roundings of 5e-3.
+    within(
+        "delayed gamma ramp: |gamma(10) - 5e-3|",
+        (res.sim.model.gamma - 5e-3).abs(),
+        1e-17,
     );
     let e = Scenario::from_toml("[ramp]\ngamma_rate = -1.0\n", "x.toml")
         .unwrap_err()
@@ -399,7 +428,12 @@ fn coil_with_surface_tension_switches_it_on_while_settling() {
     assert_eq!(s["config"]["fluid"]["pi3"].as_f64(), Some(1.84));
     let g = s["ramp"]["settle_gamma"].as_array().unwrap();
     assert_eq!(g[0].as_f64(), Some(500.0));
-    assert!((g[2].as_f64().unwrap() - 1.2026e-3).abs() < 1e-6, "{g:?}");
+    // gamma^ of Pi3 = 1.84 at the default Pi1, Pi2 (MEASURED 1.20257750e-3).
+    within(
+        "settle gamma target, relative to 1.2025775e-3",
+        (g[2].as_f64().unwrap() / 1.2025775e-3 - 1.0).abs(),
+        1e-7,
+    );
     let short = [
         "coil", "--pi3", "1.84", "--from", "0.45", "--to", "0.47", "--settle", "500", "--out", o,
         "--quiet",
@@ -436,40 +470,47 @@ fn emitting(sim: &mut Simulation, duration: f64) -> (Vec<f64>, Vec<f64>, f64) {
 /// point ripples at the emission frequency (the emission rate counted at the
 /// nozzle, 2.62 with the defaults: the inflow edge's lower end moves faster than the
 /// exit speed U0, so it is not 2 pi U0 / l_e = 2.09). The ripple is a numerical
-/// artefact: halving the emission length (the nominal edge lengths kept) moves the
-/// emission frequency to 4.66 and cuts the ripple. MEASURED over t = 1500–2100:
-/// 1.38e-3 with the defaults, 1.0e-4 with l_e / 2 (14x); with `top_fraction` = 1,
-/// 1.8e-3 to 2.6e-3 at 2.30 over 300-unit windows from t = 1500 to 2400
-/// (`print_dragged_ripple`). It still grows at t = 2400 (the default's, in
-/// 300-unit windows: 1.2e-3, 1.6e-3, 1.8e-3 from t = 1500, 1800, 2100; with l_e / 2
-/// 4.5e-5, 1.8e-4, 2.9e-4: the ratio falls to 6x). It is born in the last few hundredths above the belt, where
-/// the mesh pattern of each emitted edge's descendants lands
-/// (`examples/ripple_probe.rs`), not carried down from the nozzle.
+/// artefact, and what matters is that it converges away: halving the emission
+/// length (the nominal edge lengths kept) moves the emission frequency to 4.66 and
+/// must cut the ripple at least 3x. MEASURED over t = 1500–2100: 1.38e-3 with the
+/// defaults, 1.0e-4 with l_e / 2 (14x). It still grows at t = 2400 (the default's,
+/// in 300-unit windows: 1.2e-3, 1.6e-3, 1.8e-3 from t = 1500, 1800, 2100; with
+/// l_e / 2 4.5e-5, 1.8e-4, 2.9e-4: the ratio falls to 6x; `cargo run --release
+/// --example dragged_ripple` prints the windows). It is born in the last few
+/// hundredths above the belt, where the mesh pattern of each emitted edge's
+/// descendants lands (`examples/ripple_probe.rs`), not carried down from the nozzle.
+///
+/// The test does not require a ripple: if a change of the numerics cures it, both
+/// amplitudes fall to the noise of the measurement, and the halved run need only
+/// stay below `FLOOR` (5e-5, half its measured amplitude: a cure must remove it).
 #[test]
 fn the_emission_ripple_of_a_dragged_thread_shrinks_with_the_emission_length() {
+    const FLOOR: f64 = 5e-5;
     let amp = |extra: &str| {
         let mut sim = dragged(extra);
         advance(&mut sim, 1500.0);
         let (t, x, w_e) = emitting(&mut sim, 600.0);
+        // The contact point exists throughout and lies downstream (the belt drags).
+        assert!(
+            t.len() > 5000 && x.iter().all(|&v| v > 0.0),
+            "contact record"
+        );
         (w_e, amplitude_near(&t, &x, w_e))
     };
     let (w1, a1) = amp("");
     let (w2, a2) = amp("emission_length = 0.00125\nl_far = 0.005");
     eprintln!("emission ripple: {a1:.3e} at {w1:.3}; emission length / 2: {a2:.3e} at {w2:.3}");
-    assert!(w2 > 1.5 * w1, "emission frequencies {w1} and {w2}");
-    assert!(
-        a1 > 5e-4,
-        "the default's ripple {a1:.2e}: the measurement sees nothing"
-    );
-    assert!(
-        a2 < a1 / 3.0,
-        "emission length / 2: {a2:.2e} against {a1:.2e}"
+    between("emission frequency ratio (l_e halved)", w2 / w1, 1.7, 1.85);
+    within(
+        "emission ripple with l_e / 2, against max(ripple / 3, floor)",
+        a2 / (a1 / 3.0).max(FLOOR),
+        1.0,
     );
 }
 
 /// Issue 3: at H^ = 1.3 the lower coiling branch is a clean circle. Reached by
 /// raising the nozzle from H^ = 1.0 (a vertical start at 1.3 may land on either
-/// branch), then held: radius scatter below 5% in every 10-period window. MEASURED
+/// branch), then held: radius scatter below 2% in every 10-period window. MEASURED
 /// over the last 800 time units (28 windows): Omega 1.1509, R 0.1028, scatter 1.24%
 /// on average, 1.29% at most (2.1% and 2.9% with the greedy roll-back of 0.1.0; 5.5%
 /// with `top_fraction` = 1 as well, whose emission disturbance fed a slow
@@ -499,12 +540,6 @@ fn the_lower_branch_at_h_1_3_is_a_clean_circle() {
     let mut scatters = Vec::new();
     while k + win <= t.len() {
         let w = coil::measure(&t[k..k + win], &x[k..k + win], &y[k..k + win]).unwrap();
-        assert!(
-            w.radius_scatter < 0.05,
-            "scatter {} at t = {}",
-            w.radius_scatter,
-            t[k]
-        );
         scatters.push(w.radius_scatter);
         k += win / 2;
     }
@@ -516,30 +551,10 @@ fn the_lower_branch_at_h_1_3_is_a_clean_circle() {
         m.radius,
         scatters.len()
     );
-}
-
-/// Diagnostic (`--ignored --nocapture`, environment `TOP` = top_fraction): the
-/// contact-point ripple of a thread dragged at H^ = 1, V^ = 0.15, window by window.
-#[test]
-#[ignore]
-fn print_dragged_ripple() {
-    let top: f64 = std::env::var("TOP")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(3.0);
-    let extra = std::env::var("NUMERICS")
-        .unwrap_or_default()
-        .replace(';', "\n");
-    let mut sim = dragged(&format!("top_fraction = {top}\n{extra}"));
-    let w_u0 = 2.0 * std::f64::consts::PI * sim.nozzle.u0 / sim.nozzle.emission_length;
-    for _ in 0..8 {
-        let (t, x, rate) = emitting(&mut sim, 300.0);
-        let n = x.len() as f64;
-        let m = x.iter().sum::<f64>() / n;
-        let sd = (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / n).sqrt();
-        println!(
-            "top {top} t {:.0}: 2 pi U0/l_e {w_u0:.4} emission rate {rate:.4} amp near it {:.2e} std_x {sd:.2e}",
-            t[0],
-            amplitude_near(&t, &x, rate),
-        );
-    }
+    // MEASURED 1.29% at most (bound x1.5; the coil's requirement is 5%).
+    within(
+        "H = 1.3 lower branch: largest 10-period radius scatter",
+        max,
+        0.02,
+    );
 }

@@ -4,8 +4,7 @@
 
 mod common;
 
-use common::{advance, scenario};
-use stitch::analysis::coil;
+use common::{advance, between, scenario, within};
 use stitch::scenario::Scenario;
 
 /// Largest acceleration of the lowest free vertices ([`StepReport`]
@@ -34,7 +33,7 @@ fn landing_accelerations(landing: &str) -> (f64, f64) {
 /// quantised, ~0.03 per vertex landed in that step. The median over the steps is
 /// that steady level (0.024 to 0.038 with every method); a spike is the excess of
 /// an acceleration over it, and the peak is max minus median. MEASURED at h = 0.1
-/// (`print_landing_spikes_of_every_method`): projection 0.336 minus 0.024 = 0.312;
+/// (`cargo run --release --example landing_stats -- methods`): projection 0.336 minus 0.024 = 0.312;
 /// roll-back (the default, which captures only the vertices the belt must push up,
 /// about one every step) 0.041 minus 0.031 = 0.0098 (32x); greedy roll-back
 /// (`landing = "roll_back_greedy"`, which captures every vertex the trial solve
@@ -44,131 +43,31 @@ fn landing_accelerations(landing: &str) -> (f64, f64) {
 fn roll_back_removes_the_landing_acceleration_spikes() {
     let (pm, px) = landing_accelerations("project");
     let (am, ax) = landing_accelerations("roll_back");
+    let (gm, gx) = landing_accelerations("roll_back_greedy");
     eprintln!(
-        "lowest free vertices: projection median {pm:.3e} max {px:.3e}; roll-back median {am:.3e} max {ax:.3e}"
+        "lowest free vertices: projection median {pm:.3e} max {px:.3e}; roll-back median {am:.3e} max {ax:.3e}; greedy median {gm:.3e} max {gx:.3e}"
     );
-    assert!(
-        px - pm > 10.0 * (ax - am),
-        "peak above the steady level: roll-back {:e} vs projection {:e}",
-        ax - am,
-        px - pm
+    // The requirement is 10x; MEASURED 32x, guarded at 20x so that a change that
+    // loses most of the gain fails.
+    let ratio = (px - pm) / (ax - am);
+    within(
+        "landing peak: roll-back / projection",
+        1.0 / ratio,
+        1.0 / 20.0,
     );
-}
-
-/// Diagnostic: the three landing methods side by side (`--ignored --nocapture`).
-#[test]
-#[ignore]
-fn print_landing_spikes_of_every_method() {
-    for m in ["project", "roll_back", "roll_back_greedy"] {
-        let (med, max) = landing_accelerations(m);
-        eprintln!("{m}: median {med:.3e} max {max:.3e} peak {:.3e}", max - med);
-    }
-}
-
-#[test]
-#[ignore]
-fn print_turn_frequencies() {
-    let landing = std::env::var("LANDING").unwrap_or("roll_back".into());
-    let mut sim = scenario(0.86, &landing, 1.0).build().unwrap();
-    let (t, x, y) = advance(&mut sim, 1500.0);
-    let est = coil::measure(&t[t.len() / 2..], &x[t.len() / 2..], &y[t.len() / 2..]).unwrap();
-    let period = 2.0 * std::f64::consts::PI / est.omega;
-    let te = t[t.len() - 1];
-    for k in 0..12 {
-        let (a, b) = (te - (k as f64 + 1.0) * period, te - k as f64 * period);
-        let i0 = t.partition_point(|&v| v < a);
-        let i1 = t.partition_point(|&v| v < b);
-        let m = coil::measure(&t[i0..i1], &x[i0..i1], &y[i0..i1]).unwrap();
-        println!("turn {k}: omega {:.4} R {:.4}", m.omega, m.radius);
-    }
-}
-
-#[test]
-#[ignore]
-fn print_acceleration_statistics() {
-    for landing in ["roll_back", "roll_back_greedy", "project"] {
-        let mut sim = scenario(0.86, landing, 1.0).build().unwrap();
-        if let Ok(m) = std::env::var("MAXCAP") {
-            sim.numerics.max_captures = m.parse().unwrap();
-        }
-        advance(&mut sim, 700.0);
-        let reps: Vec<_> = (0..1000).map(|_| sim.step().unwrap()).collect();
-        for r in reps
-            .iter()
-            .filter(|r| r.max_low_acceleration > 0.03)
-            .take(8)
-        {
-            println!(
-                "  event t={:.1} acc={:.3} cap={} rb={} sub={} splits={} emis={} drop={}",
-                r.time,
-                r.max_low_acceleration,
-                r.captures,
-                r.rollbacks,
-                r.substeps,
-                r.splits,
-                r.emissions,
-                r.dropped
-            );
-        }
-        for (name, f) in [("total", 0), ("vertical", 1)] {
-            let mut a: Vec<f64> = reps
-                .iter()
-                .map(|r| {
-                    if f == 0 {
-                        r.max_low_acceleration
-                    } else {
-                        r.max_low_vertical_acceleration
-                    }
-                })
-                .collect();
-            a.sort_by(|p, q| p.partial_cmp(q).unwrap());
-            println!(
-                "{landing} {name}: median {:.3e} p90 {:.3e} p99 {:.3e} max {:.3e}",
-                a[500], a[900], a[990], a[999]
-            );
-        }
-    }
-}
-
-/// Diagnostic (`--ignored --nocapture`; environment `LANDING`, `H`, `HEIGHT`,
-/// `MAXCAP`): Omega and R over t = 1033–1500 and the landing accelerations over
-/// 100 time units after t = 700, for one landing method and time step.
-#[test]
-#[ignore]
-fn explore_landing() {
-    let landing = std::env::var("LANDING").unwrap_or("roll_back".into());
-    let height: f64 = std::env::var("HEIGHT")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(0.86);
-    let mut sim = scenario(height, &landing, 1.0).build().unwrap();
-    if let Ok(v) = std::env::var("H") {
-        sim.numerics.h = v.parse().unwrap();
-    }
-    if let Ok(m) = std::env::var("MAXCAP") {
-        sim.numerics.max_captures = m.parse().unwrap();
-    }
-    let h = sim.numerics.h;
-    let t0 = std::time::Instant::now();
-    advance(&mut sim, 700.0);
-    let n = (100.0 / h).round() as usize;
-    let reps: Vec<_> = (0..n).map(|_| sim.step().unwrap()).collect();
-    let mut a: Vec<f64> = reps.iter().map(|r| r.max_low_acceleration).collect();
-    a.sort_by(|p, q| p.partial_cmp(q).unwrap());
-    let caps: u32 = reps.iter().map(|r| r.captures).sum();
-    let rbs: u32 = reps.iter().map(|r| r.rollbacks).sum();
-    let subs: u32 = reps.iter().map(|r| r.substeps).sum();
-    let (t, x, y) = advance(&mut sim, 700.0);
-    let k = t.len() / 3;
-    let m = coil::measure(&t[k..], &x[k..], &y[k..]).unwrap();
-    println!(
-        "{landing} h={h} H={height}: omega {:.5} R {:.5} | acc median {:.3e} p99 {:.3e} max {:.3e} peak {:.3e} | caps {caps} rb {rbs} subs {subs} steps {n} | {:.1}s",
-        m.omega,
-        m.radius,
-        a[n / 2],
-        a[n * 99 / 100],
-        a[n - 1],
-        a[n - 1] - a[n / 2],
-        t0.elapsed().as_secs_f64()
+    // The greedy roll-back sits between: MEASURED 5.1x below projection, 6.2x
+    // above the default.
+    between(
+        "landing peak: projection / greedy",
+        (px - pm) / (gx - gm),
+        3.5,
+        7.0,
+    );
+    between(
+        "landing peak: greedy / roll-back",
+        (gx - gm) / (ax - am),
+        4.0,
+        9.0,
     );
 }
 
@@ -191,5 +90,11 @@ fn landing_names_and_the_greedy_variant() {
     };
     let (unilateral, greedy) = (rollbacks("roll_back"), rollbacks("roll_back_greedy"));
     eprintln!("discarded solves over 300 steps: roll-back {unilateral}, greedy {greedy}");
-    assert!(greedy > unilateral, "{greedy} vs {unilateral}");
+    // MEASURED 148 and 252 (1.70x).
+    between(
+        "discarded solves: greedy / roll-back",
+        greedy as f64 / unilateral as f64,
+        1.5,
+        1.9,
+    );
 }
