@@ -1,19 +1,51 @@
-//! Cost of one time step against the number of vertices (must grow linearly), and
-//! the banded solver against a dense Cholesky.
+//! Cost of one time step against the number of vertices (must grow linearly), the
+//! production step of a settled steady coil, and the banded solver against a dense
+//! Cholesky. The scenes are those of `stitch bench` (`experiments::falling`).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use stitch::experiments::falling::FallingThread;
+use stitch::experiments::falling::{FallingThread, cpu_model, settled_coil};
 use stitch::linalg::SymBanded;
 
+/// The hanging thread, every timed step from the same state (N constant).
 fn step_cost(c: &mut Criterion) {
+    eprintln!("machine: {}", cpu_model());
     let mut g = c.benchmark_group("step");
     for n in [50usize, 100, 200, 400, 800, 1600, 3200] {
         g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, &n| {
             let mut sim = FallingThread::new(n, 0.01).unwrap();
-            b.iter(|| sim.step().unwrap());
+            let (thread, nozzle) = (sim.thread.clone(), sim.nozzle.clone());
+            b.iter_custom(|iters| {
+                let mut total = std::time::Duration::ZERO;
+                for _ in 0..iters {
+                    sim.thread.clone_from(&thread);
+                    sim.nozzle.clone_from(&nozzle);
+                    let t0 = std::time::Instant::now();
+                    std::hint::black_box(sim.step().unwrap());
+                    total += t0.elapsed();
+                }
+                total
+            });
         });
     }
     g.finish();
+}
+
+/// Steady coiling at H^ = 0.86, settled, stepped on (roll-back, emission,
+/// refinement, truncation); prints the vertex count over the timed steps.
+fn coil_step(c: &mut Criterion) {
+    let mut sim = settled_coil().unwrap();
+    let (mut sum, mut count, mut min, mut max) = (0usize, 0usize, usize::MAX, 0usize);
+    c.bench_function("coil_step", |b| {
+        b.iter(|| {
+            let n = sim.thread.n_vertices();
+            (sum, count, min, max) = (sum + n, count + 1, min.min(n), max.max(n));
+            sim.step().unwrap()
+        })
+    });
+    eprintln!(
+        "coil_step: N mean {:.1}, min {min}, max {max} over {count} steps",
+        sum as f64 / count as f64
+    );
 }
 
 fn solver(c: &mut Criterion) {
@@ -53,6 +85,6 @@ criterion_group! {
     // No HTML plots: criterion's plotting needs a system font, and this crate's
     // plotters build uses embedded fonts only.
     config = Criterion::default().without_plots();
-    targets = step_cost, solver
+    targets = step_cost, coil_step, solver
 }
 criterion_main!(benches);

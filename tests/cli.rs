@@ -104,8 +104,11 @@ fn bad_arguments_exit_with_code_2() {
     assert_eq!(run(&["draw", "--out", "/tmp/x", "--vertices", "3"]), 2);
     assert_eq!(run(&["draw", "--out", "/tmp/x", "--height", "-1"]), 2);
     assert_eq!(run(&["draw", "--out", "/tmp/x", "--vertices", "many"]), 2);
-    assert_eq!(run(&["bench", "--vertices", "2"]), 2);
-    assert_eq!(run(&["bench", "--h", "nan"]), 2);
+    assert_eq!(run(&["bench", "--scene", "hanging", "--vertices", "2"]), 2);
+    assert_eq!(run(&["bench", "--scene", "hanging", "--h", "nan"]), 2);
+    // The coil has its own N and h: asking for either is refused, not ignored.
+    assert_eq!(run(&["bench", "--vertices", "50"]), 2);
+    assert_eq!(run(&["bench", "--scene", "coil", "--h", "0.05"]), 2);
     assert_eq!(run(&["no-such-command"]), 2);
 }
 
@@ -130,9 +133,40 @@ fn bad_values_name_the_field() {
     assert!(e.contains("`vertices`"), "{e}");
 }
 
+/// `stitch bench` prints one JSON line naming the scene, the machine and the vertex
+/// count (constant for the hanging scene, every step taken from the same state).
 #[test]
 fn bench_prints_a_json_line() {
-    assert_eq!(run(&["bench", "--vertices", "50", "--steps", "20"]), 0);
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_stitch"))
+        .args([
+            "bench",
+            "--scene",
+            "hanging",
+            "--vertices",
+            "50",
+            "--steps",
+            "20",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert_eq!(out.lines().count(), 1, "{out}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["scene"], "hanging");
+    assert!(
+        v["cpu"].is_string() && v["logical_cpus"].as_u64().unwrap() >= 1,
+        "{v}"
+    );
+    assert_eq!(
+        (&v["vertices_min"], &v["vertices_max"], &v["vertices_mean"]),
+        (
+            &serde_json::json!(50),
+            &serde_json::json!(50),
+            &serde_json::json!(50.0)
+        )
+    );
+    assert!(v["us_per_step"].as_f64().unwrap() > 0.0);
 }
 
 #[test]
