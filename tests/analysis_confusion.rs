@@ -1,5 +1,5 @@
-//! Seeded confusion test of the pattern classifier on perturbed kinematic presets
-//! (issue 4). Run with `cargo test --release --test analysis_confusion -- --nocapture`
+//! Seeded confusion test of the pattern classifier on perturbed kinematic presets.
+//! Run with `cargo test --release --test analysis_confusion -- --nocapture`
 //! to see the confusion matrices.
 
 use rand::{Rng, SeedableRng};
@@ -105,8 +105,8 @@ struct Knobs {
     dt: Option<f64>,
 }
 
-/// The issue's perturbations.
-const ISSUE: Knobs = Knobs {
+/// The specified perturbations: 2 % frequency, 20 % amplitude jitter, 5 % noise.
+const SPEC: Knobs = Knobs {
     freq: 0.02,
     amp: 0.2,
     noise: 0.05,
@@ -125,11 +125,11 @@ fn count(rows: &[(String, Vec<usize>)], name: &str, label: Label) -> usize {
     row[Label::ALL.iter().position(|&q| q == label).unwrap()]
 }
 
-/// The issue's perturbations: required >= 95 % per preset, >= 90 % for disorder.
+/// The specified perturbations: required >= 95 % per preset, >= 90 % for disorder.
 /// MEASURED: every draw of every pattern right (200/200); guarded at 98 %.
 #[test]
 fn confusion_matrix() {
-    let rows = confusion(ISSUE, 20240604);
+    let rows = confusion(SPEC, 20240604);
     for (name, row) in &rows {
         common::between(
             &format!("confusion, {name}: fraction right"),
@@ -140,7 +140,7 @@ fn confusion_matrix() {
     }
 }
 
-/// Margins: twice the issue's perturbations (4 % frequency, 40 % amplitude jitter,
+/// Margins: twice the specified perturbations (4 % frequency, 40 % amplitude jitter,
 /// 10 % noise). MEASURED: 88–94 % of each preset right (catenary and disorder
 /// 100 %), the misses going to `unclassified` except between double meanders and
 /// the W pattern (14 and 10 of 200), whose amplitude ranges then overlap. Asserted:
@@ -196,7 +196,7 @@ fn confusion_matrix_paper_step() {
     let rows = confusion(
         Knobs {
             dt: Some(0.1),
-            ..ISSUE
+            ..SPEC
         },
         7,
     );

@@ -1,4 +1,4 @@
-//! Belt capture, nozzle emission, mass, checkpoints and steady coiling (issue 3).
+//! Belt capture, nozzle emission, mass, checkpoints and steady coiling.
 
 use stitch::analysis::coil;
 use stitch::analysis::spectrum::amplitude_near;
@@ -96,7 +96,7 @@ fn checkpoint_resume_is_bit_identical() {
     );
 }
 
-/// Issue 3: the vertical acceleration at a fixed depth 0.02 below the nozzle (steady
+/// The vertical acceleration at a fixed depth 0.02 below the nozzle (steady
 /// coiling at H^ = 0.86) has no spectral peak at the emission frequency: its bin is
 /// below the 99th percentile of the spectrum and below the largest bin within 20
 /// bins of it. MEASURED: 6.5e-5 at 2.61, against 8.2e-5 and 1.6e-4; the spectrum is
@@ -360,7 +360,7 @@ fn a_tiny_seeded_jitter_breaks_the_symmetry_of_a_straight_start() {
         .unwrap();
         let mut sim = sc.build().unwrap();
         // The symmetric thread only compresses at the bottom until its edges
-        // collapse (a non-positive pivot, model.md §10): stop there.
+        // collapse (a non-positive pivot, docs/model.md §6 Time step): stop there.
         let mut r: f64 = 0.0;
         for _ in 0..6000 {
             if sim.step().is_err() {
@@ -508,7 +508,7 @@ fn the_emission_ripple_of_a_dragged_thread_shrinks_with_the_emission_length() {
     );
 }
 
-/// Issue 3: at H^ = 1.3 the lower coiling branch is a clean circle. Reached by
+/// At H^ = 1.3 the lower coiling branch is a clean circle. Reached by
 /// raising the nozzle from H^ = 1.0 (a vertical start at 1.3 may land on either
 /// branch), then held: radius scatter below 2% in every 10-period window. MEASURED
 /// over the last 800 time units (28 windows): Omega 1.1509, R 0.1028, scatter 1.24%

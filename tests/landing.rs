@@ -1,6 +1,5 @@
 //! Belt capture: the acceleration of the lowest free vertices when the thread lands,
-//! with the (unilateral) roll-back, the greedy roll-back and the naive projection
-//! (issue 3).
+//! with the (unilateral) roll-back, the greedy roll-back and the naive projection.
 
 mod common;
 
@@ -22,7 +21,7 @@ fn landing_accelerations(landing: &str) -> (f64, f64) {
     (a[500], a[999])
 }
 
-/// Issue 3: the acceleration of the lowest free vertices has no spikes with
+/// The acceleration of the lowest free vertices has no spikes with
 /// roll-back, the largest peak at least 10x smaller than with projection.
 ///
 /// What is measured: the fluid landing in steady coiling really decelerates, at

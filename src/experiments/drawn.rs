@@ -1,10 +1,17 @@
-//! The exactly solvable drawn thread (issue 2).
+//! The exactly solvable drawn thread (docs/model.md §12 Drawn thread).
 //!
 //! Inertia off, gravity on, no surface tension; the nozzle emits at `U0` and a
 //! take-up plane at depth `H` draws the thread at `U_H = U0 (1 + H/L)^2`, with
 //! `L = sqrt(6 nu U0 / g)`. The steady axial velocity is then exactly
 //! `U(z) = U0 (1 + z/L)^2`, `z` measured down from the nozzle: the balance
 //! `3 nu (U'/U)' = -g/U` of a Trouton thread under its own weight.
+//!
+//! The error is measured where the velocities are solved: each solve (no inertia,
+//! so quasi-static) against `U` at the positions it was solved at. It is first order
+//! in the emission length, set by the take-up plane: the volume between the exit
+//! and the plane fluctuates each time the outflow edge is swallowed, and the speed
+//! profile follows it (`cargo run --release --example drawn_convergence` prints the
+//! orders in the emission length and in `h`).
 
 use crate::adapt::{self, RefineProfile};
 use crate::bc::{Nozzle, TakeUp};
@@ -54,7 +61,9 @@ pub struct DrawnResult {
     pub h: f64,
     pub vertices: usize,
     pub steps: u64,
-    /// Largest relative error of the vertex speeds over the last transit time.
+    /// Largest relative error of the vertex speeds over the last transit time, each
+    /// sample comparing the velocities of a solve with the exact speed at the
+    /// positions they were solved at.
     pub max_rel_error: f64,
     /// Time mean, over the last transit, of the largest relative error.
     pub mean_max_rel_error: f64,
@@ -283,6 +292,7 @@ pub struct Summary<'a> {
     pub max_rel_error: f64,
     pub mean_max_rel_error: f64,
     pub rms_rel_error: f64,
+    pub mean_profile_error: f64,
     pub mass_defect: f64,
     /// Vertices, steps and the wall time of the run.
     pub vertices: usize,
@@ -313,6 +323,7 @@ pub fn run_to_dir(cfg: &DrawnConfig, out: &std::path::Path) -> Result<DrawnResul
         max_rel_error: r.max_rel_error,
         mean_max_rel_error: r.mean_max_rel_error,
         rms_rel_error: r.rms_rel_error,
+        mean_profile_error: r.mean_profile_error,
         mass_defect: r.mass_defect,
         vertices: r.vertices,
         steps: r.steps,
