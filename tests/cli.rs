@@ -84,11 +84,13 @@ fn converge_writes_one_row_per_case() {
         ]
     );
     assert_eq!((rows[0][8], rows[0][9]), ("0.00000", "0.00000"));
+    // MEASURED Omega 0.3755–0.3776, changes -0.36% .. +0.18% (bounds: Omega
+    // within 2% of those, changes below 0.6%, x1.7).
     for r in &rows {
         let omega: f64 = r[5].parse().unwrap();
         let change: f64 = r[8].parse().unwrap();
-        assert!((0.3..0.45).contains(&omega), "{r:?}");
-        assert!(change.abs() < 0.02, "{r:?}");
+        common::between(&format!("converge {}: Omega", r[0]), omega, 0.368, 0.385);
+        common::within(&format!("converge {}: |change|", r[0]), change.abs(), 0.006);
     }
     // h and the lengths are those of each case.
     assert_eq!(rows[1][1], "0.05");
