@@ -64,6 +64,79 @@ fn trouton_stretching_of_a_hanging_thread() {
     }
 }
 
+/// Capillary contraction of a straight thread (no gravity, quasi-static): the
+/// surface tension `T = pi gamma a` of every edge cancels at interior vertices and
+/// pulls the free end up, so the thread shortens at the uniform Trouton rate
+/// `s = -T / (3 mu A) = -gamma / (3 mu a)`. MEASURED exact to rounding.
+#[test]
+fn capillary_contraction_of_a_straight_thread() {
+    for &(n, gamma, mu) in &[(30usize, 0.1, 1.0), (11, 0.02, 0.3)] {
+        let noz = clamp();
+        let area = 0.01;
+        let mut th = noz.vertical_thread(1.0, n, area);
+        let model = Model {
+            mu,
+            gamma,
+            gravity: Vec3::ZERO,
+            ..Model::default()
+        };
+        let cons = clamped_constraints(&noz, &th);
+        Stepper::new()
+            .solve(&model, &mut th, &cons, 1.0, false)
+            .unwrap();
+        let g = Geometry::new(&th);
+        let mut q = Vec::new();
+        th.pack_q(&mut q);
+        let d = th.dofs();
+        let expected = -gamma / (3.0 * mu * (area / std::f64::consts::PI).sqrt());
+        let err = max_of(
+            (1..th.n_edges()).map(|j| (rates::stretch_rate(&d, &g, &q, j) / expected - 1.0).abs()),
+        );
+        within(
+            &format!("capillary contraction N = {n}, rel. error"),
+            err,
+            TROUTON_TOL,
+        );
+    }
+}
+
+/// Free fall: a curved thread translating uniformly, no constraint, no surface
+/// tension: nothing deforms, so one implicit Euler step gives `u + h g` at every
+/// vertex exactly (the lumped masses of the inertia and of the weight agree) and no
+/// spin. MEASURED exact to rounding.
+#[test]
+fn free_fall_of_a_translating_thread_is_exact() {
+    let noz = clamp();
+    let mut th = clamped_curve(&noz, 25, |s| {
+        Vec3::new(
+            0.5 * (2.0 * s).sin(),
+            0.4 * (1.0 - (2.0 * s).cos()),
+            -0.3 * s,
+        )
+    });
+    let c = Vec3::new(0.2, -0.1, 0.3);
+    for u in th.vel.iter_mut() {
+        *u = c;
+    }
+    let model = Model::default();
+    let h = 0.05;
+    Stepper::new()
+        .solve(&model, &mut th, &Constraints::default(), h, true)
+        .unwrap();
+    let expected = c + model.gravity * h;
+    let err = max_of(th.vel.iter().map(|u| (*u - expected).norm())) / expected.norm();
+    within(
+        "free fall: max |u - (u0 + h g)| / |u0 + h g|",
+        err,
+        FREE_FALL_TOL,
+    );
+    within(
+        "free fall: max |spin| / |u0 + h g|",
+        max_of(th.spin.iter().map(|w| w.abs())) / expected.norm(),
+        FREE_FALL_TOL,
+    );
+}
+
 /// Straight thread along -z, clamped at the top, no gravity, loaded at its far end.
 fn end_loaded(n: usize, length: f64, load: impl Fn(&Thread, &mut Vec<f64>)) -> (Thread, Vec<f64>) {
     let noz = clamp();
@@ -417,7 +490,8 @@ fn twist_regularisations_converge_slowly_and_together() {
 // Tolerances: MEASURED worst values, margin in brackets. The discrete solutions
 // of these problems are exact, so what remains is rounding, amplified by the
 // conditioning of the viscous matrix (stretching against bending, A / I ~ 1/A).
-/// Trouton stretching rate, relative: 1.6e-13 (x63).
+/// Trouton stretching rate (and capillary contraction, the same problem with
+/// another load), relative: 1.6e-13 (x63).
 const TROUTON_TOL: f64 = 1e-11;
 /// End couple, curvature rate (magnitude and component about the couple's axis),
 /// relative: 5.1e-11 (x98).
@@ -437,3 +511,5 @@ const ENERGY_RATIO: (f64, f64) = (1.98, 2.02);
 /// Mass balance of the drawn thread, relative to the emitted volume: 1.5e-13
 /// (x13; rounding accumulated over the steps).
 const MASS_TOL: f64 = 2e-12;
+/// Free fall, velocities and spins relative to the exact velocity: 8.9e-14 (x56).
+const FREE_FALL_TOL: f64 = 5e-12;
