@@ -32,7 +32,7 @@ pub enum Command {
     Demo(DemoArgs),
     /// Drawn-thread validation against the exact profile U0 (1 + z/L)^2.
     Draw(draw::DrawArgs),
-    /// Time steps of a representative free-falling thread (one JSON line).
+    /// Time steps of a benchmark scene: a settled steady coil or a hanging thread (one JSON line).
     Bench(bench::BenchArgs),
     /// Steady-coiling frequency against height: ramp H^ up and back down at V^ = 0.
     Coil(coil::CoilArgs),
