@@ -81,8 +81,18 @@ fn three_shards_merge_to_the_single_process_table() {
         serde_json::from_str(&std::fs::read_to_string(merged.join("phase_diagram.json")).unwrap())
             .unwrap();
     assert_eq!(pd["agreement"]["fraction"].as_f64(), Some(1.0));
+    // Provenance: version, command and the sweep's configuration.
+    assert_eq!(pd["stitch_version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(pd["command"], "phase-diagram");
+    assert_eq!(pd["config"]["name"], "tiny");
+    assert_eq!(pd["compare"].as_str(), Some(s));
     let examples = pd["examples"].as_array().unwrap();
     assert!(!examples.is_empty());
+    // Parameters are written without float dust (10 significant digits).
+    for e in examples {
+        let (h, v) = (e["h"].as_f64().unwrap(), e["v"].as_f64().unwrap());
+        assert!(h == stitch::io::round_param(h) && v == stitch::io::round_param(v));
+    }
     for e in examples {
         let f = merged
             .join("examples")
@@ -181,6 +191,8 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
     let stamped = std::fs::read_to_string(&sj).unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&stamped).unwrap();
     assert_eq!(v["stitch_version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(v["command"], "sweep");
+    assert_eq!(v["name"], "tiny");
     v.as_object_mut().unwrap().remove("stitch_version");
     std::fs::write(&sj, v.to_string()).unwrap();
     let w = whole.to_str().unwrap();

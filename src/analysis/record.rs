@@ -214,7 +214,8 @@ impl ContactRecord {
         Ok(rec)
     }
 
-    /// Write the record as CSV (header `t,x,y,h,v`, shortest round-trip decimals).
+    /// Write the record as CSV (header `t,x,y,h,v`, every value by
+    /// [`fmt_float`](crate::io::fmt_float): shortest round-trip decimals, `0.0` not `0`).
     pub fn write_csv(&self, path: impl AsRef<Path>) -> Result<()> {
         self.append_csv(path, 0)
     }
@@ -237,10 +238,15 @@ impl ContactRecord {
             writeln!(w, "{}", COLUMNS.join(",")).map_err(io)?;
         }
         for i in from..self.len() {
+            let f = crate::io::fmt_float;
             writeln!(
                 w,
                 "{},{},{},{},{}",
-                self.t[i], self.x[i], self.y[i], self.h[i], self.v[i]
+                f(self.t[i]),
+                f(self.x[i]),
+                f(self.y[i]),
+                f(self.h[i]),
+                f(self.v[i])
             )
             .map_err(io)?;
         }
@@ -261,7 +267,7 @@ mod tests {
         let mut r = ContactRecord::default();
         for i in 0..10 {
             let t = i as f64 * 0.1;
-            r.push(t, t.sin(), t.cos() / 3.0, 1.0, 0.02);
+            r.push(t, t.sin(), t.cos() / 3.0, 1.0, 0.0);
         }
         let dir = std::env::temp_dir().join(format!("stitch_record_{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -269,6 +275,19 @@ mod tests {
         r.write_csv(&p).unwrap();
         let back = ContactRecord::read_csv(&p).unwrap();
         assert_eq!(r, back);
+        // Whole and zero values are written as floats, so that a constant column
+        // (`v = 0`) is not read as integers.
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert_eq!(
+            text.lines().nth(1),
+            Some("0.0,0.0,0.3333333333333333,1.0,0.0")
+        );
+        assert!(
+            text.lines()
+                .skip(1)
+                .all(|l| l.split(',').all(|f| f.contains('.'))),
+            "{text}"
+        );
         std::fs::remove_dir_all(&dir).ok();
     }
 

@@ -20,6 +20,7 @@ use super::record::ContactRecord;
 use super::signature::{Label, Rules};
 use super::spectrum::{Peak, SpectrumAnalyzer, relative_phases};
 use crate::error::{Result, StitchError};
+use crate::io::round_param;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::{BufWriter, Write};
@@ -223,6 +224,9 @@ pub struct ParamsOut {
 pub struct Analysis {
     /// Version of `stitch` that wrote the file.
     pub stitch_version: &'static str,
+    /// The command that wrote the file: `"analyze"` (the configuration is in
+    /// `parameters`).
+    pub command: &'static str,
     /// The record analysed.
     pub source: String,
     /// Number of samples.
@@ -359,7 +363,9 @@ pub fn analyze(
         let px = an.peaks(&sx, thr.max(floor(&sx.amplitudes)), params.max_peaks);
         let py = an.peaks(&sy, thr.max(floor(&sy.amplitudes)), params.max_peaks);
         let d_omega = sx.d_omega;
-        let h = mean(&rec.h[r.clone()]);
+        // Window means are parameters: rounded like them (crate::io, "How numbers
+        // are written").
+        let h = round_param(mean(&rec.h[r.clone()]));
         let feats = WindowFeatures {
             x: &px,
             y: &py,
@@ -391,7 +397,7 @@ pub fn analyze(
             t_start: rec.t[r.start],
             t_end: rec.t[r.end - 1],
             h,
-            v: mean(&rec.v[r.clone()]),
+            v: round_param(mean(&rec.v[r.clone()])),
             omega_c: oc,
             label: c.label,
             score: c.score,
@@ -423,6 +429,7 @@ pub fn analyze(
         );
     let analysis = Analysis {
         stitch_version: env!("CARGO_PKG_VERSION"),
+        command: "analyze",
         source: source.to_string(),
         samples: n,
         dt,
@@ -494,11 +501,20 @@ pub fn write_spectra_csv(path: &Path, analysis: &Analysis, spectra: &Spectra) ->
     for (win, (ax, ay)) in analysis.windows.iter().zip(&spectra.windows) {
         for (k, (a, b)) in ax.iter().zip(ay).enumerate() {
             let om = k as f64 * spectra.d_omega;
-            let ratio = win.omega_c.map_or(String::new(), |c| format!("{}", om / c));
+            let f = crate::io::fmt_float;
+            let ratio = win.omega_c.map_or(String::new(), |c| f(om / c));
             writeln!(
                 w,
                 "{},{},{},{},{},{},{},{:e},{:e}",
-                win.index, win.t_start, win.t_end, win.h, win.v, om, ratio, a, b
+                win.index,
+                f(win.t_start),
+                f(win.t_end),
+                f(win.h),
+                f(win.v),
+                f(om),
+                ratio,
+                a,
+                b
             )
             .map_err(io)?;
         }

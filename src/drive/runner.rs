@@ -8,7 +8,7 @@ use crate::analysis::ContactRecord;
 use crate::analysis::coil::{self, CoilMeasure};
 use crate::error::Result;
 use crate::io::vtk::{PvdWriter, snapshot_fields};
-use crate::io::{Provenance, npy, write_json};
+use crate::io::{Provenance, npy, round_param, write_json};
 use crate::scenario::Scenario;
 use crate::sim::{Simulation, checkpoint};
 use crate::units::Groups;
@@ -43,16 +43,18 @@ pub struct RunResult {
 }
 
 /// Sample the contact point of `sim` into `rec` (nozzle frame). Returns false when
-/// the thread does not reach the belt.
+/// the thread does not reach the belt. The time, height and belt speed are rounded by
+/// [`round_param`] (they carry the float dust of their accumulation); the position is
+/// stored exactly.
 pub fn sample(sim: &Simulation, rec: &mut ContactRecord) -> bool {
     match sim.contact() {
         Some(c) => {
             rec.push(
-                sim.time,
+                round_param(sim.time),
                 c.point.x() - sim.nozzle.exit.x(),
                 c.point.y() - sim.nozzle.exit.y(),
-                sim.height(),
-                sim.belt.speed,
+                round_param(sim.height()),
+                round_param(sim.belt.speed),
             );
             true
         }
@@ -78,6 +80,10 @@ pub struct RunOptions<'a> {
     pub record_with_checkpoint: bool,
     /// Stop after this many steps, as an interruption would (tests of resumption).
     pub step_budget: Option<u64>,
+    /// The run continues an interrupted one in `out`: keep the snapshots of
+    /// `out/thread.pvd` up to the start time and number the next ones after them
+    /// (default: start a new collection).
+    pub continue_snapshots: bool,
 }
 
 /// Run `sc` for its duration, writing snapshots and checkpoints under `out` (when
@@ -107,7 +113,17 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
     let mut rec = opts.record;
     let out = opts.out;
     let mut stats = RunStats::default();
+    let mut next_snap = sim.time;
     let mut pvd = match (out, sc.output.snapshot_every > 0.0) {
+        (Some(dir), true) if opts.continue_snapshots => {
+            let mut p = PvdWriter::open(&dir.join("thread.pvd"))?;
+            // Snapshots written after the checkpoint are written again.
+            p.truncate_after(sim.time + 0.5 * h)?;
+            if let Some(&(t, _)) = p.entries().last() {
+                next_snap = t + sc.output.snapshot_every;
+            }
+            Some(p)
+        }
         (Some(dir), true) => Some(PvdWriter::create(&dir.join("thread.pvd"))?),
         _ => None,
     };
@@ -129,7 +145,7 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
         checkpoint::save(sim, cp)
     };
     let t0 = std::time::Instant::now();
-    let (mut next_snap, mut next_cp) = (sim.time, sim.time + sc.output.checkpoint_every);
+    let mut next_cp = sim.time + sc.output.checkpoint_every;
     let mut nsum = 0.0;
     let mut reported = 0u64;
     for k in 0..steps {
@@ -140,16 +156,8 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
         if let Some(p) = pvd.as_mut()
             && sim.time >= next_snap - 1e-9
         {
-            {
-                let f = snapshot_fields(
-                    &sim.thread,
-                    sim.model.mu,
-                    sim.model.twist_factor,
-                    sim.model.spin_penalty,
-                );
-                p.write_snapshot(sim.time, &sim.thread, &f)?;
-                next_snap += sc.output.snapshot_every;
-            }
+            write_snapshot(p, &sim)?;
+            next_snap += sc.output.snapshot_every;
         }
         sim.nozzle.velocity = crate::math::Vec3::EZ * sc.ramp.height_rate;
         sim.belt.speed += sc.ramp.belt_rate * h;
@@ -194,6 +202,19 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
             reported = k + 1;
         }
     }
+    // The final state closes the time series (unless it was just written). After a
+    // failed step the state may not be drawable: the series then ends at the last
+    // snapshot, and the failure is what the run reports.
+    if let Some(p) = pvd.as_mut()
+        && p.entries()
+            .last()
+            .is_none_or(|e| e.0 < round_param(sim.time) - 1e-9)
+    {
+        let written = write_snapshot(p, &sim);
+        if stats.failure.is_none() {
+            written?;
+        }
+    }
     match progress {
         Progress::Own(p) => p.finish(),
         Progress::Shared(p) => p.inc(stats.steps.saturating_sub(reported)),
@@ -216,6 +237,18 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
     })
 }
 
+/// Append a snapshot of `sim` at its (rounded) time to `pvd`.
+fn write_snapshot(pvd: &mut PvdWriter, sim: &Simulation) -> Result<()> {
+    let f = snapshot_fields(
+        &sim.thread,
+        sim.model.mu,
+        sim.model.twist_factor,
+        sim.model.spin_penalty,
+    );
+    pvd.write_snapshot(round_param(sim.time), &sim.thread, &f)?;
+    Ok(())
+}
+
 /// `summary.json` of a run: provenance, the fluid's groups, the final state, the
 /// counters and the coil over the last third of the record.
 #[derive(Debug, Serialize)]
@@ -225,7 +258,7 @@ pub struct RunSummary<'a> {
     pub provenance: Provenance<'a, Scenario>,
     /// The fluid's dimensionless groups.
     pub groups: Groups,
-    /// Time, height and belt speed at the end.
+    /// Time, height and belt speed at the end (rounded by [`round_param`]).
     pub final_time: f64,
     pub final_height: f64,
     pub final_belt_speed: f64,
@@ -246,9 +279,9 @@ impl<'a> RunSummary<'a> {
         Ok(RunSummary {
             provenance: Provenance::new(command, sc),
             groups: sc.fluid.dimensionless()?.groups(),
-            final_time: res.sim.time,
-            final_height: res.sim.height(),
-            final_belt_speed: res.sim.belt.speed,
+            final_time: round_param(res.sim.time),
+            final_height: round_param(res.sim.height()),
+            final_belt_speed: round_param(res.sim.belt.speed),
             vertices: res.sim.thread.n_vertices(),
             samples: res.record.len(),
             stats: &res.stats,
@@ -304,7 +337,56 @@ mod tests {
         assert_eq!(j["command"], "test");
         assert_eq!(j["config"]["setup"]["height"], 0.5);
         assert_eq!(j["stats"]["steps"], 50);
-        assert_eq!(j["final_time"].as_f64(), Some(res.sim.time));
+        assert_eq!(j["final_time"].as_f64(), Some(5.0));
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    fn entries(dir: &Path) -> Vec<(f64, String)> {
+        PvdWriter::open(&dir.join("thread.pvd"))
+            .unwrap()
+            .entries()
+            .to_vec()
+    }
+
+    #[test]
+    fn the_time_series_ends_with_the_final_state_also_when_resumed() {
+        let sc = Scenario::from_toml(
+            "[setup]\nheight = 0.5\nduration = 5.0\n\
+             [output]\nsnapshot_every = 2.0\ncheckpoint_every = 2.0\n",
+            "t",
+        )
+        .unwrap();
+        let base = std::env::temp_dir().join(format!("stitch-pvd-{}", std::process::id()));
+        let (whole, cut) = (base.join("whole"), base.join("cut"));
+        for d in [&whole, &cut] {
+            std::fs::create_dir_all(d).unwrap();
+        }
+        run(&sc, Some(&whole)).unwrap();
+        let all = entries(&whole);
+        let times: Vec<f64> = all.iter().map(|e| e.0).collect();
+        assert_eq!(
+            times,
+            [0.0, 2.0, 4.0, 5.0],
+            "snapshots every 2, and the end"
+        );
+        assert!(whole.join(&all[3].1).exists());
+        // Interrupted at t = 3 (last checkpoint t = 2), resumed to t = 5: the same
+        // collection, the snapshot at t = 3 written after the checkpoint dropped.
+        let opts = |budget, cont| RunOptions {
+            out: Some(&cut),
+            end_time: Some(5.0),
+            step_budget: budget,
+            continue_snapshots: cont,
+            ..RunOptions::default()
+        };
+        let first = run_with(sc.build().unwrap(), &sc, opts(Some(30), false)).unwrap();
+        assert!(first.stats.failure.is_some());
+        let t: Vec<f64> = entries(&cut).iter().map(|e| e.0).collect();
+        assert_eq!(t, [0.0, 2.0, 3.0]);
+        let sim = checkpoint::load(&cut.join("checkpoint.json")).unwrap();
+        assert_eq!(round_param(sim.time), 2.0);
+        run_with(sim, &sc, opts(None, true)).unwrap();
+        assert_eq!(entries(&cut), all);
+        std::fs::remove_dir_all(&base).ok();
     }
 }

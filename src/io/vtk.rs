@@ -286,6 +286,17 @@ impl PvdWriter {
         &self.entries
     }
 
+    /// Drop the entries after `time` (a resumed run writes them again) and rewrite
+    /// the collection.
+    pub fn truncate_after(&mut self, time: f64) -> Result<()> {
+        let keep = self.entries.partition_point(|e| e.0 <= time);
+        if keep < self.entries.len() {
+            self.entries.truncate(keep);
+            self.flush()?;
+        }
+        Ok(())
+    }
+
     /// Add a dataset at `time` (`file` relative to the `.pvd`'s directory) and
     /// rewrite the collection.
     pub fn append(&mut self, time: f64, file: &str) -> Result<()> {

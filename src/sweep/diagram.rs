@@ -5,6 +5,7 @@
 use super::{JobEntry, PatternRow, Vary};
 use crate::analysis::Label;
 use crate::error::{Result, StitchError};
+use crate::io::fmt_float;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -69,7 +70,12 @@ pub fn write_regions(path: &Path, regions: &[Region]) -> Result<()> {
         };
         s += &format!(
             "{},{vary},{},{},{},{},{}\n",
-            r.job, r.at, r.label, r.from, r.to, r.windows
+            r.job,
+            fmt_float(r.at),
+            r.label,
+            fmt_float(r.from),
+            fmt_float(r.to),
+            r.windows
         );
     }
     let mut f = std::fs::File::create(path).map_err(|e| StitchError::io(path, e))?;

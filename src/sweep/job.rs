@@ -20,7 +20,7 @@ use crate::analysis::report::{OmegaCInfo, analyze};
 use crate::drive::Progress;
 use crate::drive::runner::{self, RunOptions, RunStats};
 use crate::error::{Result, StitchError};
-use crate::io::{ensure_dir, write_json};
+use crate::io::{ensure_dir, round_param, write_json};
 use crate::scenario::Scenario;
 use crate::sim::{Simulation, checkpoint};
 use serde::{Deserialize, Serialize};
@@ -113,7 +113,9 @@ fn phase(
         if keep_record && csv.exists() {
             let full = ContactRecord::read_csv(&csv)?;
             for i in 0..full.len() {
-                if full.t[i] <= sim.time + 1e-9 {
+                // Recorded times are rounded (crate::io::round_param): compare
+                // within half a step.
+                if full.t[i] <= sim.time + 0.5 * sim.numerics.h {
                     rec.push(full.t[i], full.x[i], full.y[i], full.h[i], full.v[i]);
                 }
             }
@@ -143,14 +145,15 @@ fn phase(
             record,
             record_with_checkpoint: keep_record,
             step_budget: *budget,
+            continue_snapshots: resumed,
         },
     )?;
     if let Some(b) = budget.as_mut() {
         *b = b.saturating_sub(res.stats.steps);
     }
     let done = PhaseDone {
-        end_h: res.sim.height(),
-        end_v: res.sim.belt.speed,
+        end_h: round_param(res.sim.height()),
+        end_v: round_param(res.sim.belt.speed),
         stats: res.stats,
         resumed,
     };

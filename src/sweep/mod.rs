@@ -107,9 +107,10 @@ pub struct SweepOptions<'a> {
     pub step_budget: Option<u64>,
 }
 
-/// `OUT/sweep.json` holds the sweep and the stitch version that began it
-/// (`stitch_version`; absent before 0.2.0). Continuing needs the same sweep and the
-/// same version: jobs half run by another version would mix two sets of physics.
+/// `OUT/sweep.json` holds the sweep's configuration, the stitch version that began it
+/// (`stitch_version`; absent before 0.2.0) and the command (`command`, always
+/// `"sweep"`; absent from files written by 0.2.0 and earlier). Continuing needs the same sweep and the same
+/// version: jobs half run by another version would mix two sets of physics.
 fn check_same_sweep(out: &Path, cfg: &SweepConfig) -> Result<()> {
     let path = out.join("sweep.json");
     let version = env!("CARGO_PKG_VERSION");
@@ -124,7 +125,10 @@ fn check_same_sweep(out: &Path, cfg: &SweepConfig) -> Result<()> {
             })?;
         let old_version = old
             .as_object_mut()
-            .and_then(|o| o.remove("stitch_version"))
+            .and_then(|o| {
+                o.remove("command");
+                o.remove("stitch_version")
+            })
             .and_then(|v| v.as_str().map(String::from))
             .unwrap_or_else(|| "0.1.0".into());
         if old_version != version {
@@ -156,6 +160,7 @@ fn check_same_sweep(out: &Path, cfg: &SweepConfig) -> Result<()> {
     let mut stamped = now;
     if let Some(o) = stamped.as_object_mut() {
         o.insert("stitch_version".into(), version.into());
+        o.insert("command".into(), "sweep".into());
     }
     write_json(&path, &stamped)
 }

@@ -10,7 +10,7 @@
 use crate::analysis::Label;
 use crate::analysis::report::Analysis;
 use crate::error::{Result, StitchError};
-use crate::io::{line_error, open_reader};
+use crate::io::{fmt_float, line_error, open_reader};
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
@@ -59,7 +59,7 @@ impl PatternRow {
 }
 
 fn opt(v: Option<f64>) -> String {
-    v.map(|x| x.to_string()).unwrap_or_default()
+    v.map(fmt_float).unwrap_or_default()
 }
 
 /// Write `rows` (with the header) to `path`.
@@ -72,14 +72,14 @@ pub fn write_rows(path: &Path, rows: &[PatternRow]) -> Result<()> {
         writeln!(
             w,
             "{},{},{},{},{},{},{},{},{}",
-            r.h,
-            r.v,
+            fmt_float(r.h),
+            fmt_float(r.v),
             r.label,
             opt(r.omega_x1),
             opt(r.omega_y1),
             opt(r.omega_c),
             r.job,
-            r.t_start,
+            fmt_float(r.t_start),
             opt(r.score)
         )
         .map_err(io)?;
@@ -154,7 +154,7 @@ mod tests {
         let rows = vec![
             PatternRow {
                 h: 0.1 + 0.2,
-                v: 0.02,
+                v: 0.0,
                 label: Label::Meanders,
                 omega_x1: Some(1.0 / 3.0),
                 omega_y1: None,
@@ -168,9 +168,13 @@ mod tests {
         let p = std::env::temp_dir().join(format!("stitch-rows-{}.csv", std::process::id()));
         write_rows(&p, &rows).unwrap();
         assert_eq!(read_rows(&p).unwrap(), rows);
-        let text = std::fs::read_to_string(&p)
-            .unwrap()
-            .replace("meanders", "zigzag");
+        let text = std::fs::read_to_string(&p).unwrap();
+        // Floats always as floats (`0.0`, `2.0`), integers (`job`) as integers.
+        assert_eq!(
+            text.lines().nth(1),
+            Some("0.30000000000000004,0.0,meanders,0.3333333333333333,,0.99,3,12.5,")
+        );
+        let text = text.replace("meanders", "zigzag");
         std::fs::write(&p, text).unwrap();
         let e = read_rows(&p).unwrap_err().to_string();
         assert!(e.contains("line 2") && e.contains("zigzag"), "{e}");

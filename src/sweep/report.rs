@@ -5,7 +5,7 @@
 //! returned [`DiagramReport`] by the caller.
 
 use super::diagram::{self, Agreement, Example, Region};
-use super::{PatternRow, Status, SweepSummary, job_dir, patterns, read_summary};
+use super::{PatternRow, Status, SweepConfig, SweepSummary, job_dir, patterns, read_summary};
 use crate::analysis::coiling::CoilingCurve;
 use crate::analysis::record::ContactRecord;
 use crate::error::Result;
@@ -30,6 +30,15 @@ pub struct Failure {
 pub struct DiagramSummary {
     /// `stitch` version.
     pub stitch_version: &'static str,
+    /// The command that wrote the file: `"phase-diagram"`.
+    pub command: &'static str,
+    /// The sweep's configuration (as in its `summary.json`).
+    pub config: SweepConfig,
+    /// The coiling curve drawn and used for the examples (the `--coiling` given, or
+    /// the sweep's own), if any.
+    pub coiling: Option<PathBuf>,
+    /// The sweep directory compared with (`--compare`), if any.
+    pub compare: Option<PathBuf>,
     /// The sweep's name.
     pub sweep: String,
     /// Windows, jobs present and jobs missing.
@@ -109,6 +118,10 @@ pub fn build(dir: &Path, coiling: Option<&Path>, compare: Option<&Path>) -> Resu
     };
     let summary = DiagramSummary {
         stitch_version: env!("CARGO_PKG_VERSION"),
+        command: "phase-diagram",
+        config: s.config.clone(),
+        coiling: curve_path.clone(),
+        compare: compare.map(Path::to_path_buf),
         sweep: s.config.name.clone(),
         windows: rows.len(),
         jobs: s.jobs.len(),
