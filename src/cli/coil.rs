@@ -68,21 +68,21 @@ pub fn run(a: &CoilArgs) -> anyhow::Result<()> {
     xy_plot(
         &a.out.join("coiling.png"),
         &format!(
-            "Steady coiling, Pi1 = {}, Pi2 = {}, Pi3 = {}",
+            "Steady coiling, \u{3A0}_{{1}} = {}, \u{3A0}_{{2}} = {}, \u{3A0}_{{3}} = {}",
             a.pi1, a.pi2, a.pi3
         ),
-        "H^",
-        "Omega^_c",
+        "fall height H\u{302}",
+        "coiling frequency \u{3A9}\u{302}_{c}",
         &[
             Series {
-                label: "H increasing",
+                label: "H\u{302} increasing",
                 x: &hu,
                 y: &wu,
                 color: RED,
                 points: true,
             },
             Series {
-                label: "H decreasing",
+                label: "H\u{302} decreasing",
                 x: &hd,
                 y: &wd,
                 color: BLUE,

@@ -36,14 +36,14 @@ pub fn run(a: &DrawArgs) -> anyhow::Result<()> {
     xy_plot(
         &a.out.join("profile.png"),
         &format!(
-            "Drawn thread, N = {}: max rel. error {:.2e}",
+            "Drawn thread, N = {}: largest relative error {:.2e}",
             r.vertices, r.max_rel_error
         ),
-        "depth below nozzle z",
+        "depth below the nozzle z",
         "axial speed U",
         &[
             Series {
-                label: "exact U0 (1 + z/L)^2",
+                label: "exact U = U_{0} (1 + z/L)^{2}",
                 x: &r.z,
                 y: &r.u_exact,
                 color: BLUE,

@@ -59,9 +59,12 @@ pub fn run(a: KinematicArgs) -> anyhow::Result<()> {
     let csv = a.out.join("contact.csv");
     rec.write_csv(&csv)?;
     let last = n.saturating_sub(2000)..n;
-    let title = format!("{}: nozzle frame (Omega_c = {omega_c}, V = {v:.3})", p.name);
+    let title = format!(
+        "{}: nozzle frame (\u{3A9}\u{302}_{{c}} = {omega_c}, V\u{302} = {v:.3})",
+        p.name
+    );
     plot_nozzle(&a.out.join("nozzle.png"), &rec, last, &title)?;
-    let title = format!("{}: trace on the belt (V = {v:.3})", p.name);
+    let title = format!("{}: trace on the belt (V\u{302} = {v:.3})", p.name);
     plot_trace(
         &a.out.join("trace.png"),
         &rec,

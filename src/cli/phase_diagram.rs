@@ -34,7 +34,7 @@ pub fn run(a: &PhaseDiagramArgs) -> anyhow::Result<()> {
         &fpts,
         r.curve.as_ref(),
         &format!(
-            "{}: Pi1 = {:.0}, Pi2 = {:.3}, Pi3 = {:.3} ({} windows)",
+            "{}: \u{3A0}_{{1}} = {:.0}, \u{3A0}_{{2}} = {:.3}, \u{3A0}_{{3}} = {:.3} ({} windows)",
             s.config.name,
             g.pi1,
             g.pi2,
@@ -50,7 +50,12 @@ pub fn run(a: &PhaseDiagramArgs) -> anyhow::Result<()> {
             &ex_dir.join(format!("{}.png", ex.label)),
             win,
             trace_span(win, window),
-            &format!("{} at H = {:.3}, V = {:.4}", ex.label, ex.h, ex.v),
+            &format!(
+                "{} at H\u{302} = {:.3}, V\u{302} = {:.4}",
+                ex.label.name().replace('_', " "),
+                ex.h,
+                ex.v
+            ),
         )?;
     }
     println!(

@@ -38,7 +38,7 @@ pub fn write_outputs(
         &out.join("thread.png"),
         &res.sim.thread,
         &format!(
-            "t = {:.1}, H = {:.3}, V = {:.3}",
+            "thread at t = {:.1} (H\u{302} = {:.3}, V\u{302} = {:.3})",
             res.sim.time,
             res.sim.height(),
             res.sim.belt.speed
@@ -50,8 +50,8 @@ pub fn write_outputs(
             &out.join("contact.png"),
             &rec.x[k..],
             &rec.y[k..],
-            "contact point, nozzle frame (last 3000 samples)",
-            "x (along belt motion)",
+            "contact point in the nozzle frame (last 3000 samples)",
+            "x (along the belt's motion)",
             "y",
         )?;
         plot_trace(

@@ -2,72 +2,72 @@
 //! belt, spectra (x red, y blue, as in the paper) and the frequency portrait with
 //! `Omega^_c` and its multiples.
 
+use super::figure::{self, Mark, X_AREA, Y_AREA};
+use super::scale::{bounds, tick_formatter};
+use super::text::{H_HAT, OMEGA, OMEGA_C, Txt, V_HAT};
 use super::{ensure_font, plot_err};
 use crate::analysis::coiling::OmegaC;
 use crate::analysis::portrait::{Control, portrait_points};
 use crate::analysis::record::ContactRecord;
-use crate::analysis::report::{Analysis, Spectra};
+use crate::analysis::report::{Analysis, Spectra, WindowResult};
 use crate::analysis::trace::belt_trace;
 use crate::error::Result;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
 use std::ops::Range;
 use std::path::Path;
 
-/// Multiples of `Omega^_c` drawn for reference (the paper's 1/3, 1/2, 2/3, 4/3, 5/3, 2,
+/// Multiples of `Ω̂_c` drawn for reference (the paper's 1/3, 1/2, 2/3, 4/3, 5/3, 2,
 /// and 1 itself).
 pub const MULTIPLES: [f64; 7] = [1.0 / 3.0, 0.5, 2.0 / 3.0, 1.0, 4.0 / 3.0, 5.0 / 3.0, 2.0];
 
-const BROWN: RGBColor = RGBColor(140, 80, 30);
+/// How a multiple of `Ω̂_c` is labelled beside its line.
+fn multiple_name(m: f64) -> &'static str {
+    const NAMES: [&str; 7] = ["1/3", "1/2", "2/3", "1", "4/3", "5/3", "2"];
+    MULTIPLES
+        .iter()
+        .position(|&x| x == m)
+        .map_or("", |k| NAMES[k])
+}
 
-/// Ranges and image size giving equal scales on both axes for `pts`.
-fn equal_aspect(
+const BROWN: RGBColor = RGBColor(140, 80, 30);
+/// Colour of a second steady-coiling branch.
+const TAN: RGBColor = RGBColor(200, 150, 90);
+const X_RED: RGBColor = RGBColor(220, 30, 30);
+const Y_BLUE: RGBColor = RGBColor(40, 70, 230);
+
+/// Margins around a chart and the height taken by a title (pixels).
+const MARGIN: u32 = 14;
+const TITLE_H: u32 = (figure::TITLE * 1.6) as u32;
+/// Room below the chart for the dimensionless note.
+const NOTE_H: u32 = 22;
+
+/// Image size and data ranges giving equal scales on both axes for `pts` in a
+/// curve plot of width `max_w` and height between `min_h` and `max_h` (pixels):
+/// the plotting area is the image less the margins, label areas, title and note.
+fn curve_layout(
     pts: &[(f64, f64)],
     max_w: u32,
     min_h: u32,
     max_h: u32,
 ) -> (u32, u32, Range<f64>, Range<f64>) {
-    let (mut x0, mut x1, mut y0, mut y1) = pts.iter().fold(
-        (
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-        ),
-        |(a, b, c, d), &(x, y)| (a.min(x), b.max(x), c.min(y), d.max(y)),
+    let extra_w = 2 * MARGIN + Y_AREA;
+    let extra_h = 2 * MARGIN + X_AREA + TITLE_H + NOTE_H;
+    let b = bounds(pts.iter().copied());
+    let b = super::scale::with_min_span(b, 1e-3 * (b.1 - b.0).max(b.3 - b.2).max(1e-9));
+    let span = (b.1 - b.0).max(b.3 - b.2);
+    let (dx, dy) = (b.1 - b.0 + 0.1 * span, b.3 - b.2 + 0.1 * span);
+    let pw = max_w.saturating_sub(extra_w).max(1);
+    let ph = ((f64::from(pw) * dy / dx).round() as u32).clamp(
+        min_h.saturating_sub(extra_h).max(1),
+        max_h.saturating_sub(extra_h).max(1),
     );
-    if !(x0.is_finite() && x1.is_finite() && y0.is_finite() && y1.is_finite()) || x1 < x0 || y1 < y0
-    {
-        (x0, x1, y0, y1) = (-1.0, 1.0, -1.0, 1.0);
-    }
-    let span = (x1 - x0).max(y1 - y0).max(1e-9);
-    let pad = 0.05 * span;
-    let (mut xr, mut yr) = (
-        (x1 - x0).max(span * 1e-3) + 2.0 * pad,
-        (y1 - y0).max(span * 1e-3) + 2.0 * pad,
-    );
-    let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-    // Plot area excluding label areas (approximately).
-    let (lw, lh) = (80.0, 80.0);
-    let aw = max_w as f64 - lw;
-    let mut ah = aw * yr / xr;
-    if ah < min_h as f64 - lh {
-        ah = min_h as f64 - lh;
-        yr = xr * ah / aw;
-    } else if ah > max_h as f64 - lh {
-        ah = max_h as f64 - lh;
-        let aw2 = ah * xr / yr;
-        xr = xr * aw / aw2;
-    }
-    let h = (ah + lh).round() as u32;
-    (
-        max_w,
-        h,
-        cx - 0.5 * xr..cx + 0.5 * xr,
-        cy - 0.5 * yr..cy + 0.5 * yr,
-    )
+    let (xr, yr, _) = super::scale::equal_aspect(b, pw, ph, 0.05);
+    (max_w, ph + extra_h, xr, yr)
 }
 
-/// A curve drawn with equal scales on both axes.
+/// A curve drawn with equal scales on both axes (labels in [`super::text`] markup).
 #[allow(clippy::too_many_arguments)]
 fn plot_curve(
     path: &Path,
@@ -80,27 +80,34 @@ fn plot_curve(
     max_h: u32,
 ) -> Result<()> {
     ensure_font();
-    let (w, h, xr, yr) = equal_aspect(pts, max_w, min_h, max_h);
+    let (w, h, xr, yr) = curve_layout(pts, max_w, min_h, max_h);
     let e = |err| plot_err(path, err);
     let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
-        .margin(10)
-        .x_label_area_size(35)
-        .y_label_area_size(45)
+    let body = figure::title(&root, title).map_err(e)?;
+    let body = body.margin(0, NOTE_H, 0, 0);
+    let (fx, fy) = (tick_formatter(&xr), tick_formatter(&yr));
+    let mut chart = ChartBuilder::on(&body)
+        .margin(MARGIN)
+        .x_label_area_size(X_AREA)
+        .y_label_area_size(Y_AREA)
         .build_cartesian_2d(xr, yr)
         .map_err(e)?;
     chart
         .configure_mesh()
-        .x_desc(xl)
-        .y_desc(yl)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
         .light_line_style(WHITE)
+        .bold_line_style(RGBColor(225, 225, 225))
+        .label_style(("sans-serif", figure::TICK))
         .draw()
         .map_err(e)?;
     chart
         .draw_series(LineSeries::new(pts.iter().copied(), BLACK.stroke_width(2)))
         .map_err(e)?;
+    let plot = figure::relative(&body, chart.plotting_area().get_pixel_range());
+    figure::describe_axes(&body, &plot, (X_AREA, Y_AREA), xl, yl).map_err(e)?;
+    figure::note(&root).map_err(e)?;
     root.present().map_err(e)?;
     Ok(())
 }
@@ -118,11 +125,11 @@ pub fn plot_nozzle(
         path,
         &pts,
         title,
-        "x (along belt motion)",
+        "x (along the belt's motion)",
         "y",
-        700,
-        300,
-        700,
+        800,
+        420,
+        860,
     )
 }
 
@@ -166,20 +173,26 @@ pub fn plot_trace(
         path,
         &pts,
         title,
-        "X (belt frame, downstream)",
+        "X (belt frame, downstream \u{2192})",
         "Y",
         1400,
-        260,
-        800,
+        330,
+        860,
     )
 }
 
-fn omega_c_values(oc: &OmegaC, h: f64) -> Vec<f64> {
-    oc.candidates(h)
+/// The `Ω̂_c` values whose multiples are drawn for a window: the one its label was
+/// matched with, else every candidate at its height.
+fn window_omega_c(oc: &OmegaC, w: &WindowResult) -> Vec<f64> {
+    match w.omega_c {
+        Some(c) => vec![c],
+        None => oc.candidates(w.h),
+    }
 }
 
-/// Spectra (x red, y blue) of up to three windows (first, middle, last), with dotted
-/// lines at the multiples of `Omega^_c`.
+/// Spectra (x red, y blue) of up to three windows (first, middle, last), with dashed
+/// lines at the multiples of `Ω̂_c` (the value the window's label was matched with),
+/// each labelled with its ratio.
 pub fn plot_spectra(path: &Path, a: &Analysis, s: &Spectra, oc: &OmegaC) -> Result<()> {
     ensure_font();
     let nw = s.windows.len();
@@ -189,13 +202,16 @@ pub fn plot_spectra(path: &Path, a: &Analysis, s: &Spectra, oc: &OmegaC) -> Resu
     let mut idx = vec![0, nw / 2, nw - 1];
     idx.dedup();
     let e = |err| plot_err(path, err);
-    let root = BitMapBackend::new(path, (1100, 330 * idx.len() as u32)).into_drawing_area();
+    let panel_h = 400u32;
+    let root =
+        BitMapBackend::new(path, (1200, panel_h * idx.len() as u32 + NOTE_H)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
-    let panels = root.split_evenly((idx.len(), 1));
+    let body = root.margin(0, NOTE_H, 0, 0);
+    let panels = body.split_evenly((idx.len(), 1));
     for (panel, &wi) in panels.iter().zip(&idx) {
         let win = &a.windows[wi];
         let (ax, ay) = &s.windows[wi];
-        let ocs = omega_c_values(oc, win.h);
+        let ocs = window_omega_c(oc, win);
         let top_peak = win
             .peaks_x
             .iter()
@@ -216,38 +232,57 @@ pub fn plot_spectra(path: &Path, a: &Analysis, s: &Spectra, oc: &OmegaC) -> Resu
             .copied()
             .fold(0.0, f64::max)
             .max(1e-300)
-            * 1.1;
-        let mut chart = ChartBuilder::on(panel)
-            .caption(
-                format!(
-                    "window {} (t = {:.1}..{:.1}, H = {:.3}, V = {:.3}): {}",
-                    win.index, win.t_start, win.t_end, win.h, win.v, win.label
-                ),
-                ("sans-serif", 16),
-            )
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(60)
+            * 1.15;
+        let caption = format!(
+            "window {} (t = {:.1} to {:.1}, {H_HAT} = {:.3}, {V_HAT} = {:.4}): {}",
+            win.index,
+            win.t_start,
+            win.t_end,
+            win.h,
+            win.v,
+            win.label.name().replace('_', " ")
+        );
+        let sub = figure::title(panel, &caption).map_err(e)?;
+        let (fw, fa) = (tick_formatter(&(0.0..wmax)), tick_formatter(&(0.0..amax)));
+        let mut chart = ChartBuilder::on(&sub)
+            .margin(MARGIN)
+            .margin_top(4)
+            .x_label_area_size(X_AREA)
+            .y_label_area_size(Y_AREA)
             .build_cartesian_2d(0.0..wmax, 0.0..amax)
             .map_err(e)?;
         chart
             .configure_mesh()
-            .x_desc("omega")
-            .y_desc("amplitude")
+            .x_label_formatter(&fw)
+            .y_label_formatter(&fa)
+            .y_labels(5)
             .light_line_style(WHITE)
+            .bold_line_style(RGBColor(230, 230, 230))
+            .label_style(("sans-serif", figure::TICK))
             .draw()
             .map_err(e)?;
+        let plot = figure::relative(&sub, chart.plotting_area().get_pixel_range());
+        let ratio = Txt::new(15.0)
+            .color(BROWN)
+            .anchor(HPos::Center, VPos::Bottom);
         for &c in &ocs {
             for m in MULTIPLES {
                 let w = c * m;
                 if w < wmax {
-                    let style = if m == 1.0 {
-                        BROWN.stroke_width(2)
-                    } else {
-                        BROWN.stroke_width(1)
-                    };
+                    let width = if m == 1.0 { 2 } else { 1 };
                     chart
-                        .draw_series(DashedLineSeries::new([(w, 0.0), (w, amax)], 4, 4, style))
+                        .draw_series(DashedLineSeries::new(
+                            [(w, 0.0), (w, amax)],
+                            5,
+                            4,
+                            BROWN.stroke_width(width),
+                        ))
+                        .map_err(e)?;
+                    let (px, _) = chart.backend_coord(&(w, amax));
+                    let (bx, _) = sub.get_base_pixel();
+                    let name = if m == 1.0 { OMEGA_C } else { multiple_name(m) };
+                    ratio
+                        .draw(&sub, (px - bx, plot.1.start - 3), name)
                         .map_err(e)?;
                 }
             }
@@ -256,33 +291,139 @@ pub fn plot_spectra(path: &Path, a: &Analysis, s: &Spectra, oc: &OmegaC) -> Resu
             (0..=kmax).map(|k| (k as f64 * s.d_omega, amp[k])).collect()
         };
         chart
-            .draw_series(LineSeries::new(series(ax), RED.stroke_width(2)))
-            .map_err(e)?
-            .label("x (longitudinal)")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], RED));
-        chart
-            .draw_series(LineSeries::new(series(ay), BLUE.stroke_width(2)))
-            .map_err(e)?
-            .label("y (transverse)")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLUE));
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
+            .draw_series(LineSeries::new(series(ax), X_RED.stroke_width(2)))
             .map_err(e)?;
+        chart
+            .draw_series(LineSeries::new(series(ay), Y_BLUE.stroke_width(2)))
+            .map_err(e)?;
+        figure::describe_axes(
+            &sub,
+            &plot,
+            (X_AREA, Y_AREA),
+            &format!("angular frequency {OMEGA}"),
+            "amplitude",
+        )
+        .map_err(e)?;
+        let entries = [
+            (Mark::Line(X_RED, 2), "x (longitudinal)".to_string()),
+            (Mark::Line(Y_BLUE, 2), "y (transverse)".to_string()),
+            (Mark::Dashed(BROWN, 2), format!("{OMEGA_C} and multiples")),
+        ];
+        let (lw, _) = figure::legend_size(&entries);
+        figure::legend(&sub, (plot.0.end - lw - 10, plot.1.start + 24), &entries).map_err(e)?;
     }
+    figure::note(&root).map_err(e)?;
     root.present().map_err(e)?;
     Ok(())
 }
 
+/// The reference curves of a portrait: the `Ω̂_c` line whose multiples are drawn
+/// (`primary`, the steady-coiling branch of the ramp's direction) and, where
+/// another branch differs from it by more than 2%, that branch's `Ω̂_c` alone.
+struct References {
+    primary: Vec<(f64, f64)>,
+    primary_name: String,
+    others: Vec<(Vec<(f64, f64)>, String)>,
+}
+
+fn references(a: &Analysis, control: Control, oc: &OmegaC, p0: f64, p1: f64) -> References {
+    let mut r = References {
+        primary: Vec::new(),
+        primary_name: OMEGA_C.to_string(),
+        others: Vec::new(),
+    };
+    let steps = 300;
+    let grid: Vec<f64> = (0..=steps)
+        .map(|i| p0 + (p1 - p0) * i as f64 / steps as f64)
+        .collect();
+    match (oc, control) {
+        (OmegaC::Curve(c), Control::Height) if !c.branches.is_empty() => {
+            let rising = a.windows.last().map(|w| w.h) >= a.windows.first().map(|w| w.h);
+            let dir = if rising { "up" } else { "down" };
+            let k = c
+                .branches
+                .iter()
+                .position(|b| b.direction == dir)
+                .unwrap_or(0);
+            let on = |b: &crate::analysis::coiling::Branch, h: f64| {
+                let (lo, hi) = (b.points[0].0, b.points[b.points.len() - 1].0);
+                h >= lo && h <= hi
+            };
+            let main = &c.branches[k];
+            r.primary = grid
+                .iter()
+                .filter(|&&h| on(main, h))
+                .map(|&h| (h, main.at(h)))
+                .collect();
+            r.primary_name = branch_label(&main.direction);
+            for (j, b) in c.branches.iter().enumerate().filter(|(j, _)| *j != k) {
+                // Only where it differs: split into runs of differing points.
+                let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+                for &h in grid.iter().filter(|&&h| on(b, h)) {
+                    let (w, w0) = (b.at(h), main.at(h));
+                    if (w - w0).abs() > 0.02 * w0.abs() {
+                        runs.last_mut().unwrap().push((h, w));
+                    } else if !runs.last().unwrap().is_empty() {
+                        runs.push(Vec::new());
+                    }
+                }
+                let _ = j;
+                for run in runs.into_iter().filter(|r| r.len() > 1) {
+                    r.others.push((run, branch_label(&b.direction)));
+                }
+            }
+        }
+        _ => {
+            // A constant, or a belt-speed ramp at one height: the value most windows
+            // were matched with, the other candidates alone.
+            let h = a.windows.iter().map(|w| w.h).sum::<f64>() / a.windows.len().max(1) as f64;
+            let cands = oc.candidates(h);
+            let used = |c: f64| {
+                a.windows
+                    .iter()
+                    .filter(|w| w.omega_c.is_some_and(|u| (u - c).abs() <= 1e-9 * c.abs()))
+                    .count()
+            };
+            if let Some(&main) = cands.iter().max_by_key(|&&c| used(c)) {
+                r.primary = vec![(p0, main), (p1, main)];
+                for &c in cands
+                    .iter()
+                    .filter(|&&c| (c - main).abs() > 0.02 * main.abs())
+                {
+                    r.others
+                        .push((vec![(p0, c), (p1, c)], format!("{OMEGA_C}, other branch")));
+                }
+            }
+        }
+    }
+    r
+}
+
+/// How a coiling-curve branch is named in a portrait's legend.
+fn branch_label(direction: &str) -> String {
+    match direction {
+        "up" => format!("{OMEGA_C} ({H_HAT} increasing)"),
+        "down" => format!("{OMEGA_C} ({H_HAT} decreasing)"),
+        _ => OMEGA_C.to_string(),
+    }
+}
+
+/// Marker radius (pixels) of a portrait peak of relative amplitude `rel` (0.1 to 1).
+fn marker_radius(rel: f64) -> i32 {
+    (2.0 + 4.0 * rel.clamp(0.0, 1.0)).round() as i32
+}
+
 /// Frequency portrait: principal peaks of x (red) and y (blue) of every window against
-/// the control parameter, with `Omega^_c` (solid brown) and its multiples (dotted).
+/// the control parameter, marker size growing with the peak's amplitude relative to
+/// its window's largest, with `Ω̂_c` (solid brown) and its multiples (dashed, each
+/// labelled with its ratio at the right), drawn once, from the steady-coiling branch
+/// of the ramp's direction; another branch is drawn alone (light, solid) where it
+/// differs.
 pub fn plot_portrait(path: &Path, a: &Analysis, control: Control, oc: &OmegaC) -> Result<()> {
     ensure_font();
     let pts = portrait_points(a, control);
     let e = |err| plot_err(path, err);
-    let param = |w: &crate::analysis::report::WindowResult| match control {
+    let param = |w: &WindowResult| match control {
         Control::Height => w.h,
         Control::BeltSpeed => w.v,
     };
@@ -296,88 +437,149 @@ pub fn plot_portrait(path: &Path, a: &Analysis, control: Control, oc: &OmegaC) -
     if p1.is_nan() || p0.is_nan() || p1 <= p0 {
         return Ok(());
     }
-    // Reference curves: Omega_c along the windows (each candidate branch).
-    let mut refs: Vec<Vec<(f64, f64)>> = Vec::new();
-    match (oc, control) {
-        (OmegaC::Curve(c), Control::Height) => {
-            for b in &c.branches {
-                let steps = 200;
-                let line: Vec<(f64, f64)> = (0..=steps)
-                    .map(|i| p0 + (p1 - p0) * i as f64 / steps as f64)
-                    .filter(|&h| h >= b.points[0].0 && h <= b.points[b.points.len() - 1].0)
-                    .map(|h| (h, b.at(h)))
-                    .collect();
-                if line.len() > 1 {
-                    refs.push(line);
-                }
-            }
-        }
-        _ => {
-            let h = a.windows.iter().map(|w| w.h).sum::<f64>() / a.windows.len().max(1) as f64;
-            for c in oc.candidates(h) {
-                refs.push(vec![(p0, c), (p1, c)]);
-            }
-        }
-    }
+    let refs = references(a, control, oc, p0, p1);
     let wmax_pts = pts.iter().map(|p| p.omega).fold(0.0, f64::max);
-    let wmax_ref = refs.iter().flatten().map(|p| p.1).fold(0.0, f64::max);
+    let wmax_ref = refs
+        .primary
+        .iter()
+        .chain(refs.others.iter().flat_map(|o| o.0.iter()))
+        .map(|p| p.1)
+        .fold(0.0, f64::max);
     let wmax = (1.05 * wmax_pts).max(2.1 * wmax_ref).max(1e-9);
-    let root = BitMapBackend::new(path, (1000, 700)).into_drawing_area();
+    let root = BitMapBackend::new(path, (1300, 800)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
-    let xdesc = match control {
-        Control::Height => "fall height H",
-        Control::BeltSpeed => "belt speed V",
+    let body = figure::title(
+        &root,
+        &format!(
+            "Frequency portrait: principal peaks of x and y against {}",
+            match control {
+                Control::Height => H_HAT,
+                Control::BeltSpeed => V_HAT,
+            }
+        ),
+    )
+    .map_err(e)?;
+    let body = body.margin(0, NOTE_H, 0, 0);
+    let (plot_area, side) = body.split_horizontally(1000);
+    let (xdesc, fx) = match control {
+        Control::Height => (format!("fall height {H_HAT}"), tick_formatter(&(p0..p1))),
+        Control::BeltSpeed => (format!("belt speed {V_HAT}"), tick_formatter(&(p0..p1))),
     };
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Frequency portrait: x (red), y (blue); Omega_c and multiples (brown)",
-            ("sans-serif", 18),
-        )
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(50)
+    let fy = tick_formatter(&(0.0..wmax));
+    let mut chart = ChartBuilder::on(&plot_area)
+        .margin(MARGIN)
+        .margin_right(60)
+        .x_label_area_size(X_AREA)
+        .y_label_area_size(Y_AREA)
         .build_cartesian_2d(p0..p1, 0.0..wmax)
         .map_err(e)?;
     chart
         .configure_mesh()
-        .x_desc(xdesc)
-        .y_desc("omega")
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
         .light_line_style(WHITE)
+        .bold_line_style(RGBColor(230, 230, 230))
+        .label_style(("sans-serif", figure::TICK))
         .draw()
         .map_err(e)?;
-    for line in &refs {
-        chart
-            .draw_series(LineSeries::new(line.iter().copied(), BROWN.stroke_width(2)))
-            .map_err(e)?;
-        for m in MULTIPLES.iter().filter(|&&m| m != 1.0) {
+    let plot = figure::relative(&plot_area, chart.plotting_area().get_pixel_range());
+    // Reference lines; each multiple labelled at its right end.
+    let line = &refs.primary;
+    let ratio = Txt::new(16.0).color(BROWN).anchor(HPos::Left, VPos::Center);
+    let mut last_y = i32::MIN;
+    for m in MULTIPLES {
+        let scaled: Vec<(f64, f64)> = line.iter().map(|&(x, y)| (x, y * m)).collect();
+        if m == 1.0 {
             chart
-                .draw_series(DashedLineSeries::new(
-                    line.iter().map(|&(x, y)| (x, y * m)),
-                    3,
-                    5,
-                    BROWN.stroke_width(1),
+                .draw_series(LineSeries::new(
+                    scaled.iter().copied(),
+                    BROWN.stroke_width(3),
                 ))
                 .map_err(e)?;
+        } else {
+            chart
+                .draw_series(std::iter::once(DashedPathElement::new(
+                    scaled.clone(),
+                    6,
+                    5,
+                    BROWN.stroke_width(1),
+                )))
+                .map_err(e)?;
+        }
+        if let Some(&(x, y)) = scaled.last()
+            && y < wmax
+        {
+            let (bx, by) = plot_area.get_base_pixel();
+            let (px, py) = chart.backend_coord(&(x, y));
+            let py = py - by;
+            // Skip a label that would overlap the one below it.
+            if (py - last_y).abs() >= 16 || last_y == i32::MIN {
+                let name = if m == 1.0 { OMEGA_C } else { multiple_name(m) };
+                ratio.draw(&plot_area, (px - bx + 6, py), name).map_err(e)?;
+                last_y = py;
+            }
         }
     }
-    chart
-        .draw_series(pts.iter().filter(|p| !p.is_y).map(|p| {
-            Circle::new(
-                (p.param, p.omega),
-                (2.0 + 3.0 * p.rel_amplitude) as i32,
-                RED.filled(),
-            )
-        }))
-        .map_err(e)?;
-    chart
-        .draw_series(pts.iter().filter(|p| p.is_y).map(|p| {
-            Circle::new(
-                (p.param, p.omega),
-                (2.0 + 3.0 * p.rel_amplitude) as i32,
-                BLUE.mix(0.7).filled(),
-            )
-        }))
-        .map_err(e)?;
+    for (other, _) in &refs.others {
+        chart
+            .draw_series(LineSeries::new(other.iter().copied(), TAN.stroke_width(3)))
+            .map_err(e)?;
+    }
+    for (is_y, c) in [(false, X_RED.mix(1.0)), (true, Y_BLUE.mix(0.75))] {
+        chart
+            .draw_series(pts.iter().filter(|p| p.is_y == is_y).map(|p| {
+                Circle::new(
+                    (p.param, p.omega),
+                    marker_radius(p.rel_amplitude),
+                    c.filled(),
+                )
+            }))
+            .map_err(e)?;
+    }
+    figure::describe_axes(
+        &plot_area,
+        &plot,
+        (X_AREA, Y_AREA),
+        &xdesc,
+        &format!("peak frequency {OMEGA}"),
+    )
+    .map_err(e)?;
+    let mut entries = vec![
+        (Mark::Dot(X_RED, 5), "peaks of x (longitudinal)".to_string()),
+        (Mark::Dot(Y_BLUE, 5), "peaks of y (transverse)".to_string()),
+        (Mark::Line(BROWN, 3), refs.primary_name.clone()),
+        (
+            Mark::Dashed(BROWN, 1),
+            "its multiples, ratio at right".to_string(),
+        ),
+    ];
+    let mut seen: Vec<String> = Vec::new();
+    for (_, name) in &refs.others {
+        if !seen.contains(name) {
+            seen.push(name.clone());
+            entries.push((Mark::Line(TAN, 3), name.clone()));
+        }
+    }
+    figure::legend(&side, (4, plot.1.start), &entries).map_err(e)?;
+    let (_, lh) = figure::legend_size(&entries);
+    let sizes = [
+        (Mark::None, "marker size: amplitude relative".to_string()),
+        (Mark::None, "to the window's largest peak".to_string()),
+        (
+            Mark::Dot(RGBColor(90, 90, 90), marker_radius(0.1)),
+            "0.1 (smallest drawn)".to_string(),
+        ),
+        (
+            Mark::Dot(RGBColor(90, 90, 90), marker_radius(0.5)),
+            "0.5".to_string(),
+        ),
+        (
+            Mark::Dot(RGBColor(90, 90, 90), marker_radius(1.0)),
+            "1 (the largest)".to_string(),
+        ),
+    ];
+    figure::legend(&side, (4, plot.1.start + lh + 14), &sizes).map_err(e)?;
+    figure::note(&root).map_err(e)?;
     root.present().map_err(e)?;
     Ok(())
 }
@@ -387,13 +589,22 @@ mod tests {
     use super::*;
 
     #[test]
-    fn equal_aspect_keeps_scales_equal() {
+    fn curve_layout_keeps_scales_equal() {
         let pts = [(0.0, 0.0), (10.0, 1.0)];
-        let (w, h, xr, yr) = equal_aspect(&pts, 1000, 200, 900);
-        let sx = (w as f64 - 80.0) / (xr.end - xr.start);
-        let sy = (h as f64 - 80.0) / (yr.end - yr.start);
-        assert!((sx / sy - 1.0).abs() < 0.02, "{sx} {sy}");
-        let (_, h2, _, _) = equal_aspect(&[(0.0, 0.0), (0.1, 10.0)], 1000, 200, 900);
+        let (w, h, xr, yr) = curve_layout(&pts, 1000, 200, 900);
+        let pw = f64::from(w - 2 * MARGIN - Y_AREA);
+        let ph = f64::from(h - 2 * MARGIN - X_AREA - TITLE_H - NOTE_H);
+        let (sx, sy) = (pw / (xr.end - xr.start), ph / (yr.end - yr.start));
+        assert!((sx / sy - 1.0).abs() < 1e-9, "{sx} {sy}");
+        let (_, h2, _, _) = curve_layout(&[(0.0, 0.0), (0.1, 10.0)], 1000, 200, 900);
         assert_eq!(h2, 900);
+    }
+
+    #[test]
+    fn multiples_are_named_by_their_ratio() {
+        let names: Vec<&str> = MULTIPLES.iter().map(|&m| multiple_name(m)).collect();
+        assert_eq!(names, ["1/3", "1/2", "2/3", "1", "4/3", "5/3", "2"]);
+        assert_eq!(marker_radius(0.1), 2);
+        assert_eq!(marker_radius(1.0), 6);
     }
 }

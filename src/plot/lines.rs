@@ -1,5 +1,7 @@
 //! Simple x-y line and point plots to PNG.
 
+use super::figure::{self, Mark, X_AREA, Y_AREA};
+use super::scale::tick_formatter;
 use super::{ensure_font, plot_err};
 use crate::error::Result;
 use plotters::prelude::*;
@@ -7,6 +9,7 @@ use std::path::Path;
 
 /// One series of an x-y plot.
 pub struct Series<'a> {
+    /// Legend text ([`super::text`] markup).
     pub label: &'a str,
     pub x: &'a [f64],
     pub y: &'a [f64],
@@ -28,7 +31,9 @@ fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Plot the series on common axes to a PNG file.
+/// Plot the series on common axes to a PNG file, with a legend (upper left) and
+/// the dimensionless note. Title and axis descriptions take [`super::text`] markup
+/// (`"H\u{302}"` for Ĥ).
 pub fn xy_plot(
     path: &Path,
     title: &str,
@@ -37,49 +42,47 @@ pub fn xy_plot(
     series: &[Series],
 ) -> Result<()> {
     ensure_font();
-    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
+    let e = |err| plot_err(path, err);
+    let root = BitMapBackend::new(path, (1000, 680)).into_drawing_area();
+    root.fill(&WHITE).map_err(e)?;
+    let body = figure::title(&root, title).map_err(e)?;
     let (x0, x1) = range(series.iter().flat_map(|s| s.x.iter().copied()));
     let (y0, y1) = range(series.iter().flat_map(|s| s.y.iter().copied()));
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 24))
+    let (fx, fy) = (tick_formatter(&(x0..x1)), tick_formatter(&(y0..y1)));
+    let mut chart = ChartBuilder::on(&body)
         .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
+        .margin_bottom(28)
+        .x_label_area_size(X_AREA)
+        .y_label_area_size(Y_AREA)
         .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| plot_err(path, e))?;
+        .map_err(e)?;
     chart
         .configure_mesh()
-        .x_desc(xlabel)
-        .y_desc(ylabel)
-        .label_style(("sans-serif", 16))
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .light_line_style(RGBColor(238, 238, 238))
+        .label_style(("sans-serif", figure::TICK))
         .draw()
-        .map_err(|e| plot_err(path, e))?;
+        .map_err(e)?;
+    let mut entries = Vec::new();
     for s in series {
         let c = s.color;
         let pts = s.x.iter().copied().zip(s.y.iter().copied());
         if s.points {
             chart
-                .draw_series(pts.map(|p| Circle::new(p, 3, c.filled())))
-                .map_err(|e| plot_err(path, e))?
-                .label(s.label)
-                .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+                .draw_series(pts.map(|p| Circle::new(p, 4, c.filled())))
+                .map_err(e)?;
+            entries.push((Mark::Dot(c, 5), s.label.to_string()));
         } else {
             chart
                 .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                .map_err(|e| plot_err(path, e))?
-                .label(s.label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
+                .map_err(e)?;
+            entries.push((Mark::Line(c, 2), s.label.to_string()));
         }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 16))
-        .draw()
-        .map_err(|e| plot_err(path, e))?;
-    root.present().map_err(|e| plot_err(path, e))
+    let plot = figure::relative(&body, chart.plotting_area().get_pixel_range());
+    figure::describe_axes(&body, &plot, (X_AREA, Y_AREA), xlabel, ylabel).map_err(e)?;
+    figure::legend(&body, (plot.0.start + 12, plot.1.start + 12), &entries).map_err(e)?;
+    figure::note(&root).map_err(e)?;
+    root.present().map_err(e)
 }

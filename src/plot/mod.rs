@@ -5,19 +5,25 @@
 
 pub mod analysis;
 pub mod diagram;
+pub mod figure;
 
 use std::sync::Once;
 
 static FONT: Once = Once::new();
 
+/// The embedded DejaVu Sans font.
+pub(crate) static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
 /// Register the embedded font under the family name `"sans-serif"`. Call before any
 /// plot that draws text; cheap after the first call.
 pub fn ensure_font() {
     FONT.call_once(|| {
-        let bytes: &'static [u8] = include_bytes!("../../assets/DejaVuSans.ttf");
         // Registration fails only for a malformed font file, which is a build defect.
-        let _ =
-            plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, bytes);
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            plotters::style::FontStyle::Normal,
+            FONT_BYTES,
+        );
     });
 }
 
@@ -30,4 +36,5 @@ pub fn plot_err<E: std::fmt::Display>(path: &std::path::Path, e: E) -> crate::St
 }
 pub mod lines;
 pub mod scale;
+pub mod text;
 pub mod thread;

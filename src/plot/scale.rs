@@ -87,22 +87,64 @@ pub fn nice_step(span: f64, n: f64) -> f64 {
     }
 }
 
-/// Tick labels for an axis spanning `r`: shortest form, rounding off the
-/// floating-point dust that plotters' default shows as "-0.0".
+/// The typographic minus sign used in tick labels.
+pub const MINUS: char = '\u{2212}';
+
+/// Tick labels for an axis spanning `r`: shortest form (`0.5`, `2`, never `2.0`),
+/// a true minus sign, and the floating-point dust that plotters' default shows as
+/// "-0.0" rounded off, so that zero is always written `0`.
 pub fn tick_formatter(r: &Range<f64>) -> impl Fn(&f64) -> String + use<> {
     let quantum = nice_step((r.end - r.start).abs(), 1.0) * 1e-6;
     move |v: &f64| {
+        if !v.is_finite() {
+            return String::new();
+        }
         let q = (v / quantum).round() * quantum;
-        let q = if q == 0.0 { 0.0 } else { q };
-        let s = format!("{q:.6}");
+        let s = format!("{:.6}", q.abs());
         let s = s.trim_end_matches('0').trim_end_matches('.');
-        if s == "-0" { "0".into() } else { s.to_string() }
+        if s == "0" {
+            "0".into()
+        } else if q < 0.0 {
+            format!("{MINUS}{s}")
+        } else {
+            s.to_string()
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// No tick label is a negative zero: every multiple of the grid step, shifted by
+    /// float dust of either sign, over axes of every scale from 1e-6 to 1e4,
+    /// symmetric or not.
+    #[test]
+    fn no_tick_label_is_a_negative_zero() {
+        let negative_zero = |s: &str| {
+            let body = s.trim_start_matches(['-', MINUS]);
+            s != body && body.chars().all(|c| c == '0' || c == '.')
+        };
+        assert!(negative_zero("-0.0") && negative_zero("\u{2212}0") && !negative_zero("0"));
+        for e in -6..=4 {
+            for (lo, hi) in [(-1.0, 1.0), (-0.3, 0.7), (-2.0, 0.0), (0.0, 5.0)] {
+                let s = 10f64.powi(e);
+                let r = lo * s..hi * s;
+                let (f, step) = (tick_formatter(&r), nice_step(hi * s - lo * s, 6.0));
+                for k in -12..=12 {
+                    for dust in [0.0, 1e-17, -1e-17, 3e-16 * s, -3e-16 * s, -1e-13 * step] {
+                        let v = k as f64 * step + dust;
+                        let label = f(&v);
+                        assert!(!negative_zero(&label), "{v:e} on {r:?} gave {label}");
+                        if k == 0 {
+                            assert_eq!(label, "0", "{v:e} on {r:?}");
+                        }
+                    }
+                }
+                assert_eq!(f(&-0.0), "0");
+            }
+        }
+    }
 
     #[test]
     fn equal_aspect_has_equal_pixels_per_unit() {
@@ -122,8 +164,14 @@ mod tests {
         let f = tick_formatter(&(-1.0..1.0));
         assert_eq!(f(&-1e-17), "0");
         assert_eq!(f(&0.30000000000000004), "0.3");
-        assert_eq!(f(&-0.5), "-0.5");
+        assert_eq!(f(&-0.5), "\u{2212}0.5");
+        assert_eq!(f(&2.0), "2");
         assert_eq!(viridis(0.0), RGBColor(68, 1, 84));
+        assert_eq!(
+            tick_formatter(&(0.0..1e-3))(&-4e-10),
+            "0",
+            "below the quantum"
+        );
         assert_eq!(viridis(1.0), RGBColor(253, 231, 37));
         assert_eq!(viridis(f64::NAN), viridis(0.0));
     }

@@ -1,19 +1,29 @@
 //! Pictures of a thread: a three-panel PNG (oblique 3D view, side view x-z, top
 //! view x-y) and an equal-aspect x-y trajectory plot.
 //!
+//! Every panel is drawn to scale: equal scales on both axes, and the thread as the
+//! silhouette of a tube of its true radius (each edge a band of its radius
+//! `sqrt(A/pi)` about the projected centre-line, with a disc of that radius at each
+//! vertex: the exact outline of the tube under orthographic projection), far parts
+//! first, coloured by radius (viridis scale, bar on the right). Only a tube thinner
+//! than 2 pixels is widened to 2 pixels, so that it stays visible. The nozzle's
+//! swell (the thread leaves the nozzle at the nozzle's radius) is thus seen as it is.
+//!
 //! The 3D view is an orthographic projection seen from azimuth −60° (measured in
 //! the x-y plane from +x, matplotlib's convention, so the belt's direction +x runs
-//! to the right) and elevation 20°. The centre-line is drawn with its true diameter
-//! (clamped to a visible minimum) and coloured by radius (viridis scale, bar on the
-//! right), far segments first; its shadow and the nozzle axis are drawn on the belt
-//! plane z = 0, shown as a gridded parallelogram.
+//! to the right) and elevation 20°; the thread's shadow and the nozzle axis are
+//! drawn on the belt plane z = 0, shown as a gridded parallelogram. The side view
+//! (x-z) is seen from −y, the top view (x-y) from above.
 
+use super::figure::{self, Mark};
 use super::scale::{bounds, equal_aspect, nice_step, tick_formatter, viridis, with_min_span};
+use super::text::Txt;
 use super::{ensure_font, plot_err};
 use crate::error::{Result, StitchError};
 use crate::math::Vec3;
 use crate::thread::{Geometry, Thread};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -54,6 +64,17 @@ fn edge_radii(th: &Thread) -> (Vec<f64>, f64, f64) {
     (r, lo, hi)
 }
 
+/// Cosine of the angle between each edge and the viewing direction `view` (unit).
+fn edge_cosines(th: &Thread, view: Vec3) -> Vec<f64> {
+    (0..th.n_edges())
+        .map(|j| {
+            let e = th.pos[j + 1] - th.pos[j];
+            let l = e.norm();
+            if l > 0.0 { e.dot(view) / l } else { 1.0 }
+        })
+        .collect()
+}
+
 fn color_of(r: f64, lo: f64, hi: f64) -> RGBColor {
     if hi > lo {
         viridis((r - lo) / (hi - lo))
@@ -80,15 +101,17 @@ pub fn thread_view(path: &Path, th: &Thread, title: &str) -> Result<()> {
     }
     ensure_font();
     let e = |err| plot_err(path, err);
-    let root = BitMapBackend::new(path, (1600, 760)).into_drawing_area();
+    let root = BitMapBackend::new(path, (1600, 800)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
-    let body = root.titled(title, ("sans-serif", 26)).map_err(e)?;
+    let body = figure::title(&root, title).map_err(e)?;
+    let body = body.margin(0, NOTE_H, 0, 0);
     let side: Vec<(f64, f64)> = th.pos.iter().map(|p| (p.x(), p.z())).collect();
     let top: Vec<(f64, f64)> = th.pos.iter().map(|p| (p.x(), p.y())).collect();
     let (_, body_h) = body.dim_in_pixel();
-    let pw = side_panel_width(&side, &top, body_h);
-    let panels =
-        body.split_by_breakpoints([1600 - 2 * pw as i32, 1600 - pw as i32], [] as [i32; 0]);
+    let pw = side_panel_width(&side, &top, body_h) as i32;
+    // The top view is never narrower than 400 pixels (it is only as tall as it needs).
+    let tw = pw.max(400);
+    let panels = body.split_by_breakpoints([1600 - pw - tw, 1600 - tw], [] as [i32; 0]);
     let (radii, lo, hi) = edge_radii(th);
     draw_oblique(&panels[0], th, &radii, lo, hi).map_err(e)?;
     let noz = th.pos[0];
@@ -96,34 +119,62 @@ pub fn thread_view(path: &Path, th: &Thread, title: &str) -> Result<()> {
     let (bs, bt) = (bounds(side.iter().copied()), bounds(top.iter().copied()));
     let extent = (bs.1 - bs.0).max(bs.3 - bs.2).max(bt.3 - bt.2);
     let min_span = 0.1 * extent.max(1e-9);
+    // Depths, far = small: the side view is seen from -y, the top view from +z.
+    let mid = |j: usize| (th.pos[j] + th.pos[j + 1]) * 0.5;
+    let side_depth: Vec<f64> = (0..th.n_edges()).map(|j| -mid(j).y()).collect();
+    let top_depth: Vec<f64> = (0..th.n_edges()).map(|j| mid(j).z()).collect();
+    let side_cos = edge_cosines(th, Vec3::EY);
+    let top_cos = edge_cosines(th, Vec3::EZ);
     draw_projection(
         &panels[1],
-        "side view",
-        "x",
-        "z",
-        &side,
+        &Projection {
+            caption: "side view (from \u{2212}y)",
+            xlabel: "x",
+            ylabel: "z",
+            pts: &side,
+            depth: &side_depth,
+            cosines: &side_cos,
+            belt: Some(0.0),
+            mark: None,
+            centre_line: false,
+            min_span,
+        },
         &radii,
         lo,
         hi,
-        Some(0.0),
-        None,
-        min_span,
     )
     .map_err(e)?;
     draw_projection(
         &panels[2],
-        "top view",
-        "x",
-        "y",
-        &top,
+        &Projection {
+            caption: "top view (line: centre-line)",
+            xlabel: "x",
+            ylabel: "y",
+            pts: &top,
+            depth: &top_depth,
+            cosines: &top_cos,
+            belt: None,
+            mark: Some((noz.x(), noz.y())),
+            centre_line: true,
+            min_span,
+        },
         &radii,
         lo,
         hi,
-        None,
-        Some((noz.x(), noz.y())),
-        min_span,
     )
     .map_err(e)?;
+    let (w, h) = root.dim_in_pixel();
+    Txt::new(figure::NOTE)
+        .color(figure::GREY)
+        .anchor(HPos::Left, VPos::Bottom)
+        .draw(
+            &root,
+            (8, h as i32 - 6),
+            "drawn to scale: equal axis scales, the thread at its true radius (at least 2 px wide)",
+        )
+        .map_err(e)?;
+    let _ = w;
+    figure::note(&root).map_err(e)?;
     root.present().map_err(e)
 }
 
@@ -135,9 +186,9 @@ type DrawResult = std::result::Result<
 
 fn draw_oblique(area: &Area, th: &Thread, radii: &[f64], lo: f64, hi: f64) -> DrawResult {
     let cam = Camera::new(AZIMUTH_DEG, ELEVATION_DEG);
-    let sub = area.titled(
+    let sub = caption(
+        area,
         &format!("oblique view (azimuth {AZIMUTH_DEG}°, elevation {ELEVATION_DEG}°)"),
-        ("sans-serif", 20),
     )?;
     // Belt rectangle: the thread's x-y extent (and the nozzle axis), padded, snapped
     // to the grid step.
@@ -159,6 +210,14 @@ fn draw_oblique(area: &Area, th: &Thread, radii: &[f64], lo: f64, hi: f64) -> Dr
         proj.iter()
             .copied()
             .chain(corners.iter().map(|&c| cam.project(c))),
+    );
+    // Room for the tube's radius and the nozzle block above the first vertex.
+    let rmax = radii.iter().copied().fold(0.0, f64::max);
+    let pbox = (
+        pbox.0 - rmax,
+        pbox.1 + rmax,
+        pbox.2 - rmax,
+        pbox.3 + rmax + 0.04 * (pbox.3 - pbox.2),
     );
     let (mx, bar_w) = (20u32, 90u32);
     let (w, h) = sub.dim_in_pixel();
@@ -215,26 +274,23 @@ fn draw_oblique(area: &Area, th: &Thread, radii: &[f64], lo: f64, hi: f64) -> Dr
         5,
         RGBColor(110, 110, 110).stroke_width(1),
     )))?;
-    // Thread: far edges first, true diameter (at least 2 px), coloured by radius.
-    let mut order: Vec<usize> = (0..th.n_edges()).collect();
-    let depth = |j: usize| (th.pos[j] + th.pos[j + 1]).dot(cam.toward);
-    order.sort_by(|&a, &b| depth(a).total_cmp(&depth(b)));
-    for j in order {
-        let c = color_of(radii[j], lo, hi);
-        let wpx = (2.0 * radii[j] * px_per_unit).clamp(2.0, 40.0);
-        chart.draw_series(std::iter::once(PathElement::new(
-            vec![proj[j], proj[j + 1]],
-            c.stroke_width(wpx.round() as u32),
-        )))?;
-        if wpx > 3.0 {
-            let rad = ((0.5 * wpx).floor() as i32 - 1).max(1);
-            for p in [proj[j], proj[j + 1]] {
-                chart.draw_series(std::iter::once(Circle::new(p, rad, c.filled())))?;
-            }
-        }
-    }
-    // Nozzle: a dark block above the first vertex.
-    let nw = (2.0 * radii[0] * px_per_unit).clamp(8.0, 40.0) as i32 / 2 + 4;
+    // Thread: far edges first, at its true radius, coloured by radius.
+    let depth: Vec<f64> = (0..th.n_edges())
+        .map(|j| (th.pos[j] + th.pos[j + 1]).dot(cam.toward))
+        .collect();
+    let cosines = edge_cosines(th, cam.toward);
+    draw_tube(
+        &mut chart,
+        &proj,
+        radii,
+        &cosines,
+        &depth,
+        px_per_unit,
+        lo,
+        hi,
+    )?;
+    // Nozzle: a dark block above the first vertex, a little wider than the thread.
+    let nw = (radii[0] * px_per_unit).max(4.0).round() as i32 + 4;
     chart.draw_series(std::iter::once(
         EmptyElement::at(proj[0])
             + Rectangle::new([(-nw, -22), (nw, 0)], RGBColor(60, 60, 60).filled()),
@@ -284,14 +340,30 @@ fn draw_colorbar(area: &Area, lo: f64, hi: f64) -> DrawResult {
     ))?;
     let font = ("sans-serif", 15).into_font();
     let lab = |v: f64| format!("{v:.3}");
-    area.draw(&Text::new("radius", (x0 - 4, top - 30), font.clone()))?;
+    Txt::new(figure::LEGEND).draw(area, (x0 - 4, top - 34), "radius")?;
     area.draw(&Text::new(lab(hi), (x1 + 4, top - 6), font.clone()))?;
     area.draw(&Text::new(lab(lo), (x1 + 4, bot - 8), font))
 }
 
 /// Margin, x-label and y-label area sizes of the projection panels (pixels), and
 /// the height of their captions.
-const PANEL_BOX: (u32, u32, u32, u32) = (12, 45, 62, 34);
+const PANEL_BOX: (u32, u32, u32, u32) = (12, 50, 78, 36);
+
+/// Room at the bottom of a figure for its notes.
+const NOTE_H: u32 = 24;
+
+/// A panel caption (legend size) centred at the top of `area`; returns the area
+/// below it.
+fn caption<'a>(area: &Area<'a>, text: &str) -> std::result::Result<Area<'a>, DrawError> {
+    let (w, _) = area.dim_in_pixel();
+    Txt::new(figure::LEGEND + 2.0)
+        .anchor(HPos::Center, VPos::Top)
+        .draw(area, (w as i32 / 2, 8), text)?;
+    Ok(area.margin(PANEL_BOX.3, 0, 0, 0))
+}
+
+type DrawError =
+    plotters::drawing::DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>;
 
 /// Width of each of the side and top panels: both at the common scale that fits
 /// the taller of the two in the available height, between 16% and 30% of the image
@@ -310,38 +382,150 @@ fn side_panel_width(side: &[(f64, f64)], top: &[(f64, f64)], body_h: u32) -> u32
     w.clamp(256.0, 480.0) as u32
 }
 
-/// A 2-D projection panel with equal aspect, segments coloured by radius; `belt`
-/// draws a horizontal line at that ordinate, `mark` a cross at the nozzle; each axis
-/// spans at least `min_span`.
-fn draw_projection(
-    area: &Area,
-    caption: &str,
-    xlabel: &str,
-    ylabel: &str,
+/// Points per half-ellipse of a tube's end.
+const END_POINTS: usize = 12;
+
+/// The outline, under orthographic projection, of a cylinder of radius `r` whose
+/// axis projects to the segment `a`-`b` (data units) and makes an angle with the
+/// viewing direction of cosine `c`: the band of half-width `r` about the segment,
+/// closed at each end by half of the projected end circle, an ellipse of
+/// semi-axes `r` (across) and `c r` (along). Seen end-on (`a = b`), the circle.
+pub fn cylinder_outline(a: (f64, f64), b: (f64, f64), r: f64, c: f64) -> Vec<(f64, f64)> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let l = dx.hypot(dy);
+    let c = c.abs().min(1.0);
+    let (d, c) = if l > 1e-12 * r && l.is_finite() {
+        ((dx / l, dy / l), c)
+    } else {
+        ((1.0, 0.0), 1.0)
+    };
+    let n = (-d.1, d.0);
+    let mut out = Vec::with_capacity(2 * END_POINTS + 2);
+    // Half-ellipse about `p` from +n to -n through the side `s d` (s = +-1).
+    let mut half = |p: (f64, f64), s: f64| {
+        for k in 0..=END_POINTS {
+            let phi = std::f64::consts::PI * k as f64 / END_POINTS as f64;
+            let (across, along) = (phi.cos() * r, phi.sin() * c * r * s);
+            let across = across * s;
+            out.push((
+                p.0 + n.0 * across + d.0 * along,
+                p.1 + n.1 * across + d.1 * along,
+            ));
+        }
+    };
+    half(b, 1.0);
+    half(a, -1.0);
+    out
+}
+
+/// The gap between the bands of two edges `a`-`b` (radius `ra`) and `b`-`c`
+/// (radius `rc`) at a bend: the quadrilateral joining their ends across `b`. It lies
+/// between the two bands' end lines, so it never reaches beyond the tube, however
+/// short the edges. `None` where an edge is seen end-on.
+fn joint(a: (f64, f64), b: (f64, f64), c: (f64, f64), ra: f64, rc: f64) -> Option<Vec<(f64, f64)>> {
+    let normal = |p: (f64, f64), q: (f64, f64)| {
+        let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+        let l = dx.hypot(dy);
+        (l > 0.0 && l.is_finite()).then(|| (-dy / l, dx / l))
+    };
+    let (n1, n2) = (normal(a, b)?, normal(b, c)?);
+    Some(vec![
+        (b.0 + ra * n1.0, b.1 + ra * n1.1),
+        (b.0 + rc * n2.0, b.1 + rc * n2.1),
+        (b.0 - rc * n2.0, b.1 - rc * n2.1),
+        (b.0 - ra * n1.0, b.1 - ra * n1.1),
+    ])
+}
+
+/// Draw a projected tube: edge `j` from `pts[j]` to `pts[j + 1]` at radius
+/// `radii[j]` (data units; at least one pixel), its axis at an angle of cosine
+/// `cosines[j]` to the viewing direction, in increasing order of `depth[j]` (far
+/// first), coloured by radius between `lo` and `hi`; each interior vertex gets a
+/// disc of the smaller adjacent radius (the rounded joint). `ppu`: pixels per data
+/// unit, the same on both axes.
+#[allow(clippy::too_many_arguments)]
+pub fn draw_tube<DB: DrawingBackend>(
+    chart: &mut ChartContext<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     pts: &[(f64, f64)],
     radii: &[f64],
+    cosines: &[f64],
+    depth: &[f64],
+    ppu: f64,
     lo: f64,
     hi: f64,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let ne = pts
+        .len()
+        .saturating_sub(1)
+        .min(radii.len())
+        .min(depth.len())
+        .min(cosines.len());
+    let mut order: Vec<usize> = (0..ne).collect();
+    order.sort_by(|&a, &b| depth[a].total_cmp(&depth[b]));
+    let min_r = 1.0 / ppu.max(1e-300);
+    for j in order {
+        let c = color_of(radii[j], lo, hi);
+        let r = radii[j].max(min_r);
+        let outline = cylinder_outline(pts[j], pts[j + 1], r, cosines[j]);
+        chart.draw_series(std::iter::once(Polygon::new(outline, c.filled())))?;
+        if j + 1 < ne
+            && let Some(wedge) = joint(pts[j], pts[j + 1], pts[j + 2], r, radii[j + 1].max(min_r))
+        {
+            chart.draw_series(std::iter::once(Polygon::new(wedge, c.filled())))?;
+        }
+    }
+    Ok(())
+}
+
+/// What a projection panel shows: the projected vertices `pts`, per-edge depths
+/// (far = small) and cosines of the edges with the viewing direction, a horizontal
+/// belt line at `belt`, a cross at the nozzle `mark`,
+/// and each axis spanning at least `min_span`.
+struct Projection<'a> {
+    caption: &'a str,
+    xlabel: &'a str,
+    ylabel: &'a str,
+    pts: &'a [(f64, f64)],
+    depth: &'a [f64],
+    cosines: &'a [f64],
     belt: Option<f64>,
     mark: Option<(f64, f64)>,
+    /// Draw the centre-line over the tube (where the tube hides itself).
+    centre_line: bool,
     min_span: f64,
-) -> DrawResult {
-    let sub = area.titled(caption, ("sans-serif", 20))?;
+}
+
+/// A 2-D projection panel with equal aspect and the thread to scale.
+fn draw_projection(area: &Area, p: &Projection, radii: &[f64], lo: f64, hi: f64) -> DrawResult {
+    let sub = caption(area, p.caption)?;
     let (m, xl, yl, _) = PANEL_BOX;
     let (w, h) = sub.dim_in_pixel();
-    let mut b = with_min_span(bounds(pts.iter().copied()), min_span);
-    if let Some(z) = belt {
+    // The tube's radius is part of the picture.
+    let rmax = radii.iter().copied().fold(0.0, f64::max);
+    let mut b = with_min_span(bounds(p.pts.iter().copied()), p.min_span);
+    b = (b.0 - rmax, b.1 + rmax, b.2 - rmax, b.3 + rmax);
+    // Without a belt line (the top view), the panel is only as tall as the data
+    // need at the panel's width: the rest stays blank below.
+    let (sub, h) = if p.belt.is_none() {
+        let pw = f64::from(w.saturating_sub(2 * m + yl));
+        let need = (pw * (b.3 - b.2) / (b.1 - b.0).max(1e-12)).max(0.6 * pw) as u32 + 2 * m + xl;
+        let h2 = need.min(h);
+        (sub.split_vertically(h2).0, h2)
+    } else {
+        (sub, h)
+    };
+    if let Some(z) = p.belt {
         b.2 = b.2.min(z);
         b.3 = b.3.max(z);
     }
-    let (xr, yr, _) = equal_aspect(
+    let (xr, yr, ppu) = equal_aspect(
         b,
         w.saturating_sub(2 * m + yl),
         h.saturating_sub(2 * m + xl),
         0.06,
     );
     // With a belt, extra vertical room goes above the data, not below the belt.
-    let yr = match belt {
+    let yr = match p.belt {
         Some(_) => {
             let floor = b.2 - 0.06 * (b.1 - b.0).max(b.3 - b.2);
             let up = (floor - yr.start).max(0.0);
@@ -358,32 +542,31 @@ fn draw_projection(
         .build_cartesian_2d(xr, yr)?;
     chart
         .configure_mesh()
-        .x_desc(xlabel)
-        .y_desc(ylabel)
         .x_labels(if w < 350 { 4 } else { 6 })
         .y_labels(8)
         .x_label_formatter(&fx)
         .y_label_formatter(&fy)
         .light_line_style(RGBColor(242, 242, 242))
-        .label_style(("sans-serif", 15))
+        .label_style(("sans-serif", 16))
         .draw()?;
-    if let Some(z) = belt {
+    if let Some(z) = p.belt {
         chart.draw_series(std::iter::once(PathElement::new(
             vec![(bx0, z), (bx1, z)],
             RGBColor(120, 130, 145).stroke_width(3),
         )))?;
     }
-    for j in 0..pts.len().saturating_sub(1) {
-        let c = color_of(radii[j], lo, hi);
+    draw_tube(&mut chart, p.pts, radii, p.cosines, p.depth, ppu, lo, hi)?;
+    if p.centre_line {
         chart.draw_series(std::iter::once(PathElement::new(
-            vec![pts[j], pts[j + 1]],
-            c.stroke_width(3),
+            p.pts.to_vec(),
+            BLACK.mix(0.55).stroke_width(1),
         )))?;
     }
-    if let Some(p) = mark {
-        chart.draw_series(std::iter::once(Cross::new(p, 7, RED.stroke_width(2))))?;
+    if let Some(q) = p.mark {
+        chart.draw_series(std::iter::once(Cross::new(q, 7, RED.stroke_width(2))))?;
     }
-    Ok(())
+    let plot = figure::relative(&sub, chart.plotting_area().get_pixel_range());
+    figure::describe_axes(&sub, &plot, (xl, yl), p.xlabel, p.ylabel)
 }
 
 /// Image size for an equal-aspect plot of the box `b`: the longer data side gets
@@ -435,11 +618,17 @@ pub fn trajectory(
         bounds(pts.iter().copied()),
         if mag > 0.0 { 0.02 * mag } else { 1.0 },
     );
-    let (m, xl, yl, cap) = (18u32, 50u32, 72u32, 40u32);
-    let size = trajectory_size(b, 2 * m + yl, 2 * m + xl + cap);
+    let (m, xl, yl, cap) = (
+        18u32,
+        figure::X_AREA,
+        figure::Y_AREA,
+        (figure::TITLE * 1.6) as u32,
+    );
+    let size = trajectory_size(b, 2 * m + yl, 2 * m + xl + cap + NOTE_H);
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
-    let sub = root.titled(title, ("sans-serif", 24)).map_err(e)?;
+    let sub = figure::title(&root, title).map_err(e)?;
+    let sub = sub.margin(0, NOTE_H, 0, 0);
     let (w, h) = sub.dim_in_pixel();
     let (xr, yr, _) = equal_aspect(
         b,
@@ -456,12 +645,10 @@ pub fn trajectory(
         .map_err(e)?;
     chart
         .configure_mesh()
-        .x_desc(xlabel)
-        .y_desc(ylabel)
         .x_label_formatter(&fx)
         .y_label_formatter(&fy)
         .light_line_style(RGBColor(242, 242, 242))
-        .label_style(("sans-serif", 16))
+        .label_style(("sans-serif", figure::TICK))
         .draw()
         .map_err(e)?;
     let n = pts.len();
@@ -474,28 +661,27 @@ pub fn trajectory(
             )))
             .map_err(e)?;
     }
+    let plot = figure::relative(&sub, chart.plotting_area().get_pixel_range());
+    figure::describe_axes(&sub, &plot, (xl, yl), xlabel, ylabel).map_err(e)?;
     if let (Some(&first), Some(&last)) = (pts.first(), pts.last()) {
         chart
             .draw_series(std::iter::once(Circle::new(first, 6, BLACK.filled())))
-            .map_err(e)?
-            .label("start")
-            .legend(|(a, b)| Circle::new((a + 10, b), 5, BLACK.filled()));
+            .map_err(e)?;
         chart
             .draw_series(std::iter::once(
                 EmptyElement::at(last) + Rectangle::new([(-6, -6), (6, 6)], RED.filled()),
             ))
-            .map_err(e)?
-            .label("end (colour: dark = early, light = late)")
-            .legend(|(a, b)| Rectangle::new([(a + 5, b - 5), (a + 15, b + 5)], RED.filled()));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 15))
-            .draw()
             .map_err(e)?;
+        let entries = [
+            (Mark::Dot(BLACK, 5), "start".to_string()),
+            (Mark::Square(RED), "end".to_string()),
+            (Mark::Line(viridis(0.0), 3), "early".to_string()),
+            (Mark::Line(viridis(0.85), 3), "late".to_string()),
+        ];
+        let (lw, _) = figure::legend_size(&entries);
+        figure::legend(&sub, (plot.0.end - lw - 8, plot.1.start + 8), &entries).map_err(e)?;
     }
+    figure::note(&root).map_err(e)?;
     root.present().map_err(e)
 }
 

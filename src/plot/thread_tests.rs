@@ -147,3 +147,54 @@ fn trajectory_writes_a_picture() {
     trajectory(&dir.join("empty.png"), &[], &[], "empty", "x", "y").unwrap();
     trajectory(&dir.join("single.png"), &[1.0], &[2.0], "one", "x", "y").unwrap();
 }
+
+/// Width in pixels of the non-white run through the middle of row `y` of an RGB
+/// buffer `w` pixels wide.
+fn ink_width(buf: &[u8], w: usize, y: usize) -> usize {
+    (0..w)
+        .filter(|&x| buf[3 * (y * w + x)..3 * (y * w + x) + 3] != [255, 255, 255])
+        .count()
+}
+
+#[test]
+fn tubes_are_drawn_at_their_true_radius() {
+    // A vertical tube of radius 0.05 on a 400 x 400 chart spanning 1 x 1 units:
+    // 400 pixels per unit, so 40 pixels wide; a tube thinner than a pixel is 2 wide.
+    let (w, h) = (400usize, 400usize);
+    for (r, expect) in [(0.05, 40.0), (0.2, 160.0), (1e-4, 2.0)] {
+        let mut buf = vec![255u8; 3 * w * h];
+        {
+            let root =
+                BitMapBackend::with_buffer(&mut buf, (w as u32, h as u32)).into_drawing_area();
+            let mut chart = ChartBuilder::on(&root)
+                .build_cartesian_2d(-0.5..0.5, 0.0..1.0)
+                .unwrap();
+            let pts = [(0.0, 0.9), (0.0, 0.6), (0.0, 0.3), (0.0, 0.1)];
+            // Edges seen side-on (cosine 0): flat ends.
+            draw_tube(
+                &mut chart, &pts, &[r; 3], &[0.0; 3], &[0.0; 3], 400.0, 0.0, 1.0,
+            )
+            .unwrap();
+            root.present().unwrap();
+        }
+        for y in [60, 200, 330] {
+            let got = ink_width(&buf, w, y) as f64;
+            assert!(
+                (got - expect).abs() <= 2.0,
+                "r = {r}: {got} px at row {y}, not {expect}"
+            );
+        }
+        // Flat ends: nothing above the first vertex (row 40 is z = 0.9) or below the
+        // last (z = 0.1, row 360), whatever the radius.
+        assert_eq!(ink_width(&buf, w, 36), 0, "r = {r}");
+        assert_eq!(ink_width(&buf, w, 364), 0, "r = {r}");
+    }
+    // Seen end-on, an edge is the disc of its radius.
+    let o = cylinder_outline((0.0, 0.0), (0.0, 0.0), 0.1, 1.0);
+    assert!(o.iter().all(|p| (p.0.hypot(p.1) - 0.1).abs() < 1e-12));
+    // Side-on, a band of half-width r about the segment.
+    let o = cylinder_outline((0.0, 0.0), (1.0, 0.0), 0.1, 0.0);
+    let (x0, x1, y0, y1) = bounds(o.iter().copied());
+    assert!((x0 - 0.0).abs() < 1e-12 && (x1 - 1.0).abs() < 1e-12);
+    assert!((y0 + 0.1).abs() < 1e-12 && (y1 - 0.1).abs() < 1e-12);
+}
