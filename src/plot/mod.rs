@@ -35,6 +35,8 @@ pub fn plot_err<E: std::fmt::Display>(path: &std::path::Path, e: E) -> crate::St
     }
 }
 pub mod lines;
+pub mod portrait;
 pub mod scale;
 pub mod text;
 pub mod thread;
+pub mod tube;

@@ -1,6 +1,7 @@
 //! Tests of the thread pictures (a module of `thread.rs`).
 
 use super::*;
+use crate::plot::tube::cylinder_outline;
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
