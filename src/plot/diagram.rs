@@ -27,7 +27,8 @@ pub fn label_colour(l: Label) -> RGBColor {
         Label::DoubleMeanders => RGBColor(130, 40, 170),
         Label::Disorder => RGBColor(150, 150, 150),
         Label::Catenary => RGBColor(0, 0, 0),
-        Label::Unclassified => RGBColor(200, 200, 200),
+        // Drawn hollow: a darker grey than disorder's filled dots stays visible.
+        Label::Unclassified => RGBColor(140, 140, 140),
     }
 }
 

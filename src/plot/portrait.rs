@@ -249,12 +249,16 @@ pub fn plot_portrait(path: &Path, a: &Analysis, control: Control, oc: &OmegaC) -
     let mut entries = vec![
         (Mark::Dot(X_RED, 5), "peaks of x (longitudinal)".to_string()),
         (Mark::Dot(Y_BLUE, 5), "peaks of y (transverse)".to_string()),
-        (Mark::Line(BROWN, 3), refs.primary_name.clone()),
-        (
+    ];
+    if refs.primary.is_empty() {
+        entries.push((Mark::None, format!("{OMEGA_C} unknown")));
+    } else {
+        entries.push((Mark::Line(BROWN, 3), refs.primary_name.clone()));
+        entries.push((
             Mark::Dashed(BROWN, 1),
             "its multiples, ratio at right".to_string(),
-        ),
-    ];
+        ));
+    }
     let mut seen: Vec<String> = Vec::new();
     for (_, name) in &refs.others {
         if !seen.contains(name) {
