@@ -1,7 +1,9 @@
 //! Running a scenario with its observers: the contact record (every
 //! `sample_every` steps), VTK snapshots, checkpoints, a progress report, and the final
 //! outputs. A step that fails stops the run with a message naming the time and the
-//! cause; everything recorded so far and the last good checkpoint are kept.
+//! cause; everything recorded so far and the last good checkpoint are kept. A run
+//! cancelled through [`RunOptions::cancel`] stops between two steps, keeps its record
+//! and writes a checkpoint of the state it stopped at.
 
 use super::progress::Progress;
 use crate::analysis::ContactRecord;
@@ -14,6 +16,7 @@ use crate::sim::{Simulation, checkpoint};
 use crate::units::Groups;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Counters of a run.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
@@ -78,6 +81,11 @@ pub struct RunOptions<'a> {
     pub record_with_checkpoint: bool,
     /// Stop after this many steps, as an interruption would (tests of resumption).
     pub step_budget: Option<u64>,
+    /// Stop before the next step once this flag is set (by another thread, a signal
+    /// handler or the progress report): `stats.failure` then reads `interrupted at
+    /// t = ...` and, unlike a failed step, a checkpoint of the state reached is written
+    /// (the state is whole), so the run can be continued from it.
+    pub cancel: Option<&'a AtomicBool>,
 }
 
 /// Run `sc` for its duration, writing snapshots and checkpoints under `out` (when
@@ -132,9 +140,18 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
     let (mut next_snap, mut next_cp) = (sim.time, sim.time + sc.output.checkpoint_every);
     let mut nsum = 0.0;
     let mut reported = 0u64;
+    let mut cancelled = false;
     for k in 0..steps {
         if opts.step_budget.is_some_and(|b| k >= b) {
             stats.failure = Some(format!("interrupted after {k} steps (step budget)"));
+            break;
+        }
+        if opts.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            stats.failure = Some(format!(
+                "interrupted at t = {:.4} after {k} of {steps} steps",
+                sim.time
+            ));
+            cancelled = true;
             break;
         }
         if let Some(p) = pvd.as_mut()
@@ -204,7 +221,7 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
     stats.mean_vertices = nsum / stats.steps.max(1) as f64;
     let accounted = sim.fluid_accounted() - initial;
     stats.mass_defect = (sim.nozzle.emitted - accounted) / sim.nozzle.emitted.max(1e-300);
-    if stats.failure.is_none()
+    if (stats.failure.is_none() || cancelled)
         && let Some(cp) = &cp_path
     {
         save_cp(&sim, &rec, cp)?;
@@ -305,6 +322,71 @@ mod tests {
         assert_eq!(j["config"]["setup"]["height"], 0.5);
         assert_eq!(j["stats"]["steps"], 50);
         assert_eq!(j["final_time"].as_f64(), Some(res.sim.time));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// Sets its flag once the run reports `at` steps done.
+    struct CancelAt<'a>(u64, &'a AtomicBool);
+    impl crate::drive::ProgressSink for CancelAt<'_> {
+        fn set_position(&self, pos: u64) {
+            if pos >= self.0 {
+                self.1.store(true, Ordering::Relaxed);
+            }
+        }
+    }
+
+    #[test]
+    fn a_cancelled_run_stops_between_steps_and_continues_from_its_checkpoint() {
+        let sc = Scenario::from_toml(
+            "[setup]\nheight = 0.5\nduration = 100.0\n\
+             [output]\nsnapshot_every = 0.0\ncheckpoint_every = 0.0\n",
+            "t",
+        )
+        .unwrap();
+        let whole = run(&sc, None).unwrap();
+        assert_eq!(whole.stats.steps, 1000);
+        let dir = std::env::temp_dir().join(format!("stitch-cancel-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let flag = AtomicBool::new(false);
+        let sink = CancelAt(400, &flag);
+        let cut = run_with(
+            sc.build().unwrap(),
+            &sc,
+            RunOptions {
+                out: Some(&dir),
+                progress: Progress::Own(&sink),
+                cancel: Some(&flag),
+                ..RunOptions::default()
+            },
+        )
+        .unwrap();
+        // The progress report comes every 200 steps: the flag set at 400 stops the
+        // run before step 401.
+        assert_eq!(cut.stats.steps, 400);
+        let msg = cut.stats.failure.as_deref().unwrap();
+        assert!(
+            msg.starts_with("interrupted at t = 40.0000 after 400 of 1000 steps"),
+            "{msg}"
+        );
+        assert_eq!(cut.record.t, whole.record.t[..400]);
+        // The checkpoint holds the state the run stopped at; continuing from it to the
+        // end reproduces the uninterrupted run bit for bit.
+        let sim = checkpoint::load(&dir.join("checkpoint.json")).unwrap();
+        assert_eq!(sim.time, cut.sim.time);
+        let end = run_with(
+            sim,
+            &sc,
+            RunOptions {
+                end_time: Some(whole.sim.time),
+                record: cut.record,
+                ..RunOptions::default()
+            },
+        )
+        .unwrap();
+        assert!(end.stats.failure.is_none());
+        assert_eq!(end.record.x, whole.record.x);
+        assert_eq!(end.record.y, whole.record.y);
+        assert_eq!(end.sim.thread.pos, whole.sim.thread.pos);
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -141,6 +141,7 @@ fn phase(
             record,
             record_with_checkpoint: keep_record,
             step_budget: *budget,
+            cancel: None,
         },
     )?;
     if let Some(b) = budget.as_mut() {
