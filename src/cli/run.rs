@@ -6,8 +6,7 @@ use std::path::{Path, PathBuf};
 use stitch::drive::Progress;
 use stitch::drive::runner::{self, RunOptions};
 use stitch::io::ensure_dir;
-use stitch::plot::analysis::{plot_trace, trace_span};
-use stitch::plot::thread::{thread_view, trajectory};
+use stitch::plot::run::run_pictures;
 use stitch::scenario::Scenario;
 
 /// Run a scenario file.
@@ -23,8 +22,8 @@ pub struct RunArgs {
     pub quiet: bool,
 }
 
-/// Write the records of a finished (or failed) run into `out` (library) and draw its
-/// pictures: `thread.png`, `contact.png`, `trace.png`.
+/// Write the records of a finished (or failed) run into `out` and draw its pictures
+/// (`thread.png`, `contact.png`, `trace.png`), both through the library.
 pub fn write_outputs(
     sc: &Scenario,
     command: &str,
@@ -32,35 +31,7 @@ pub fn write_outputs(
     res: &runner::RunResult,
 ) -> anyhow::Result<()> {
     runner::write_outputs(sc, command, out, res)?;
-    let rec = &res.record;
-    let n = rec.len();
-    thread_view(
-        &out.join("thread.png"),
-        &res.sim.thread,
-        &format!(
-            "t = {:.1}, H = {:.3}, V = {:.3}",
-            res.sim.time,
-            res.sim.height(),
-            res.sim.belt.speed
-        ),
-    )?;
-    if n > 2 {
-        let k = n.saturating_sub(3000);
-        trajectory(
-            &out.join("contact.png"),
-            &rec.x[k..],
-            &rec.y[k..],
-            "contact point, nozzle frame (last 3000 samples)",
-            "x (along belt motion)",
-            "y",
-        )?;
-        plot_trace(
-            &out.join("trace.png"),
-            rec,
-            trace_span(rec, 3000),
-            "trace on the belt",
-        )?;
-    }
+    run_pictures(out, res)?;
     Ok(())
 }
 

@@ -26,5 +26,6 @@ pub fn plot_err<E: std::fmt::Display>(path: &std::path::Path, e: E) -> crate::St
     crate::StitchError::parse(path.display().to_string(), format!("plotting failed: {e}"))
 }
 pub mod lines;
+pub mod run;
 pub mod scale;
 pub mod thread;
