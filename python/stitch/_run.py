@@ -102,20 +102,22 @@ class _Bar:
 
     def __init__(self) -> None:
         self._last = 0.0
+        self._total = 0
         self._tqdm: Any = None
         try:
             from tqdm.auto import tqdm
 
-            self._tqdm = tqdm(total=0, unit="step", dynamic_ncols=True)
+            self._make = lambda total: tqdm(total=total, unit="step", dynamic_ncols=True)
         except ImportError:
-            pass
+            self._make = None
 
     def __call__(self, done: int, total: int, message: str) -> None:
-        if self._tqdm is not None:
-            if self._tqdm.total != total:
-                self._tqdm.reset(total=total)
-            self._tqdm.update(done - self._tqdm.n)
+        self._total = total
+        if self._make is not None:
+            if self._tqdm is None:
+                self._tqdm = self._make(total)
             self._tqdm.set_postfix_str(message, refresh=False)
+            self._tqdm.update(done - self._tqdm.n)
             return
         now = time.monotonic()
         if now - self._last < 0.5 and done < total:
@@ -126,10 +128,14 @@ class _Bar:
         sys.stderr.write(f"\r[{bar:<30}] {done}/{total} steps  {message}   ")
         sys.stderr.flush()
 
-    def close(self) -> None:
+    def close(self, done: Optional[int] = None, message: str = "") -> None:
+        """End the bar, at ``done`` steps (the run's count) when given."""
+        if done is not None and (self._tqdm is not None or self._make is None):
+            self._last = 0.0
+            self(done, self._total, message)
         if self._tqdm is not None:
             self._tqdm.close()
-        else:
+        elif self._make is None:
             sys.stderr.write("\n")
             sys.stderr.flush()
 
@@ -227,9 +233,13 @@ def run(
             plots=plots,
             **src,
         )
-    finally:
+    except BaseException:
         if bar is not None:
             bar.close()
+        raise
+    if bar is not None:
+        s = raw["summary"]
+        bar.close(s["stats"]["steps"], f"t = {s['final_time']:.1f}")
     error = raw["error"]
     result = RunResult(
         record=Record.from_columns(raw["record"]),
