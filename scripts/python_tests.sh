@@ -24,9 +24,9 @@ if [ ! -x "$VENV/bin/python" ]; then
   echo "== virtual environment $VENV"
   "$PYTHON" -m venv "$VENV"
 fi
-echo "== pip install maturin pytest numpy pandas tqdm nbclient nbformat ipykernel matplotlib"
+echo "== pip install maturin pytest numpy pandas tqdm nbclient nbformat ipykernel matplotlib mypy"
 "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check \
-  maturin pytest numpy pandas tqdm nbclient nbformat ipykernel matplotlib
+  maturin pytest numpy pandas tqdm nbclient nbformat ipykernel matplotlib mypy
 t1=$SECONDS
 
 echo "== pip install ."
@@ -34,7 +34,7 @@ echo "== pip install ."
 t2=$SECONDS
 
 echo "== pytest python/tests"
-STITCH_CLI="$PWD/target/release/stitch" STITCH_REQUIRE_NOTEBOOK=1 \
+STITCH_CLI="$PWD/target/release/stitch" STITCH_REQUIRE_TOOLS=1 \
   "$VENV/bin/python" -m pytest python/tests -q "$@"
 t3=$SECONDS
 echo "python tests: tools $((t1 - t0)) s, pip install . $((t2 - t1)) s, pytest $((t3 - t2)) s"

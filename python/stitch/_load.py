@@ -41,7 +41,8 @@ def _record(d: Path) -> Optional[Record]:
         a = np.load(npy)
         if a.ndim != 2 or a.shape[1] != 5:
             raise ParseError(f"{npy}: expected an (n, 5) array of columns t, x, y, h, v")
-        return Record(*(np.ascontiguousarray(a[:, k]) for k in range(5)))
+        t, x, y, h, v = (np.ascontiguousarray(a[:, k]) for k in range(5))
+        return Record(t=t, x=x, y=y, h=h, v=v)
     csv = d / "contact.csv"
     if csv.exists():
         return Record.from_columns(_stitch.read_record(os.fspath(csv)))
@@ -56,7 +57,7 @@ def _thread(d: Path) -> Optional[Thread]:
 def _patterns(path: Path) -> Any:
     cols = _stitch.read_patterns(os.fspath(path))
     try:
-        import pandas as pd
+        import pandas as pd  # type: ignore[import-untyped]
     except ImportError:
         cols["label"] = np.array(cols["label"], dtype=object)
         return cols

@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Dict, Mapping, Optional
+from typing import TYPE_CHECKING, Any, Dict, Mapping, Optional, Tuple
 
 import numpy as np
 
 from . import _stitch
 
 if TYPE_CHECKING:  # pragma: no cover
-    import pandas
+    import pandas  # type: ignore[import-untyped]
 
     from ._analysis import Analysis
 
@@ -36,7 +36,7 @@ class CoilMeasure:
     sense: float
     radius: float
     radius_scatter: float
-    center: tuple
+    center: Tuple[float, float]
     periods: float
 
     @classmethod
@@ -48,7 +48,7 @@ class CoilMeasure:
             sense=d["sense"],
             radius=d["radius"],
             radius_scatter=d["radius_scatter"],
-            center=tuple(d["center"]),
+            center=(d["center"][0], d["center"][1]),
             periods=d["periods"],
         )
 
@@ -101,7 +101,7 @@ class Record:
 
     @classmethod
     def from_columns(cls, d: Mapping[str, np.ndarray], **info: Any) -> "Record":
-        return cls(*(d[c] for c in COLUMNS), info=dict(info))
+        return cls(t=d["t"], x=d["x"], y=d["y"], h=d["h"], v=d["v"], info=dict(info))
 
     def __len__(self) -> int:
         return len(self.t)

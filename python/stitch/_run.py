@@ -9,6 +9,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Dict, Mapping, Optional, Union
 
+import numpy as np
+
 from . import _stitch
 from ._errors import Interrupted, StepFailedError
 from ._record import CoilMeasure, Record, Thread
@@ -52,27 +54,27 @@ class RunResult:
     analysis: Optional[Dict[str, Any]] = field(default=None, repr=False)
 
     @property
-    def t(self):
+    def t(self) -> np.ndarray:
         """Sample times."""
         return self.record.t
 
     @property
-    def x(self):
+    def x(self) -> np.ndarray:
         """Contact point along the belt's motion, nozzle frame."""
         return self.record.x
 
     @property
-    def y(self):
+    def y(self) -> np.ndarray:
         """Contact point across the belt, nozzle frame."""
         return self.record.y
 
     @property
-    def h(self):
+    def h(self) -> np.ndarray:
         """Fall height at each sample."""
         return self.record.h
 
     @property
-    def v(self):
+    def v(self) -> np.ndarray:
         """Belt speed at each sample."""
         return self.record.v
 
@@ -104,12 +106,13 @@ class _Bar:
         self._last = 0.0
         self._total = 0
         self._tqdm: Any = None
+        self._make: Optional[Callable[[int], Any]] = None
         try:
-            from tqdm.auto import tqdm
+            from tqdm.auto import tqdm  # type: ignore[import-untyped]
 
             self._make = lambda total: tqdm(total=total, unit="step", dynamic_ncols=True)
         except ImportError:
-            self._make = None
+            pass
 
     def __call__(self, done: int, total: int, message: str) -> None:
         self._total = total

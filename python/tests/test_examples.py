@@ -50,7 +50,7 @@ def test_the_notebook():
         import nbclient
         import nbformat
     except ImportError:
-        if os.environ.get("STITCH_REQUIRE_NOTEBOOK"):
+        if os.environ.get("STITCH_REQUIRE_TOOLS"):
             raise
         pytest.skip("nbclient is not installed (scripts/python_tests.sh installs it)")
     path = EXAMPLES / "steady_coiling.ipynb"
