@@ -12,6 +12,26 @@ import stitch
 SC = {"setup": {"height": 0.86, "duration": 60.0}, "output": {"snapshot_every": 0.0}}
 
 
+def test_the_main_thread_runs_during_a_run():
+    """While a run computes in a worker thread, the main thread keeps running Python:
+    with the GIL held through the run it would wait for the whole run."""
+    stamps = []
+    with ThreadPoolExecutor(1) as ex:
+        t0 = time.monotonic()
+        fut = ex.submit(stitch.run, {"setup": {"height": 0.86, "duration": 100.0},
+                                     "output": {"snapshot_every": 0.0}})
+        while not fut.done():
+            stamps.append(time.monotonic())
+            time.sleep(0.001)
+        res = fut.result()
+        t1 = time.monotonic()
+    wall = res.summary["stats"]["wall_seconds"]
+    assert wall > 0.1, "the run is too short to tell"
+    gaps = np.diff([t0, *stamps, t1])
+    # The longest pause of the main thread is a scheduling hiccup, not the run.
+    assert gaps.max() < 0.5 * wall, (gaps.max(), wall)
+
+
 def test_two_runs_progress_at_the_same_time_with_sequential_results():
     alone = stitch.run(SC)
     events = []
