@@ -33,6 +33,7 @@ pub fn plot_err<E: std::fmt::Display>(path: &std::path::Path, e: E) -> crate::St
 }
 pub mod lines;
 pub mod portrait;
+pub mod run;
 pub mod scale;
 pub mod text;
 pub mod thread;

@@ -144,6 +144,7 @@ fn phase(
             record_with_checkpoint: keep_record,
             step_budget: *budget,
             continue_snapshots: resumed,
+            cancel: None,
         },
     )?;
     if let Some(b) = budget.as_mut() {
