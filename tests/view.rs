@@ -89,7 +89,11 @@ fn run_page_embeds_the_series_the_record_and_the_parameters() {
     assert_eq!(meta["source_kind"], "stitch run");
     assert_eq!(meta["groups"]["pi1"], 610.0);
     let frames = meta["frames"].as_array().unwrap();
-    assert_eq!(frames.len(), 10, "snapshots at t = 0, 4, ..., 36");
+    assert_eq!(
+        frames.len(),
+        11,
+        "snapshots at t = 0, 4, ..., 36 and the final state at 40"
+    );
     // Every frame holds the snapshot's points and fields, rounded to f32.
     let names: Vec<&str> = meta["fields"]
         .as_array()
@@ -154,7 +158,7 @@ fn max_frames_thins_evenly_and_out_moves_the_page() {
         page.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("4 of 10 snapshots"), "{out}");
+    assert!(out.contains("4 of 11 snapshots"), "{out}");
     assert!(!run.join("viewer.html").exists());
     let (meta, _) = embedded(&page);
     let t: Vec<f64> = meta["frames"]
@@ -165,11 +169,11 @@ fn max_frames_thins_evenly_and_out_moves_the_page() {
         .collect();
     assert_eq!(t.len(), 4);
     assert!(
-        (t[0] - 0.0).abs() < 1e-9 && (t[3] - 36.0).abs() < 1e-9,
+        (t[0] - 0.0).abs() < 1e-9 && (t[3] - 40.0).abs() < 1e-9,
         "{t:?}"
     );
     assert!(
-        (t[1] - 12.0).abs() < 1e-9 && (t[2] - 24.0).abs() < 1e-9,
+        (t[1] - 12.0).abs() < 1e-9 && (t[2] - 28.0).abs() < 1e-9,
         "{t:?}"
     );
     std::fs::remove_dir_all(&dir).ok();
