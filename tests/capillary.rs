@@ -3,6 +3,8 @@
 //! coarsening, conserves mass through the merges, and reaches the steady coil that
 //! the deferred start (surface tension switched on once the thread coils) reaches.
 
+mod common;
+use common::{between, within};
 use stitch::analysis::coil::{self, CoilMeasure};
 use stitch::drive::runner;
 use stitch::scenario::{DEFERRED_GAMMA_START, Scenario};
@@ -33,26 +35,47 @@ fn run(sc: &Scenario) -> (CoilMeasure, runner::RunStats) {
     (m, res.stats)
 }
 
-/// H^ = 0.86: the vertical start used to fail at t = 104 (non-positive pivot, edges
-/// crushed to 3e-7 at the retracting ends of the pinched start-up thread).
+/// H^ = 0.86, the paper's vertical start with Pi3 = 1.84 (docs/model.md, §10 Start
+/// and ramps): the start-up thread drains, pinches and retracts; with the cylinders'
+/// area and no coarsening it fails at t = 102.3 (edges crushed to 3e-7, a/l = 5e4,
+/// docs/validation.md, Surface tension from the vertical start). It must run to the
+/// end and reach the coil of the deferred start.
 #[test]
 fn a_vertical_start_with_surface_tension_reaches_the_deferred_starts_coil() {
     let (v, stats) = run(&scenario(0.86, ""));
-    assert!(stats.merges > 50, "the draining start needs coarsening");
-    assert!(stats.mass_defect.abs() < 1e-12, "{}", stats.mass_defect);
+    // MEASURED 201 merges (the deferred start: 5); bounds x0.5 .. x2.
+    between(
+        "merges of the vertical start",
+        stats.merges as f64,
+        100.0,
+        400.0,
+    );
+    // MEASURED 1.95e-13 (x5).
+    within(
+        "vertical start: mass defect",
+        stats.mass_defect.abs(),
+        1e-12,
+    );
     let mut deferred = scenario(0.86, "");
     deferred
         .defer_surface_tension(DEFERRED_GAMMA_START, None)
         .unwrap();
     let (d, _) = run(&deferred);
-    // Measured: scatter 0.53% (vertical) and 0.52%; Omega agrees to 2.0e-4, R to
-    // 2.6e-4 (margins about 2x, 5x and 4x).
-    for m in [&v, &d] {
-        assert!(m.periods > 25.0 && m.radius_scatter < 0.01, "{m:?}");
+    // MEASURED over the last 300 time units: 32.7 turns, radius scatter 0.53%
+    // (vertical) and 0.52% (deferred).
+    for (name, m) in [("vertical", &v), ("deferred", &d)] {
+        between(&format!("{name}: turns"), m.periods, 25.0, 40.0);
+        within(&format!("{name}: radius scatter"), m.radius_scatter, 0.01);
     }
-    assert!((v.omega - d.omega).abs() < 1e-3 * d.omega, "{v:?} vs {d:?}");
-    assert!(
-        (v.radius - d.radius).abs() < 1e-3 * d.radius,
-        "{v:?} vs {d:?}"
+    // MEASURED Omega agrees to 2.0e-4, R to 2.5e-4 (relative; x5, x4).
+    within(
+        "Omega, vertical vs deferred start, relative",
+        (v.omega / d.omega - 1.0).abs(),
+        1e-3,
+    );
+    within(
+        "R, vertical vs deferred start, relative",
+        (v.radius / d.radius - 1.0).abs(),
+        1e-3,
     );
 }
