@@ -265,3 +265,30 @@ fn hostname() -> String {
         .trim()
         .to_string()
 }
+
+/// Every sweep file shipped in `sweeps/` reads and validates, and the coiling curve
+/// it classifies with exists (a broken file would only show after hours of jobs).
+#[test]
+fn every_shipped_sweep_file_validates_and_finds_its_coiling_curve() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_none_or(|x| x != "toml") {
+            continue;
+        }
+        let c = stitch::sweep::SweepConfig::from_file(&p)
+            .unwrap_or_else(|e| panic!("{}: {}", p.display(), stitch::error::chain(&e)));
+        assert!(!c.jobs().is_empty(), "{}: no jobs", p.display());
+        if let Some(f) = &c.coiling {
+            assert!(
+                f.is_file(),
+                "{}: coiling curve {} missing",
+                p.display(),
+                f.display()
+            );
+        }
+        n += 1;
+    }
+    assert!(n >= 4, "{n} sweep files in {}", dir.display());
+}
