@@ -38,7 +38,7 @@
 //!   harmonic mean `beta` stays below twice the shorter edge, so that a thin
 //!   filament next to a thick edge (a pinched thread) keeps a thin filament's tension.
 //!   With it a thread started vertical reaches steady coiling where the cylinders'
-//!   area sheds periodic bulges from the nozzle region (docs/capillary.md).
+//!   area sheds periodic bulges from the nozzle region (docs/model.md, §5.2).
 
 use crate::linalg::SymBanded;
 use crate::thread::{Geometry, Thread};
