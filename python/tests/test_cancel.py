@@ -91,5 +91,6 @@ def test_ctrl_c_stops_a_run_cleanly_with_its_outputs(tmp_path):
     rec = np.load(out / "contact.npy")
     assert rec.shape[0] == info["steps"]
     cp = stitch.load(out).thread
-    assert cp.time == s["final_time"]
+    # summary.json writes times to 10 significant digits (io::round_param).
+    assert float(f"{cp.time:.10g}") == s["final_time"]
     assert os.path.exists(out / "thread.png")

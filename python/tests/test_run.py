@@ -83,7 +83,8 @@ def test_summary_and_thread(pair):
     n = res.summary["vertices"]
     assert th.positions.shape == (n, 3) and th.velocities.shape == (n, 3)
     assert th.radii.shape == (n,) and th.volumes.shape == (n - 1,)
-    assert th.time == res.summary["final_time"]
+    # summary.json writes times to 10 significant digits (io::round_param).
+    assert float(f"{th.time:.10g}") == res.summary["final_time"]
     # The nozzle's exit sits at the fall height and the thread's end on the belt.
     assert th.positions[:, 2].max() == pytest.approx(res.summary["final_height"], abs=0.02)
     assert res.record.coil() == res.coil  # Record.coil's last third is the summary's

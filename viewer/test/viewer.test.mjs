@@ -112,7 +112,8 @@ test('the page embeds every snapshot and is self-contained', () => {
   const meta = JSON.parse(text.match(/<script id="stitch-meta" type="application\/json">(.*?)<\/script>/s)[1]);
   const pvd = readFileSync(join(work, 'run', 'thread.pvd'), 'utf8');
   assert.equal(meta.frames.length, (pvd.match(/<DataSet /g) || []).length);
-  assert.equal(meta.frames.length, 25);
+  // t = 120, 122, ..., 168 and the final state at 170.
+  assert.equal(meta.frames.length, 26);
   assert.ok(Math.abs(meta.frames[0].t - 120) < 1e-9, `first frame at ${meta.frames[0].t}`);
   assert.ok(meta.record.samples >= 490, `${meta.record.samples} samples`);
   assert.equal(meta.nozzle_diameter > 0, true);
