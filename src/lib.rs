@@ -16,6 +16,7 @@ pub mod bc;
 pub mod drive;
 pub mod error;
 pub mod experiments;
+pub mod gallery;
 pub mod io;
 pub mod linalg;
 pub mod math;

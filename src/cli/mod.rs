@@ -6,6 +6,7 @@ pub mod bench;
 pub mod coil;
 pub mod converge;
 pub mod draw;
+pub mod gallery;
 pub mod kinematic;
 pub mod line_ab;
 pub mod phase_diagram;
@@ -54,6 +55,8 @@ pub enum Command {
     Kinematic(kinematic::KinematicArgs),
     /// Write DIR/viewer.html: the run or sweep job in DIR in 3D, in one offline page.
     View(view::ViewArgs),
+    /// One short run per pattern with pictures, animation, spectra, 3D page and DIR/index.html.
+    Gallery(gallery::GalleryArgs),
 }
 
 /// Arguments of `stitch demo`.
@@ -191,5 +194,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Analyze(a) => analyze::run(a),
         Command::Kinematic(a) => kinematic::run(a),
         Command::View(a) => view::run(&a),
+        Command::Gallery(a) => gallery::run(&a),
     }
 }

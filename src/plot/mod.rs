@@ -4,6 +4,7 @@
 //! with `ab_glyph`), so plots need no system font libraries.
 
 pub mod analysis;
+pub mod animation;
 pub mod diagram;
 pub mod figure;
 

@@ -65,12 +65,13 @@ struct PhaseInfo {
     end_time: f64,
 }
 
+/// `done.json` of a finished phase.
 #[derive(Serialize, Deserialize)]
-struct PhaseDone {
-    stats: RunStats,
-    resumed: bool,
-    end_h: f64,
-    end_v: f64,
+pub(crate) struct PhaseDone {
+    pub(crate) stats: RunStats,
+    pub(crate) resumed: bool,
+    pub(crate) end_h: f64,
+    pub(crate) end_v: f64,
 }
 
 fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
@@ -81,7 +82,8 @@ fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
 
 /// Run (or continue) one phase in `dir`, starting from `start` when it has not begun.
 /// Returns the final simulation, the record (when `keep_record`) and how it ended.
-fn phase(
+/// (Also the phases of a gallery case.)
+pub(crate) fn phase(
     sc: &Scenario,
     dir: &Path,
     start: impl FnOnce() -> Result<Simulation>,
