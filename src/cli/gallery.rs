@@ -46,7 +46,7 @@ fn describe(c: &CaseResult) -> String {
     };
     format!(
         "{}: {} ({:.0}% of windows: {}), {verdict}; H^ = {}, V^ = {}; {} steps in {:.1} s, \
-         pictures {:.1} s",
+         pictures {:.1} s{}",
         c.dir,
         c.label,
         100.0 * c.label_fraction,
@@ -55,7 +55,9 @@ fn describe(c: &CaseResult) -> String {
         c.case.belt_speed,
         c.steps,
         c.wall_seconds,
-        c.picture_seconds
+        c.picture_seconds,
+        c.cpu_seconds
+            .map_or_else(String::new, |s| format!(" (CPU {s:.1} s)"))
     )
 }
 

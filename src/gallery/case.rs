@@ -85,8 +85,21 @@ pub struct CaseResult {
     pub wall_seconds: f64,
     /// Wall time of the pictures, the animation and the 3D page.
     pub picture_seconds: f64,
+    /// Time the case's thread spent on a CPU (run and pictures, this invocation's),
+    /// and waiting for one: on a busy machine the wall times overstate the cost
+    /// (Linux; null elsewhere).
+    pub cpu_seconds: Option<f64>,
+    pub wait_seconds: Option<f64>,
     /// Frames of the animation.
     pub frames: usize,
+}
+
+/// Seconds this thread has spent on a CPU and waiting for one
+/// (`/proc/thread-self/schedstat`, Linux).
+fn thread_times() -> Option<(f64, f64)> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let mut f = s.split_whitespace().map(|v| v.parse::<f64>().ok());
+    Some((f.next()?? * 1e-9, f.next()?? * 1e-9))
 }
 
 fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
@@ -142,6 +155,7 @@ pub fn run_case(
     budget: Option<u64>,
 ) -> Result<Option<CaseResult>> {
     let case = &cfg.cases[index];
+    let times0 = thread_times();
     ensure_dir(dir)?;
     let spec = CaseSpec {
         stitch_version: env!("CARGO_PKG_VERSION").into(),
@@ -284,7 +298,7 @@ pub fn run_case(
         )?;
     }
     let picture_seconds = t0.elapsed().as_secs_f64();
-    let result = summarize(
+    let mut result = summarize(
         index,
         dir,
         case,
@@ -294,6 +308,10 @@ pub fn run_case(
         picture_seconds,
         frames,
     );
+    if let (Some(a), Some(b)) = (times0, thread_times()) {
+        result.cpu_seconds = Some(b.0 - a.0);
+        result.wait_seconds = Some(b.1 - a.1);
+    }
     write_json(&dir.join("result.json"), &result)?;
     Ok(Some(result))
 }
@@ -355,6 +373,8 @@ fn summarize(
         wall_seconds: phases.iter().map(|p| p.wall_seconds).sum(),
         phases,
         picture_seconds,
+        cpu_seconds: None,
+        wait_seconds: None,
         frames,
     }
 }

@@ -72,7 +72,8 @@ pub fn render(s: &GallerySummary) -> String {
     let mut h = String::new();
     let f = s.config.base.fluid.dimensionless().ok().map(|d| d.groups());
     let groups = f.map_or_else(String::new, |g| {
-        format!("Π₁ = {:.4}, Π₂ = {:.4}, Π₃ = {:.4}", g.pi1, g.pi2, g.pi3)
+        let r = |x: f64| (x * 1e4).round() / 1e4;
+        format!("Π₁ = {}, Π₂ = {}, Π₃ = {}", r(g.pi1), r(g.pi2), r(g.pi3))
     });
     let _ = write!(
         h,
@@ -101,13 +102,13 @@ pub fn render(s: &GallerySummary) -> String {
     h.push_str(
         "<table>\n<tr><th>case</th><th>label found</th><th>Ĥ</th><th>V̂</th>\
          <th>start</th><th>Ω̂<sub>c</sub></th><th>steps</th><th>run (s)</th>\
-         <th>pictures (s)</th></tr>\n",
+         <th>pictures (s)</th><th>CPU (s)</th></tr>\n",
     );
     for c in &s.cases {
         let _ = writeln!(
             h,
             "<tr><td><a href=\"#{dir}\">{t}</a></td><td>{v}</td><td>{hh}</td><td>{vv}</td>\
-             <td>{st}</td><td>{oc}</td><td>{steps}</td><td>{w:.1}</td><td>{p:.1}</td></tr>",
+             <td>{st}</td><td>{oc}</td><td>{steps}</td><td>{w:.1}</td><td>{p:.1}</td><td>{cpu}</td></tr>",
             dir = escape(&c.dir),
             t = escape(&title(&c.case)),
             v = verdict(c),
@@ -122,6 +123,9 @@ pub fn render(s: &GallerySummary) -> String {
             steps = c.steps,
             w = c.wall_seconds,
             p = c.picture_seconds,
+            cpu = c
+                .cpu_seconds
+                .map_or_else(|| "—".into(), |s| format!("{s:.1}")),
         );
     }
     h.push_str("</table>\n");
