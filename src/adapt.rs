@@ -16,7 +16,7 @@
 //! - the Lagrangian coordinate follows the volume exactly: `lag_new = lag_j - V_upper`.
 
 use crate::math::Vec3;
-use crate::thread::Thread;
+use crate::thread::{Past, Thread};
 use serde::{Deserialize, Serialize};
 
 /// Largest relative deviation of the interpolated area from the mean at an edge end.
@@ -34,17 +34,27 @@ pub fn central_area_slope(th: &Thread, j: usize) -> f64 {
     (a(j + 1) - a(j - 1)) / ds
 }
 
-/// Cubic Lagrange interpolation of `f` at abscissa `s` through up to four points.
-fn lagrange(xs: &[f64], fs: &[Vec3], s: f64) -> Vec3 {
-    let mut out = Vec3::ZERO;
-    for (a, fa) in fs.iter().enumerate() {
-        let mut w = 1.0;
+/// Weights of the cubic Lagrange interpolation at abscissa `s` through the points
+/// `xs` (up to four).
+fn lagrange_weights(xs: &[f64], s: f64) -> [f64; 4] {
+    let mut w = [0.0; 4];
+    for a in 0..xs.len() {
+        let mut wa = 1.0;
         for (b, xb) in xs.iter().enumerate() {
             if a != b {
-                w *= (s - xb) / (xs[a] - xb);
+                wa *= (s - xb) / (xs[a] - xb);
             }
         }
-        out += *fa * w;
+        w[a] = wa;
+    }
+    w
+}
+
+/// `sum_a w_a f_a`, in the order of the points.
+fn combine(w: &[f64; 4], fs: &[Vec3]) -> Vec3 {
+    let mut out = Vec3::ZERO;
+    for (a, fa) in fs.iter().enumerate() {
+        out += *fa * w[a];
     }
     out
 }
@@ -80,8 +90,35 @@ pub fn split_edge(
     }
     let l = (th.pos[j + 1] - th.pos[j]).norm();
     let s = xs[j - lo] + theta * l;
-    let r_new = lagrange(&xs[..m], &ps[..m], s);
-    let u_new = lagrange(&xs[..m], &us[..m], s);
+    let wts = lagrange_weights(&xs[..m], s);
+    let r_new = combine(&wts, &ps[..m]);
+    let u_new = combine(&wts, &us[..m]);
+    // The two-step scheme's history: the same interpolation of the stencil's past
+    // (the new vertex is a material point between material points), when every
+    // vertex of the stencil has one (docs/model.md, Time stepping).
+    let past_new = if th.keeps_history() {
+        let mut pp = [Vec3::ZERO; 4];
+        let mut pu = [Vec3::ZERO; 4];
+        let mut all = true;
+        for (a, i) in (lo..=hi).enumerate() {
+            match th.prev[i] {
+                Some(p) => {
+                    pp[a] = p.pos;
+                    pu[a] = vel_override
+                        .iter()
+                        .find(|(v, _)| *v == i)
+                        .map_or(p.vel, |(_, u)| *u);
+                }
+                None => all = false,
+            }
+        }
+        all.then(|| Past {
+            pos: combine(&wts, &pp[..m]),
+            vel: combine(&wts, &pu[..m]),
+        })
+    } else {
+        None
+    };
 
     let v = th.vol[j];
     let abar = v / l;
@@ -114,6 +151,9 @@ pub fn split_edge(
     th.born.insert(j + 1, step);
     let on_belt = th.landed[j] && th.landed[j + 1];
     th.landed.insert(j + 1, on_belt);
+    if th.keeps_history() {
+        th.prev.insert(j + 1, past_new);
+    }
 }
 
 /// Nominal edge length as a function of the height `z` above the belt:

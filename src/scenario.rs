@@ -7,7 +7,7 @@ use crate::error::{
 };
 use crate::model::{CapillaryMode, Model};
 use crate::sim::start::{self, VerticalStart};
-use crate::sim::{Capture, Landing, Numerics, Simulation};
+use crate::sim::{Capture, Landing, Numerics, Scheme, Simulation};
 use crate::units::{Dimensionless, Groups, Physical};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -102,6 +102,8 @@ pub enum Twist {
 #[serde(deny_unknown_fields, default)]
 pub struct NumericsSpec {
     pub h: f64,
+    /// Time-stepping scheme (`euler` or `bdf2`).
+    pub scheme: Scheme,
     /// Emission length `l_e` (converged default 0.0025: half the paper's 0.86/172).
     pub emission_length: f64,
     /// Inflow edge length after an emission, in units of `l_e` (see `Nozzle`).
@@ -134,6 +136,7 @@ impl Default for NumericsSpec {
         let n = Numerics::default();
         NumericsSpec {
             h: n.h,
+            scheme: n.scheme,
             emission_length: 0.0025,
             top_fraction: 3.0,
             landing: n.landing,
@@ -315,6 +318,7 @@ impl Scenario {
         let n = &self.numerics;
         Numerics {
             h: n.h,
+            scheme: n.scheme,
             landing: n.landing,
             capture: n.capture,
             max_captures: n.max_captures,

@@ -16,7 +16,67 @@
 use crate::error::{Result, StitchError};
 use crate::linalg::SymBanded;
 use crate::model::{ModeSplit, Model};
+use crate::math::Vec3;
 use crate::thread::{DofMap, Geometry, Thread};
+
+/// Coefficients of a backward differentiation formula for one vertex,
+/// `a0 y^{n+1} + a1 y^n + a2 y^{n-1} = h f^{n+1}` (docs/model.md, Time stepping).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bdf {
+    pub a0: f64,
+    pub a1: f64,
+    pub a2: f64,
+}
+
+impl Bdf {
+    /// Implicit Euler (BDF1): `y^{n+1} - y^n = h f^{n+1}`.
+    pub const EULER: Bdf = Bdf {
+        a0: 1.0,
+        a1: -1.0,
+        a2: 0.0,
+    };
+
+    /// Variable-step BDF2 for the step ratio `omega = h_n / h_{n-1}`:
+    /// `a0 = (1 + 2 omega) / (1 + omega)`, `a1 = -(1 + omega)`,
+    /// `a2 = omega^2 / (1 + omega)` (3/2, -2, 1/2 at constant step).
+    pub fn bdf2(omega: f64) -> Bdf {
+        Bdf {
+            a0: (1.0 + 2.0 * omega) / (1.0 + omega),
+            a1: -(1.0 + omega),
+            a2: omega * omega / (1.0 + omega),
+        }
+    }
+
+    /// The part of `y^{n+1}` known before the step, `(-a1 y^n - a2 y^{n-1}) / a0`:
+    /// `y^{n+1} = base + (h / a0) f^{n+1}`.
+    pub fn base(&self, y: Vec3, y_prev: Vec3) -> Vec3 {
+        (y * (-self.a1) - y_prev * self.a2) * (1.0 / self.a0)
+    }
+}
+
+/// What the two-step scheme adds to the assembly of one step (docs/model.md, Time
+/// stepping): the linearised BDF2 step
+///
+/// ```text
+/// (a0 M/h + H(r~) + c K(r~)) q^{n+1} = (M/h)(-a1 u^n - a2 u^{n-1}) + F(r~) + K(r~) (r~ - r^)
+/// r^{n+1} = base + (h/a0) u^{n+1},   r^ = base + (h/a0 - c) u^n
+/// ```
+///
+/// with `r~` positions extrapolated to the end of the step (where `H` and `F` are
+/// evaluated), one [`Bdf`] per vertex, and `c = h / a0` of the common step.
+#[derive(Clone, Copy, Debug)]
+pub struct TwoStep<'a> {
+    /// `r~`, one per vertex.
+    pub geom: &'a [Vec3],
+    /// One per vertex.
+    pub coef: &'a [Bdf],
+    /// `u^{n-1}`, one per vertex (read where `a2 != 0`).
+    pub prev_vel: &'a [Vec3],
+    /// `base` of each vertex's position (see [`Bdf::base`]).
+    pub base: &'a [Vec3],
+    /// `c`, the factor of the implicit capillary stiffness.
+    pub stiffness_factor: f64,
+}
 
 /// Prescribed values of some unknowns for one step (indices from [`DofMap`]).
 #[derive(Clone, Debug, Default)]
@@ -131,6 +191,69 @@ impl Stepper {
         self.band_visc.reset(n);
         model.assemble_viscous(th, &self.geom, &mut self.band_visc);
         self.assemble_step(model, th, h, inertia);
+    }
+
+    /// [`assemble`](Self::assemble) for the two-step scheme (see [`TwoStep`]): the
+    /// geometry at `ts.geom`, the masses with each vertex's BDF coefficients.
+    pub fn assemble_two_step(
+        &mut self,
+        model: &Model,
+        th: &Thread,
+        h: f64,
+        inertia: bool,
+        ts: &TwoStep,
+    ) {
+        let d = th.dofs();
+        let n = d.len();
+        let nv = th.n_vertices();
+        assert!(
+            ts.geom.len() == nv && ts.coef.len() == nv && ts.base.len() == nv,
+            "one entry per vertex"
+        );
+        self.geom.update_at(th, ts.geom);
+        self.band_visc.reset(n);
+        model.assemble_viscous(th, &self.geom, &mut self.band_visc);
+        self.h = h;
+        self.inertia = inertia;
+        self.factor_valid = false;
+        let g = &self.geom;
+        self.band_free.copy_from(&self.band_visc);
+        let c = ts.stiffness_factor;
+        model.add_implicit_stiffness(th, g, c, &mut self.band_free);
+        model.masses(th, &mut self.mass);
+        th.pack_q(&mut self.q_old);
+        self.force.clear();
+        self.force.resize(n, 0.0);
+        model.add_external_force(th, g, &mut self.force);
+        if model.gamma != 0.0 {
+            // K (r~ - r^): the capillary force at the end of the step, linearised
+            // about r~.
+            let x: Vec<Vec3> = (0..nv)
+                .map(|i| {
+                    let b = ts.coef[i];
+                    ts.geom[i] - ts.base[i] - th.vel[i] * (h / b.a0 - c)
+                })
+                .collect();
+            model.add_implicit_stiffness_product(th, g, 1.0, &x, &mut self.force);
+        }
+        self.rhs_free.clear();
+        self.rhs_free.extend_from_slice(&self.force);
+        if inertia {
+            for i in 0..nv {
+                let b = ts.coef[i];
+                let mh = self.mass[i] / h;
+                let up = if b.a2 != 0.0 {
+                    ts.prev_vel[i]
+                } else {
+                    Vec3::ZERO
+                };
+                for k in 0..3 {
+                    let p = d.u(i, k);
+                    self.band_free.add(p, p, b.a0 * mh);
+                    self.rhs_free[p] += mh * (-b.a1 * self.q_old[p] - b.a2 * up.0[k]);
+                }
+            }
+        }
     }
 
     /// [`assemble`](Self::assemble) for a new step length `h` at the same state

@@ -117,6 +117,12 @@ impl Nozzle {
             let k = 2.0 * (abar - self.area()) / l1;
             let fluid = self.fluid_velocity();
             adapt::split_edge(th, 1, top / l1, k, &[(0, fluid), (1, fluid)], step);
+            // The exit is not a material point: the emitted vertex has no past, and
+            // a two-step scheme restarts it with one implicit Euler step
+            // (docs/model.md, Time stepping).
+            if th.keeps_history() {
+                th.prev[2] = None;
+            }
             self.emissions += 1;
             true
         } else {

@@ -126,6 +126,31 @@ impl Model {
         }
     }
 
+    /// Add `c K x` to `f`, `K` the implicitly treated part of the external
+    /// stiffness (see [`add_implicit_stiffness`](Self::add_implicit_stiffness)), `x`
+    /// one vector per vertex.
+    pub fn add_implicit_stiffness_product(
+        &self,
+        th: &Thread,
+        g: &Geometry,
+        c: f64,
+        x: &[Vec3],
+        f: &mut [f64],
+    ) {
+        if self.gamma == 0.0 {
+            return;
+        }
+        match self.capillary {
+            CapillaryMode::Explicit => {}
+            CapillaryMode::TransverseImplicit => {
+                surface_tension::add_stiffness_product(self.gamma, th, g, c, false, x, f)
+            }
+            CapillaryMode::FullImplicit => {
+                surface_tension::add_stiffness_product(self.gamma, th, g, c, true, x, f)
+            }
+        }
+    }
+
     /// Lumped vertex masses `m_i = rho (V^{i-1} + V^i) / 2`.
     pub fn masses(&self, th: &Thread, out: &mut Vec<f64>) {
         gravity::masses(self.rho, th, out);

@@ -75,3 +75,31 @@ pub fn add_stiffness(
         }
     }
 }
+
+/// Add `c K x` to `f`, `K` the stiffness of [`add_stiffness`] (transverse part only
+/// unless `full`) and `x` one vector per vertex: per edge,
+/// `c K_j (x_j - x_{j+1})` on `r_j` and its opposite on `r_{j+1}`.
+pub fn add_stiffness_product(
+    gamma: f64,
+    th: &Thread,
+    g: &Geometry,
+    c: f64,
+    full: bool,
+    x: &[crate::math::Vec3],
+    f: &mut [f64],
+) {
+    let d = th.dofs();
+    for j in 0..th.n_edges() {
+        let l = g.len[j];
+        let t = tension(gamma, th.vol[j], l);
+        let tp = if full { -0.5 * t / l } else { 0.0 };
+        let tv = g.tan[j];
+        let dx = x[j] - x[j + 1];
+        let axial = tv.dot(dx);
+        for k in 0..3 {
+            let v = c * (tp * tv.0[k] * axial + (t / l) * (dx.0[k] - tv.0[k] * axial));
+            f[d.u(j, k)] += v;
+            f[d.u(j + 1, k)] -= v;
+        }
+    }
+}

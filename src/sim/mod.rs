@@ -26,8 +26,8 @@ use crate::bc::{Belt, Nozzle};
 use crate::error::{Result, StitchError};
 use crate::math::Vec3;
 use crate::model::Model;
-use crate::stepper::{Constraints, Stepper, advance_positions};
-use crate::thread::Thread;
+use crate::stepper::{Bdf, Constraints, Stepper, TwoStep, advance_positions};
+use crate::thread::{Past, Thread};
 use serde::{Deserialize, Serialize};
 
 /// How vertices are captured by the belt.
@@ -67,6 +67,26 @@ pub enum Capture {
     /// vertex is put on the belt at the end of it (a height correction below the
     /// rejected trial's `h |u_z|`).
     Stop,
+    /// At its own crossing time: the vertex flies on the path of the solve in which
+    /// it was free (the start-of-step velocity for a predicted landing) down to the
+    /// belt, at the fraction `theta` of the step where that path crosses it, and moves
+    /// with the belt for the rest of the step. Its velocity is prescribed to the
+    /// mean that puts it at that end point, so that the landing point is second-order
+    /// accurate in `h` and several vertices can land in one step (docs/model.md, Belt).
+    Crossing,
+}
+
+/// The time-stepping scheme (docs/model.md, Time stepping).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Scheme {
+    /// Linearised implicit Euler (first order), the paper's scheme.
+    #[default]
+    Euler,
+    /// Linearised variable-step BDF2 (second order): the viscous matrix and the
+    /// forces at positions extrapolated to the end of the step, one step of
+    /// implicit Euler for a vertex without a past (the start, emitted vertices).
+    Bdf2,
 }
 
 /// Numerical parameters of a run.
@@ -75,6 +95,8 @@ pub enum Capture {
 pub struct Numerics {
     /// Time step `h` (dimensionless).
     pub h: f64,
+    /// Time-stepping scheme.
+    pub scheme: Scheme,
     /// Capture method.
     pub landing: Landing,
     /// How roll-back constrains a captured vertex.
@@ -101,6 +123,7 @@ impl Default for Numerics {
     fn default() -> Self {
         Numerics {
             h: 0.1,
+            scheme: Scheme::Euler,
             landing: Landing::RollBack,
             capture: Capture::Exact,
             max_captures: 3,
@@ -179,6 +202,27 @@ pub struct Simulation {
     cons: Constraints,
     #[serde(skip)]
     landing_h: f64,
+    /// Length of the last sub-step (the two-step scheme's step ratio; 0: none).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub h_prev: f64,
+    /// The two-step scheme's plan of the current sub-step.
+    #[serde(skip)]
+    plan: Plan,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+/// Per-vertex data of one sub-step of the two-step scheme (see
+/// [`crate::stepper::TwoStep`]).
+#[derive(Clone, Debug, Default)]
+struct Plan {
+    geom: Vec<Vec3>,
+    coef: Vec<Bdf>,
+    prev_vel: Vec<Vec3>,
+    base: Vec<Vec3>,
+    stiffness_factor: f64,
 }
 
 impl Simulation {
@@ -202,6 +246,8 @@ impl Simulation {
             stepper: Stepper::new(),
             cons: Constraints::default(),
             landing_h: 0.0,
+            h_prev: 0.0,
+            plan: Plan::default(),
         }
     }
 
@@ -256,19 +302,112 @@ impl Simulation {
         }
     }
 
-    fn constrain(&mut self, landing: &[usize]) {
+    fn two_step(&self) -> bool {
+        self.numerics.scheme == Scheme::Bdf2
+    }
+
+    /// The two-step scheme's plan for a sub-step of length `h`: each vertex's BDF
+    /// coefficients (BDF2 where it has a past and the last sub-step a length,
+    /// implicit Euler otherwise), the extrapolated positions `r~ = r^n + h u^n`
+    /// (the nozzle's and landed vertices' actual end positions) and the known part
+    /// `base` of the position update.
+    fn plan_two_step(&mut self, h: f64) {
+        let th = &self.thread;
+        let n = th.n_vertices();
+        let p = &mut self.plan;
+        p.geom.clear();
+        p.coef.clear();
+        p.prev_vel.clear();
+        p.base.clear();
+        let bdf2 = (self.h_prev > 0.0).then(|| Bdf::bdf2(h / self.h_prev));
+        for i in 0..n {
+            let (r, u) = (th.pos[i], th.vel[i]);
+            if i < 2 || th.landed[i] {
+                // Prescribed motion: the nozzle's, or the belt's.
+                let v = if i < 2 { self.nozzle.velocity } else { u };
+                let end = r + v * h;
+                p.geom.push(end);
+                p.coef.push(Bdf::EULER);
+                p.prev_vel.push(u);
+                p.base.push(end - u * h);
+                continue;
+            }
+            p.geom.push(r + u * h);
+            match (bdf2, th.prev.get(i).copied().flatten()) {
+                (Some(b), Some(Past { pos, vel })) => {
+                    p.coef.push(b);
+                    p.prev_vel.push(vel);
+                    p.base.push(b.base(r, pos));
+                }
+                _ => {
+                    p.coef.push(Bdf::EULER);
+                    p.prev_vel.push(u);
+                    p.base.push(r);
+                }
+            }
+        }
+        let a0 = bdf2.map_or(1.0, |b| b.a0);
+        p.stiffness_factor = h / a0;
+    }
+
+    /// Where vertex `i` ends the sub-step of length `h` if its velocity is `u`.
+    fn end_position(&self, i: usize, u: Vec3, h: f64) -> Vec3 {
+        if self.two_step() {
+            let b = self.plan.coef[i];
+            self.plan.base[i] + u * (h / b.a0)
+        } else {
+            self.thread.pos[i] + u * h
+        }
+    }
+
+    /// The velocity that puts vertex `i` at `target` at the end of the sub-step.
+    fn velocity_to(&self, i: usize, target: Vec3, h: f64) -> Vec3 {
+        if self.two_step() {
+            let b = self.plan.coef[i];
+            (target - self.plan.base[i]) * (b.a0 / h)
+        } else {
+            (target - self.thread.pos[i]) * (1.0 / h)
+        }
+    }
+
+    /// End point of a vertex captured at its crossing time ([`Capture::Crossing`]):
+    /// on the path from its position to `end` (where it would end the sub-step if
+    /// free) at the fraction `theta` where the path crosses the belt, then moved
+    /// with the belt for the rest of the sub-step.
+    fn crossing_target(&self, i: usize, end: Vec3, h: f64) -> Vec3 {
+        let r = self.thread.pos[i];
+        let dz = r.z() - end.z();
+        let theta = if dz > 0.0 {
+            (r.z() / dz).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let land = r + (end - r) * theta + self.belt.velocity() * ((1.0 - theta) * h);
+        Vec3::new(land.x(), land.y(), 0.0)
+    }
+
+    fn constrain(&mut self, landing: &[(usize, Vec3)]) {
         self.cons.clear();
         self.nozzle.constrain(&self.thread, &mut self.cons);
         self.belt.constrain(&self.thread, &mut self.cons);
         let d = self.thread.dofs();
         let vb = self.belt.velocity();
-        for &i in landing {
+        let h = self.landing_h;
+        for &(i, target) in landing {
             match self.numerics.capture {
                 Capture::Exact => {
-                    let uz = -self.thread.pos[i].z() / self.landing_h;
+                    let uz = if self.two_step() {
+                        self.velocity_to(i, Vec3::ZERO, h).z()
+                    } else {
+                        -self.thread.pos[i].z() / h
+                    };
                     self.cons.fixed.push((d.u(i, 2), uz));
                 }
                 Capture::Stop => self.cons.vertex(&d, i, vb),
+                Capture::Crossing => {
+                    let u = self.velocity_to(i, target, h);
+                    self.cons.vertex(&d, i, u);
+                }
             }
         }
     }
@@ -286,22 +425,38 @@ impl Simulation {
         let vel0 = self.thread.vel.clone();
         let spin0 = self.thread.spin.clone();
         let unilateral =
-            self.numerics.landing == Landing::RollBack && self.numerics.capture == Capture::Exact;
+            self.numerics.landing == Landing::RollBack && self.numerics.capture != Capture::Stop;
+        let two = self.two_step();
+        if two {
+            self.plan_two_step(h);
+        }
         let th = &self.thread;
         // Predict the landings from the velocities at the start of the step, so that
         // the first solve is usually the right one.
         // Only the lowest such vertex: its capture slows down the vertices above it.
-        let mut landing: Vec<usize> = if unilateral {
+        let mut landing: Vec<(usize, Vec3)> = if unilateral {
             (2..th.n_vertices())
                 .rev()
-                .find(|&i| !th.landed[i] && th.pos[i].z() + h * th.vel[i].z() < 0.0)
+                .find(|&i| !th.landed[i] && self.end_position(i, th.vel[i], h).z() < 0.0)
+                .map(|i| (i, self.crossing_target(i, self.end_position(i, th.vel[i], h), h)))
                 .into_iter()
                 .collect()
         } else {
             Vec::new()
         };
         let mut released: Vec<usize> = Vec::new();
-        if same_state {
+        if two {
+            let p = &self.plan;
+            let ts = TwoStep {
+                geom: &p.geom,
+                coef: &p.coef,
+                prev_vel: &p.prev_vel,
+                base: &p.base,
+                stiffness_factor: p.stiffness_factor,
+            };
+            self.stepper
+                .assemble_two_step(&self.model, &self.thread, h, self.inertia, &ts);
+        } else if same_state {
             self.stepper.reassemble(&self.model, &self.thread, h);
         } else {
             self.stepper
@@ -320,16 +475,19 @@ impl Simulation {
             let d = th.dofs();
             // Unilateral contact: a capture the belt would have to pull down (the
             // vertex would not reach the belt without it) is released, once.
-            let (keep, release): (Vec<usize>, Vec<usize>) = if unilateral {
-                landing.iter().partition(|&&i| {
+            let (keep, release): (Vec<(usize, Vec3)>, Vec<(usize, Vec3)>) = if unilateral {
+                landing.iter().partition(|&&(i, _)| {
                     released.contains(&i) || self.stepper.reaction(d.u(i, 2)) >= 0.0
                 })
             } else {
                 (landing.clone(), Vec::new())
             };
-            let new: Vec<usize> = (2..th.n_vertices())
-                .filter(|&i| !th.landed[i] && !landing.contains(&i))
-                .filter(|&i| th.pos[i].z() + h * th.vel[i].z() < 0.0)
+            let new: Vec<(usize, Vec3)> = (2..th.n_vertices())
+                .filter(|&i| !th.landed[i] && !landing.iter().any(|&(j, _)| j == i))
+                .filter_map(|i| {
+                    let end = self.end_position(i, th.vel[i], h);
+                    (end.z() < 0.0).then(|| (i, self.crossing_target(i, end, h)))
+                })
                 .collect();
             if new.is_empty() && release.is_empty() {
                 break;
@@ -344,16 +502,23 @@ impl Simulation {
                 self.advance(0.5 * h, depth + 1, true, rep)?;
                 return self.advance(0.5 * h, depth + 1, false, rep);
             }
-            released.extend(release);
+            released.extend(release.iter().map(|&(i, _)| i));
             landing = keep;
             landing.extend(new);
         }
-        self.finish_substep(h, &landing, rep)
+        self.finish_substep(h, &landing, &vel0, rep)
     }
 
-    fn finish_substep(&mut self, h: f64, landing: &[usize], rep: &mut StepReport) -> Result<()> {
+    fn finish_substep(
+        &mut self,
+        h: f64,
+        landing: &[(usize, Vec3)],
+        vel0: &[Vec3],
+        rep: &mut StepReport,
+    ) -> Result<()> {
         self.substep += 1;
         rep.substeps += 1;
+        let two = self.two_step();
         let th = &mut self.thread;
         let n = th.n_vertices();
         for i in 2..n {
@@ -364,9 +529,31 @@ impl Simulation {
                 });
             }
         }
-        advance_positions(th, h, 2..n);
-        for &i in landing {
-            th.pos[i] = Vec3::new(th.pos[i].x(), th.pos[i].y(), 0.0);
+        if two {
+            // The past of every vertex is its state at the start of this sub-step.
+            th.prev.clear();
+            th.prev
+                .extend(th.pos.iter().zip(vel0).map(|(&pos, &vel)| Some(Past { pos, vel })));
+            let p = &self.plan;
+            for i in 2..n {
+                th.pos[i] = if th.landed[i] {
+                    th.pos[i] + th.vel[i] * h
+                } else {
+                    p.base[i] + th.vel[i] * (h / p.coef[i].a0)
+                };
+            }
+            self.h_prev = h;
+        } else {
+            advance_positions(th, h, 2..n);
+        }
+        let vb = self.belt.velocity();
+        for &(i, target) in landing {
+            if self.numerics.capture == Capture::Crossing {
+                th.pos[i] = target;
+                th.vel[i] = vb;
+            } else {
+                th.pos[i] = Vec3::new(th.pos[i].x(), th.pos[i].y(), 0.0);
+            }
             th.landed[i] = true;
             rep.captures += 1;
         }

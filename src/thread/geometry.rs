@@ -32,14 +32,22 @@ impl Geometry {
 
     /// Recompute in place (reusing the buffers).
     pub fn update(&mut self, th: &Thread) {
+        self.update_at(th, &th.pos);
+    }
+
+    /// Recompute in place for the volumes of `th` placed at the positions `pos`
+    /// (one per vertex; the two-step scheme evaluates the geometry at positions
+    /// extrapolated to the end of the step).
+    pub fn update_at(&mut self, th: &Thread, pos: &[Vec3]) {
         let n = th.n_vertices();
         let ne = th.n_edges();
+        assert_eq!(pos.len(), n, "one position per vertex");
         self.len.clear();
         self.tan.clear();
         self.area.clear();
         self.inertia.clear();
         for j in 0..ne {
-            let e = th.pos[j + 1] - th.pos[j];
+            let e = pos[j + 1] - pos[j];
             let l = e.norm();
             self.len.push(l);
             self.tan.push(e * (1.0 / l));

@@ -5,4 +5,4 @@ pub mod geometry;
 pub mod state;
 
 pub use geometry::Geometry;
-pub use state::{DofMap, Thread};
+pub use state::{DofMap, Past, Thread};

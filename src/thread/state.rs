@@ -74,6 +74,18 @@ pub struct Thread {
     /// Whether each vertex has landed on the belt (it then sticks to it).
     #[serde(default)]
     pub landed: Vec<bool>,
+    /// Each vertex's position and velocity one step back, for the two-step scheme
+    /// (docs/model.md, Time stepping): `None` for a vertex without a past (just
+    /// emitted, or the first step); empty when no history is kept (one-step scheme).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub prev: Vec<Option<Past>>,
+}
+
+/// A vertex's state one step back.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Past {
+    pub pos: Vec3,
+    pub vel: Vec3,
 }
 
 impl Thread {
@@ -93,6 +105,7 @@ impl Thread {
             spin: vec![0.0; n.saturating_sub(1)],
             born: vec![0; n.saturating_sub(1)],
             landed: vec![false; n],
+            prev: Vec::new(),
             vol,
             lag,
             pos,
@@ -125,6 +138,9 @@ impl Thread {
         self.vel.remove(i);
         self.lag.remove(i);
         self.landed.remove(i);
+        if !self.prev.is_empty() {
+            self.prev.remove(i);
+        }
     }
 
     /// Drop the vertices after index `last` (and their edges); returns the volume
@@ -135,6 +151,7 @@ impl Thread {
         self.vel.truncate(last + 1);
         self.lag.truncate(last + 1);
         self.landed.truncate(last + 1);
+        self.prev.truncate(last + 1);
         self.vol.truncate(last);
         self.spin.truncate(last);
         self.born.truncate(last);
@@ -172,8 +189,20 @@ impl Thread {
         }
     }
 
+    /// Whether a history is kept (the two-step scheme).
+    pub fn keeps_history(&self) -> bool {
+        !self.prev.is_empty()
+    }
+
     /// Check that every stored number is finite and every volume positive.
     pub fn check(&self) -> std::result::Result<(), String> {
+        if !self.prev.is_empty() && self.prev.len() != self.pos.len() {
+            return Err(format!(
+                "history of {} vertices for {}",
+                self.prev.len(),
+                self.pos.len()
+            ));
+        }
         for (i, (p, u)) in self.pos.iter().zip(&self.vel).enumerate() {
             if !p.is_finite() || !u.is_finite() {
                 return Err(format!("non-finite position or velocity at vertex {i}"));
