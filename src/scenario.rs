@@ -116,6 +116,9 @@ pub struct NumericsSpec {
     pub capture: Capture,
     pub max_captures: usize,
     pub max_halvings: u32,
+    /// Sub-steps per step from the landing rate (`sim::Numerics`); 0: none.
+    pub landings_per_substep: f64,
+    pub max_substeps: u32,
     /// Nominal edge length far from the belt (0: twice the emission length).
     pub l_far: f64,
     /// Nominal edge length at the belt.
@@ -143,6 +146,8 @@ impl Default for NumericsSpec {
             capture: n.capture,
             max_captures: n.max_captures,
             max_halvings: n.max_halvings,
+            landings_per_substep: n.landings_per_substep,
+            max_substeps: n.max_substeps,
             l_far: 0.0,
             l_near: n.refine.l_near,
             decay: n.refine.decay,
@@ -285,6 +290,13 @@ impl Scenario {
         positive("numerics.contact_height", n.contact_height)?;
         positive("numerics.max_speed", n.max_speed)?;
         non_negative("numerics.jitter", n.jitter)?;
+        non_negative("numerics.landings_per_substep", n.landings_per_substep)?;
+        if n.max_substeps == 0 {
+            return Err(StitchError::invalid(
+                "numerics.max_substeps",
+                "must be at least 1",
+            ));
+        }
         if n.max_captures == 0 {
             return Err(StitchError::invalid(
                 "numerics.max_captures",
@@ -323,6 +335,8 @@ impl Scenario {
             capture: n.capture,
             max_captures: n.max_captures,
             max_halvings: n.max_halvings,
+            landings_per_substep: n.landings_per_substep,
+            max_substeps: n.max_substeps,
             refine: RefineProfile {
                 l_far: if n.l_far > 0.0 {
                     n.l_far

@@ -139,6 +139,9 @@ pub struct Stepper {
     /// Whether `band` holds the factor of the last solve since `assemble`, and the
     /// (sorted) unknowns it prescribed.
     factor_valid: bool,
+    /// Whether `band_free` holds the assembled matrix (false after
+    /// [`solve_velocities_final`](Stepper::solve_velocities_final) factored it).
+    free_valid: bool,
     factor_ps: Vec<usize>,
     pub geom: Geometry,
 }
@@ -158,6 +161,7 @@ impl Default for Stepper {
             mass: Vec::new(),
             free: Vec::new(),
             factor_valid: false,
+            free_valid: false,
             factor_ps: Vec::new(),
             geom: Geometry::default(),
         }
@@ -211,13 +215,16 @@ impl Stepper {
             "one entry per vertex"
         );
         self.geom.update_at(th, ts.geom);
-        self.band_visc.reset(n);
-        model.assemble_viscous(th, &self.geom, &mut self.band_visc);
+        // The viscous matrix goes straight into the step matrix: a two-step sub-step
+        // is never re-assembled for another `h` at the same state.
+        self.band_visc.reset(0);
+        self.band_free.reset(n);
+        model.assemble_viscous(th, &self.geom, &mut self.band_free);
         self.h = h;
         self.inertia = inertia;
         self.factor_valid = false;
+        self.free_valid = true;
         let g = &self.geom;
-        self.band_free.copy_from(&self.band_visc);
         let c = ts.stiffness_factor;
         model.add_implicit_stiffness(th, g, c, &mut self.band_free);
         model.masses(th, &mut self.mass);
@@ -276,6 +283,7 @@ impl Stepper {
         self.h = h;
         self.inertia = inertia;
         self.factor_valid = false;
+        self.free_valid = true;
         let g = &self.geom;
         self.band_free.copy_from(&self.band_visc);
         model.add_implicit_stiffness(th, g, h, &mut self.band_free);
@@ -320,6 +328,7 @@ impl Stepper {
             n,
             "solve_assembled on a thread that changed since assemble"
         );
+        assert!(self.free_valid, "solve after solve_velocities_final");
         // Roll-back re-solves the same matrix with a few more (or other) prescribed
         // unknowns near the belt end. Prescribing `p` changes rows `p..` only, and row
         // `i` of the Cholesky factor depends only on rows `0..=i`: the factor rows
@@ -365,6 +374,54 @@ impl Stepper {
         self.band.factor_from(r)?;
         self.factor_valid = true;
         self.factor_ps = ps;
+        self.band.solve_in_place(&mut self.rhs);
+        if self.rhs.iter().any(|v| !v.is_finite()) {
+            return Err(StitchError::StepFailed {
+                time: f64::NAN,
+                cause: "non-finite velocity after the linear solve".into(),
+            });
+        }
+        th.unpack_q(&self.rhs);
+        Ok(())
+    }
+
+    /// [`solve_velocities`](Self::solve_velocities) for the last solve of an
+    /// assembly (no roll-back will follow): the assembled matrix is constrained and
+    /// factored in place, without a copy. The same velocities, bit for bit; the
+    /// assembled system is then gone ([`reaction`](Self::reaction) and further
+    /// solves need a new assembly).
+    pub fn solve_velocities_final(&mut self, th: &mut Thread, cons: &Constraints) -> Result<()> {
+        let d = th.dofs();
+        let n = d.len();
+        assert_eq!(
+            self.rhs_free.len(),
+            n,
+            "solve_assembled on a thread that changed since assemble"
+        );
+        assert!(self.free_valid, "solve after solve_velocities_final");
+        self.free_valid = false;
+        self.factor_valid = false;
+        std::mem::swap(&mut self.band, &mut self.band_free);
+        self.rhs.clone_from(&self.rhs_free);
+        self.free.clear();
+        self.free.resize(n, true);
+        let w = DofMap::BANDWIDTH;
+        for &(p, v) in &cons.fixed {
+            // Move `A[:, p] v` to the free rows' right-hand side before row and
+            // column `p` are cleared (the entries of free rows are still those of the
+            // unconstrained matrix).
+            if self.free[p] {
+                for i in p.saturating_sub(w)..=(p + w).min(n - 1) {
+                    if i != p && self.free[i] {
+                        self.rhs[i] -= self.band.get(i, p) * v;
+                    }
+                }
+            }
+            self.band.prescribe_rows(p, 0);
+            self.rhs[p] = v;
+            self.free[p] = false;
+        }
+        self.band.factor_from(0)?;
         self.band.solve_in_place(&mut self.rhs);
         if self.rhs.iter().any(|v| !v.is_finite()) {
             return Err(StitchError::StepFailed {
@@ -423,6 +480,7 @@ impl Stepper {
     /// positive means the constraint pushes the vertex up: released alone, the
     /// vertex would move further down than prescribed.
     pub fn reaction(&self, p: usize) -> f64 {
+        assert!(self.free_valid, "reaction after solve_velocities_final");
         let q = &self.rhs;
         let w = DofMap::BANDWIDTH;
         let (lo, hi) = (p.saturating_sub(w), (p + w).min(q.len() - 1));

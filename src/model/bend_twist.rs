@@ -16,7 +16,7 @@
 
 use super::rates::bend_twist_rates;
 use crate::linalg::SymBanded;
-use crate::math::skew;
+use crate::math::{Vec3, skew};
 use crate::thread::{Geometry, Thread};
 
 /// `(D_bending, D_twisting)` from the rates.
@@ -62,50 +62,23 @@ pub fn density(
 }
 
 /// Add the bending/twisting matrix into `band`.
+///
+/// The block `J^T K J` is formed in closed form: with `K = cb + (ctw - cb) tau tau^T`
+/// it is `cb J^T J + (ctw - cb) r r^T`, `r = J^T tau`, and the 3x3 blocks of
+/// `J^T J` follow from `skew(a)^T skew(b) = (a.b) 1 - b a^T` (so that
+/// `S_a^T S_a = (1 - t_a t_a^T) / l_a^2`, `S_a^T S_b = (c 1 - t_b t_a^T) / (l_a l_b)`,
+/// `c = t_a.t_b`) and `skew(t)^T v = v x t` (so that `S_a^T t_a = 0`,
+/// `S_b^T t_a = (t_a x t_b) / l_b`). [`block_from_jacobian`] is the direct product,
+/// the test oracle.
 pub fn assemble(mu: f64, ct: f64, eps: f64, th: &Thread, g: &Geometry, band: &mut SymBanded) {
     let d = th.dofs();
-    let mut jac = [[0.0f64; 11]; 3];
-    let mut kj = [[0.0f64; 11]; 3];
     let mut blk = [0.0f64; 121];
     for i in 1..th.n_vertices().saturating_sub(1) {
-        let (ta, tb) = (g.tan[i - 1], g.tan[i]);
-        let sa = skew(ta);
-        let sb = skew(tb);
-        let (ila, ilb) = (1.0 / g.len[i - 1], 1.0 / g.len[i]);
-        for r in 0..3 {
-            for c in 0..3 {
-                let a = sa[r][c] * ila;
-                let b = sb[r][c] * ilb;
-                jac[r][c] = a;
-                jac[r][4 + c] = -a - b;
-                jac[r][8 + c] = b;
-            }
-            jac[r][3] = -ta.0[r];
-            jac[r][7] = tb.0[r];
-        }
         let tau = g.vtan[i];
         let ib = g.ibar(i);
         let cb = 3.0 * mu * ib / g.vor[i];
         let ctw = 2.0 * mu * ct * ib / g.vor[i];
-        // K = cb (1 - tau tau^T) + ctw tau tau^T
-        let mut k = [[0.0; 3]; 3];
-        for r in 0..3 {
-            for c in 0..3 {
-                let tt = tau.0[r] * tau.0[c];
-                k[r][c] = (ctw - cb) * tt + if r == c { cb } else { 0.0 };
-            }
-        }
-        for r in 0..3 {
-            for c in 0..11 {
-                kj[r][c] = k[r][0] * jac[0][c] + k[r][1] * jac[1][c] + k[r][2] * jac[2][c];
-            }
-        }
-        for a in 0..11 {
-            for b in 0..=a {
-                blk[a * 11 + b] =
-                    jac[0][a] * kj[0][b] + jac[1][a] * kj[1][b] + jac[2][a] * kj[2][b];
-            }
-        }
+        closed_form_block(g.tan[i - 1], g.tan[i], g.len[i - 1], g.len[i], tau, cb, ctw, &mut blk);
         band.add_block(d.stencil(i), 11, &blk);
         if eps != 0.0 {
             let c = eps * 2.0 * mu * ib / g.vor[i];
@@ -114,5 +87,164 @@ pub fn assemble(mu: f64, ct: f64, eps: f64, th: &Thread, g: &Geometry, band: &mu
             band.add(wb, wb, c);
             band.add(wb, wa, -c);
         }
+    }
+}
+
+/// The lower triangle of the 11x11 block `J^T K J` of one interior vertex (row-major
+/// into `blk`), in closed form (see [`assemble`]): `t_a, t_b` the tangents of the
+/// edges before and after it, `l_a, l_b` their lengths, `tau` the vertex tangent,
+/// `K = cb (1 - tau tau^T) + ctw tau tau^T`. Entries above the diagonal are
+/// scratch.
+pub fn closed_form_block(
+    ta: Vec3,
+    tb: Vec3,
+    la: f64,
+    lb: f64,
+    tau: Vec3,
+    cb: f64,
+    ctw: f64,
+    blk: &mut [f64; 121],
+) {
+    let (ila, ilb) = (1.0 / la, 1.0 / lb);
+    let c = ta.dot(tb);
+    let x = ta.cross(tb);
+    // 3x3 blocks of J^T J.
+    let mut aa = [[0.0; 3]; 3];
+    let mut bb = [[0.0; 3]; 3];
+    let mut ab = [[0.0; 3]; 3]; // S_a^T S_b
+    let (qa, qb, qab) = (ila * ila, ilb * ilb, ila * ilb);
+    for r in 0..3 {
+        for s in 0..3 {
+            let del = if r == s { 1.0 } else { 0.0 };
+            aa[r][s] = (del - ta.0[r] * ta.0[s]) * qa;
+            bb[r][s] = (del - tb.0[r] * tb.0[s]) * qb;
+            ab[r][s] = (c * del - tb.0[r] * ta.0[s]) * qab;
+        }
+    }
+    // r = J^T tau.
+    let ra = tau.cross(ta) * ila;
+    let rb = tau.cross(tb) * ilb;
+    let mut rv = [0.0; 11];
+    for k in 0..3 {
+        rv[k] = ra.0[k];
+        rv[4 + k] = -ra.0[k] - rb.0[k];
+        rv[8 + k] = rb.0[k];
+    }
+    rv[3] = -ta.dot(tau);
+    rv[7] = tb.dot(tau);
+    let xa = x * ila;
+    let xb = x * ilb;
+    // The rank-one part over the whole square (fixed bounds: vectorised), then
+    // `cb G`, `G = J^T J`, added on its non-zero lower entries. The blocks (rows,
+    // columns) of u_{i-1}, w^{i-1}, u_i, w^i, u_{i+1} are 0..3, 3, 4..7, 7, 8..11;
+    // rows 3 (w^{i-1}) against u_{i-1} and 8..11 against 7 (w^i) vanish.
+    let k = ctw - cb;
+    for a in 0..11 {
+        let ka = k * rv[a];
+        for b in 0..11 {
+            blk[a * 11 + b] = ka * rv[b];
+        }
+    }
+    for r in 0..3 {
+        for s in 0..3 {
+            // ab[s][r] = (S_b^T S_a)[r][s].
+            let ba = ab[s][r];
+            if s <= r {
+                blk[r * 11 + s] += cb * aa[r][s];
+                blk[(4 + r) * 11 + 4 + s] += cb * (aa[r][s] + ab[r][s] + ba + bb[r][s]);
+                blk[(8 + r) * 11 + 8 + s] += cb * bb[r][s];
+            }
+            blk[(4 + r) * 11 + s] += cb * (-aa[r][s] - ba);
+            blk[(8 + r) * 11 + s] += cb * ba;
+            blk[(8 + r) * 11 + 4 + s] += cb * (-ba - bb[r][s]);
+        }
+        blk[(4 + r) * 11 + 3] += cb * xb.0[r];
+        blk[7 * 11 + r] += cb * -xa.0[r];
+        blk[7 * 11 + 4 + r] += cb * xa.0[r];
+        blk[(8 + r) * 11 + 3] += cb * -xb.0[r];
+    }
+    blk[3 * 11 + 3] += cb;
+    blk[7 * 11 + 3] += cb * -c;
+    blk[7 * 11 + 7] += cb;
+}
+
+/// The lower triangle of `J^T K J` by direct products of the 3x11 Jacobian of the
+/// angular velocity (the definition; the oracle of [`closed_form_block`]).
+pub fn block_from_jacobian(
+    ta: Vec3,
+    tb: Vec3,
+    la: f64,
+    lb: f64,
+    tau: Vec3,
+    cb: f64,
+    ctw: f64,
+    blk: &mut [f64; 121],
+) {
+    let mut jac = [[0.0f64; 11]; 3];
+    let mut kj = [[0.0f64; 11]; 3];
+    let sa = skew(ta);
+    let sb = skew(tb);
+    let (ila, ilb) = (1.0 / la, 1.0 / lb);
+    for r in 0..3 {
+        for c in 0..3 {
+            let a = sa[r][c] * ila;
+            let b = sb[r][c] * ilb;
+            jac[r][c] = a;
+            jac[r][4 + c] = -a - b;
+            jac[r][8 + c] = b;
+        }
+        jac[r][3] = -ta.0[r];
+        jac[r][7] = tb.0[r];
+    }
+    let mut k = [[0.0; 3]; 3];
+    for r in 0..3 {
+        for c in 0..3 {
+            let tt = tau.0[r] * tau.0[c];
+            k[r][c] = (ctw - cb) * tt + if r == c { cb } else { 0.0 };
+        }
+    }
+    for r in 0..3 {
+        for c in 0..11 {
+            kj[r][c] = k[r][0] * jac[0][c] + k[r][1] * jac[1][c] + k[r][2] * jac[2][c];
+        }
+    }
+    for a in 0..11 {
+        for b in 0..=a {
+            blk[a * 11 + b] = jac[0][a] * kj[0][b] + jac[1][a] * kj[1][b] + jac[2][a] * kj[2][b];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed form equals the direct product `J^T K J` to rounding, on random
+    /// geometries (unit tangents at any angle, lengths over two decades).
+    #[test]
+    fn closed_form_block_matches_the_jacobian_product() {
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut worst: f64 = 0.0;
+        for _ in 0..200 {
+            let ta = Vec3::new(rnd(), rnd(), rnd()).normalized();
+            let tb = Vec3::new(rnd(), rnd(), rnd()).normalized();
+            let tau = (ta + tb).normalized();
+            let (la, lb) = (10f64.powf(rnd() - 2.0), 10f64.powf(rnd() - 2.0));
+            let (cb, ctw) = (0.5 + rnd().abs(), 1e-3 * (1.0 + rnd()));
+            let (mut x, mut y) = ([0.0; 121], [0.0; 121]);
+            closed_form_block(ta, tb, la, lb, tau, cb, ctw, &mut x);
+            block_from_jacobian(ta, tb, la, lb, tau, cb, ctw, &mut y);
+            let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for a in 0..11 {
+                for b in 0..=a {
+                    worst = worst.max((x[a * 11 + b] - y[a * 11 + b]).abs() / scale);
+                }
+            }
+        }
+        assert!(worst < 1e-14, "largest difference {worst:e} of the block's scale");
     }
 }

@@ -105,6 +105,12 @@ pub struct Numerics {
     pub max_captures: usize,
     /// Most successive halvings of one step.
     pub max_halvings: u32,
+    /// Sub-steps per step: as many equal sub-steps as keep the belt's landing rate
+    /// (a running mean of the captures) at most this many vertices per sub-step;
+    /// 0: the step is not divided (but for roll-back halvings).
+    pub landings_per_substep: f64,
+    /// Most sub-steps per step.
+    pub max_substeps: u32,
     /// Nominal edge lengths against height (a scenario's default `l_far` is twice
     /// its emission length).
     pub refine: RefineProfile,
@@ -128,6 +134,8 @@ impl Default for Numerics {
             capture: Capture::Exact,
             max_captures: 3,
             max_halvings: 5,
+            landings_per_substep: 0.0,
+            max_substeps: 16,
             refine: RefineProfile {
                 l_far: 0.01,
                 l_near: 0.005,
@@ -202,6 +210,13 @@ pub struct Simulation {
     cons: Constraints,
     #[serde(skip)]
     landing_h: f64,
+    /// Running mean of the landing rate (captures per unit time), which sets the
+    /// sub-steps of a step (see [`Numerics::landings_per_substep`]).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub landing_rate: f64,
+    /// Sub-steps of the last step.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub last_substeps: u32,
     /// Length of the last sub-step (the two-step scheme's step ratio; 0: none).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub h_prev: f64,
@@ -212,6 +227,14 @@ pub struct Simulation {
 
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
+}
+
+fn one() -> u32 {
+    1
+}
+
+fn is_one(v: &u32) -> bool {
+    *v == 1
 }
 
 /// Per-vertex data of one sub-step of the two-step scheme (see
@@ -247,6 +270,8 @@ impl Simulation {
             cons: Constraints::default(),
             landing_h: 0.0,
             h_prev: 0.0,
+            landing_rate: 0.0,
+            last_substeps: 1,
             plan: Plan::default(),
         }
     }
@@ -278,7 +303,23 @@ impl Simulation {
             .map(|i| (th.lag[i], th.vel[i]))
             .collect();
         let h = self.numerics.h;
-        self.advance(h, 0, false, &mut rep)?;
+        let m = self.substeps_due();
+        if m == 1 {
+            self.advance(h, 0, false, &mut rep)?;
+        } else {
+            let t0 = self.time;
+            for _ in 0..m {
+                self.advance(h / m as f64, 0, false, &mut rep)?;
+            }
+            self.time = t0 + h;
+        }
+        self.last_substeps = m;
+        if self.numerics.landings_per_substep > 0.0 {
+            // Running mean of the landing rate (captures per unit time) over about
+            // five steps.
+            let rate = rep.captures as f64 / h;
+            self.landing_rate += 0.2 * (rate - self.landing_rate);
+        }
         let th = &self.thread;
         for (lag, u0) in low {
             if let Some(i) = th.lag.iter().rposition(|&l| l == lag)
@@ -293,6 +334,22 @@ impl Simulation {
         rep.time = self.time;
         rep.vertices = self.thread.n_vertices();
         Ok(rep)
+    }
+
+    /// Sub-steps of the coming step: enough to keep the running landing rate at
+    /// most `landings_per_substep` captures per sub-step, at most `max_substeps`,
+    /// and at least half those of the last step (the two-step scheme's step ratio
+    /// stays at most 2); one when `landings_per_substep` is 0.
+    fn substeps_due(&self) -> u32 {
+        let n = &self.numerics;
+        if n.landings_per_substep <= 0.0 {
+            return 1;
+        }
+        let cap = n.max_substeps.max(1);
+        let want = (self.landing_rate * n.h / n.landings_per_substep)
+            .ceil()
+            .clamp(1.0, cap as f64) as u32;
+        want.max(self.last_substeps.div_ceil(2)).min(cap)
     }
 
     fn fail(&self, cause: impl Into<String>) -> StitchError {
@@ -464,13 +521,17 @@ impl Simulation {
         }
         loop {
             self.constrain(&landing);
+            if self.numerics.landing == Landing::Project {
+                // No roll-back: the assembled matrix is factored in place.
+                self.stepper
+                    .solve_velocities_final(&mut self.thread, &self.cons)
+                    .map_err(|e| self.fail(e.to_string()))?;
+                break;
+            }
             // A roll-back changes only the constraints: the assembled system is reused.
             self.stepper
                 .solve_velocities(&mut self.thread, &self.cons)
                 .map_err(|e| self.fail(e.to_string()))?;
-            if self.numerics.landing == Landing::Project {
-                break;
-            }
             let th = &self.thread;
             let d = th.dofs();
             // Unilateral contact: a capture the belt would have to pull down (the
