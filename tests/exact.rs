@@ -342,3 +342,87 @@ fn print_twist_factor_sweep() {
         println!("ct={ct:e} diff to 1e-6: {d:e}");
     }
 }
+
+/// One viscous edge stretched by its own inertia: the nozzle (no flow) holds its
+/// upper end, the lower vertex (mass `m = rho V / 2`, the lumped half of the edge)
+/// moves down at `v`, and stretching alone acts (`D = 3 mu V s^2 / 2`,
+/// `s = v / l`, no gravity): `m dv/dt = -3 mu V v / l^2`, `dl/dt = v`. With
+/// `c = 6 mu / rho`: `v = a + c / l`, `a = v0 - c / l0`, and
+/// `t(l) = [l / a - (c / a^2) ln(a l + c)]` from `l0` to `l`.
+fn stretched_edge(scheme: stitch::sim::Scheme, steps: usize, t_end: f64) -> (f64, f64) {
+    use stitch::adapt::RefineProfile;
+    use stitch::bc::Belt;
+    use stitch::sim::{Landing, Numerics, Simulation};
+    let nozzle = Nozzle {
+        exit: Vec3::new(0.0, 0.0, 10.0),
+        emission_length: 100.0,
+        ..clamp()
+    };
+    let (l0, v0) = (1.0, 10.0);
+    let mut th = Thread::from_polyline(
+        vec![nozzle.top(), nozzle.exit, nozzle.exit - Vec3::EZ * l0],
+        0.01,
+    );
+    th.vel[2] = -Vec3::EZ * v0;
+    let model = Model {
+        gravity: Vec3::ZERO,
+        ..Model::default()
+    };
+    let numerics = Numerics {
+        h: t_end / steps as f64,
+        scheme,
+        landing: Landing::Project,
+        landings_per_substep: 0.0,
+        refine: RefineProfile::uniform(1e9),
+        ..Numerics::default()
+    };
+    let mut sim = Simulation::new(model, nozzle, Belt::new(0.0), th, numerics);
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    let l = sim.thread.pos[1].z() - sim.thread.pos[2].z();
+    (l, -sim.thread.vel[2].z())
+}
+
+/// The exact length and speed of [`stretched_edge`] at `t_end` (Newton on `t(l)`).
+fn stretched_edge_exact(t_end: f64) -> (f64, f64) {
+    let (l0, v0, c) = (1.0, 10.0, 6.0);
+    let a = v0 - c / l0;
+    let t_of = |l: f64| (l - l0) / a - (c / (a * a)) * ((a * l + c) / (a * l0 + c)).ln();
+    let mut l = l0 + v0 * t_end;
+    for _ in 0..50 {
+        l -= (t_of(l) - t_end) * (a + c / l);
+    }
+    (l, a + c / l)
+}
+
+/// The time order of the schemes on an exactly solvable nonlinear problem (the
+/// viscous matrix depends on the geometry, inertia and the position update all
+/// act): errors of the length and speed at t = 0.3 for 30 to 240 steps fall by 2
+/// per halving with implicit Euler and by 4 with BDF2 (its first step is implicit
+/// Euler). MEASURED: length error ratios 1.98–2.00 (Euler) and 3.73–3.95 (BDF2);
+/// at 240 steps the length errors are 2.6e-3 and 6.5e-5 (asserted 20x apart).
+#[test]
+fn bdf2_is_second_order_and_euler_first_order() {
+    use stitch::sim::Scheme;
+    let t_end = 0.3;
+    let (le, ve) = stretched_edge_exact(t_end);
+    for (scheme, lo, hi) in [(Scheme::Euler, 1.8, 2.2), (Scheme::Bdf2, 3.6, 4.4)] {
+        let errs: Vec<(f64, f64)> = [15usize, 30, 60, 120, 240]
+            .iter()
+            .map(|&n| {
+                let (l, v) = stretched_edge(scheme, n, t_end);
+                ((l - le).abs() / le, (v - ve).abs() / ve)
+            })
+            .collect();
+        eprintln!("{scheme:?}: relative errors (length, speed) {errs:?}");
+        for w in errs.windows(2).skip(1) {
+            let (rl, rv) = (w[0].0 / w[1].0, w[0].1 / w[1].1);
+            assert!(lo < rl && rl < hi, "{scheme:?}: length error ratio {rl}");
+            assert!(lo < rv && rv < hi, "{scheme:?}: speed error ratio {rv}");
+        }
+    }
+    let euler = stretched_edge(Scheme::Euler, 240, t_end).0;
+    let bdf2 = stretched_edge(Scheme::Bdf2, 240, t_end).0;
+    assert!((bdf2 - le).abs() * 20.0 < (euler - le).abs());
+}

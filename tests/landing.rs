@@ -4,27 +4,38 @@
 
 mod common;
 
-use common::{advance, scenario};
+use common::{advance, scenario, scenario_with};
 use stitch::analysis::coil;
 use stitch::scenario::Scenario;
 
 /// Largest acceleration of the lowest free vertices ([`StepReport`]
-/// `max_low_acceleration`) over 1000 steps of steady coiling at H = 0.86, h = 0.1,
-/// after 700 time units: (median, max) over the steps.
+/// `max_low_acceleration`) over 100 time units of steady coiling at H = 0.86 after
+/// 700 time units, with the extra `[numerics]` lines `numerics`: (median, max) over
+/// the steps.
 ///
 /// [`StepReport`]: stitch::sim::StepReport
-fn landing_accelerations(landing: &str) -> (f64, f64) {
-    let mut sim = scenario(0.86, landing, 1.0).build().unwrap();
+fn landing_accelerations_with(numerics: &str) -> (f64, f64) {
+    let mut sim = scenario_with(0.86, numerics, 1.0).build().unwrap();
     advance(&mut sim, 700.0);
-    let mut a: Vec<f64> = (0..1000)
+    let n = (100.0 / sim.numerics.h).round() as usize;
+    let mut a: Vec<f64> = (0..n)
         .map(|_| sim.step().unwrap().max_low_acceleration)
         .collect();
     a.sort_by(|p, q| p.partial_cmp(q).unwrap());
-    (a[500], a[999])
+    (a[n / 2], a[n - 1])
 }
 
-/// Issue 3: the acceleration of the lowest free vertices has no spikes with
-/// roll-back, the largest peak at least 10x smaller than with projection.
+/// [`landing_accelerations_with`] for a landing method under the implicit Euler
+/// scheme of 0.2, one sub-step per step (h = 0.1).
+fn landing_accelerations(landing: &str) -> (f64, f64) {
+    landing_accelerations_with(&format!(
+        "scheme = \"euler\"\nlandings_per_substep = 0\nlanding = \"{landing}\""
+    ))
+}
+
+/// Issue 3, under the implicit Euler scheme of 0.2: the acceleration of the lowest
+/// free vertices has no spikes with roll-back, the largest peak at least 10x smaller
+/// than with projection.
 ///
 /// What is measured: the fluid landing in steady coiling really decelerates, at
 /// about U^2 kappa ~ 0.05 (the speed at which the contact sweeps the thread times
@@ -34,12 +45,13 @@ fn landing_accelerations(landing: &str) -> (f64, f64) {
 /// quantised, ~0.03 per vertex landed in that step. The median over the steps is
 /// that steady level (0.024 to 0.038 with every method); a spike is the excess of
 /// an acceleration over it, and the peak is max minus median. MEASURED at h = 0.1
-/// (`print_landing_spikes_of_every_method`): projection 0.336 minus 0.024 = 0.312;
-/// roll-back (the default, which captures only the vertices the belt must push up,
-/// about one every step) 0.041 minus 0.031 = 0.0098 (32x); greedy roll-back
-/// (`landing = "roll_back_greedy"`, which captures every vertex the trial solve
-/// sends below the belt, in bursts of 2 or 3 every other step) 0.099 minus 0.038
-/// = 0.061 (5.1x). On the raw maxima the ratios are 8.2x and 3.4x.
+/// (`print_landing_spikes_of_every_method`): projection 0.313 minus 0.025 = 0.287;
+/// roll-back (which captures only the vertices the belt must push up, about one
+/// every step) 0.041 minus 0.032 = 0.0099 (29x); greedy roll-back (which captures
+/// every vertex the trial solve sends below the belt, in bursts of 2 or 3 every
+/// other step) 0.099 minus 0.038 = 0.061. With smaller steps the roll-back's
+/// accelerations rise to those of every method (see the next test): its smoothness
+/// at h = 0.1 is numerical.
 #[test]
 fn roll_back_removes_the_landing_acceleration_spikes() {
     let (pm, px) = landing_accelerations("project");
@@ -53,6 +65,26 @@ fn roll_back_removes_the_landing_acceleration_spikes() {
         ax - am,
         px - pm
     );
+}
+
+/// The default numerics (BDF2, projection, sub-steps from the landing rate) land the
+/// thread with the accelerations of small steps: the largest acceleration of the
+/// lowest free vertices over 100 time units at h = 0.1 is within 25% of its value
+/// at h = 0.025, where every method agrees (docs/validation.md). MEASURED: 0.0969
+/// at h = 0.1 against 0.0977 at h = 0.025 (-1%); the implicit Euler scheme at
+/// h = 0.1 is 0.041 with roll-back (over-damped, 0.090 at h = 0.025) and 0.313 with
+/// projection (spikes), asserted at least 2.5x above the default's.
+#[test]
+fn default_landing_accelerations_are_those_of_small_steps() {
+    let (_, coarse) = landing_accelerations_with("h = 0.1");
+    let (_, fine) = landing_accelerations_with("h = 0.025");
+    let (_, euler_project) = landing_accelerations("project");
+    eprintln!("max acceleration: h = 0.1 {coarse:.4e}, h = 0.025 {fine:.4e}, Euler projection {euler_project:.4e}");
+    assert!(
+        (coarse / fine - 1.0).abs() < 0.25,
+        "h = 0.1: {coarse:e} vs h = 0.025: {fine:e}"
+    );
+    assert!(euler_project > 2.5 * coarse, "{euler_project:e} vs {coarse:e}");
 }
 
 /// Diagnostic: the three landing methods side by side (`--ignored --nocapture`).

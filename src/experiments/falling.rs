@@ -1,25 +1,23 @@
 //! A representative free-falling thread, for benchmarks: `N` vertices hanging from
 //! an emitting nozzle in a helical initial shape, with inertia, gravity and surface
-//! tension (transverse part implicit), at the Morris 2008 parameters.
+//! tension (transverse part implicit), at the Morris 2008 parameters. Each step is
+//! a [`Simulation::step`] with the default numerics (the production step: plan,
+//! assembly, factorisation, solve, position update, emission, refinement check), the
+//! belt far below and refinement off, so that nothing lands or splits.
 
-use crate::bc::Nozzle;
+use crate::adapt::RefineProfile;
+use crate::bc::{Belt, Nozzle};
 use crate::error::Result;
 use crate::math::Vec3;
 use crate::model::Model;
-use crate::stepper::{Constraints, SolveReport, Stepper, advance_positions};
+use crate::sim::{Numerics, Simulation, StepReport};
 use crate::thread::Thread;
 use crate::units::{Dimensionless, Physical};
 
 /// The benchmark scene.
 #[derive(Debug)]
 pub struct FallingThread {
-    pub model: Model,
-    pub nozzle: Nozzle,
-    pub thread: Thread,
-    pub stepper: Stepper,
-    pub h: f64,
-    step: u64,
-    cons: Constraints,
+    pub sim: Simulation,
 }
 
 impl FallingThread {
@@ -30,8 +28,9 @@ impl FallingThread {
             gamma: d.gamma,
             ..Model::default()
         };
+        // The nozzle far above the belt (z = 0): the thread never reaches it.
         let nozzle = Nozzle {
-            exit: Vec3::new(0.0, 0.0, 1.0),
+            exit: Vec3::new(0.0, 0.0, 1.0e3),
             velocity: Vec3::ZERO,
             diameter: d.diameter,
             u0: d.u0(),
@@ -56,29 +55,21 @@ impl FallingThread {
         }
         let mut thread = Thread::from_polyline(pos, 0.25 * nozzle.area());
         thread.vol[0] = nozzle.area() * nozzle.emission_length;
-        Ok(FallingThread {
-            model,
-            nozzle,
-            thread,
-            stepper: Stepper::new(),
+        thread.vel[0] = nozzle.fluid_velocity();
+        thread.vel[1] = nozzle.fluid_velocity();
+        let numerics = Numerics {
             h,
-            step: 0,
-            cons: Constraints::default(),
+            refine: RefineProfile::uniform(1.0e9),
+            ..Numerics::default()
+        };
+        Ok(FallingThread {
+            sim: Simulation::new(model, nozzle, Belt::new(0.0), thread, numerics),
         })
     }
 
-    /// One full step: constraints, assembly, solve, advance, emission.
-    pub fn step(&mut self) -> Result<SolveReport> {
-        self.step += 1;
-        self.cons.clear();
-        self.nozzle.constrain(&self.thread, &mut self.cons);
-        let r = self
-            .stepper
-            .solve(&self.model, &mut self.thread, &self.cons, self.h, true)?;
-        let n = self.thread.n_vertices();
-        advance_positions(&mut self.thread, self.h, 2..n);
-        self.nozzle.after_step(&mut self.thread, self.h, self.step);
-        Ok(r)
+    /// One full step of the simulation.
+    pub fn step(&mut self) -> Result<StepReport> {
+        self.sim.step()
     }
 }
 
@@ -120,7 +111,7 @@ pub fn bench(vertices: usize, steps: usize, h: f64) -> Result<BenchReport> {
         sim.step()?;
     }
     let us = t0.elapsed().as_secs_f64() * 1e6 / steps as f64;
-    let n = sim.thread.n_vertices();
+    let n = sim.sim.thread.n_vertices();
     Ok(BenchReport {
         stitch_version: env!("CARGO_PKG_VERSION"),
         vertices: n,

@@ -1,19 +1,22 @@
 //! The sewing machine: nozzle, thread and belt advanced together (model.md §6–9).
 //!
-//! One step of length `h`:
+//! One step of length `h`, in as many equal sub-steps as keep the running landing
+//! rate at most `landings_per_substep` vertices per sub-step (two by default); each
+//! sub-step:
 //! 1. prescribe the nozzle, the landed vertices and the spins of edges on the belt;
-//! 2. solve the linearised implicit Euler step ([`crate::stepper`]);
-//! 3. **capture by roll-back**: if a free vertex would end below the belt, discard the
-//!    solve and redo it with that vertex captured ([`Capture`]): by default its
-//!    vertical velocity is prescribed so that it arrives exactly on the belt at the
-//!    end of the step (`u_z = -z / h`); a capture the belt would have to pull down
-//!    is released; repeat until no unexpected penetration remains and every capture
-//!    is pushed up ([`Landing::RollBack`]; the first landing is predicted from the
-//!    velocities at the start of the step, so the first solve is usually right).
-//!    If more than `max_captures` vertices would land in one step, the step is split
-//!    in two halves (recursively, up to `max_halvings` times): a linearised scheme
-//!    captures only a few vertices per step accurately. The naive alternative ([`Landing::Project`]) projects penetrating
-//!    vertices onto the belt after the step, for comparison;
+//! 2. solve the linearised step ([`crate::stepper`]): BDF2 by default ([`Scheme`]),
+//!    with the viscous matrix and the forces at the positions extrapolated to the
+//!    end of the sub-step, implicit Euler (the paper's scheme) as an option;
+//! 3. land ([`Landing`]): by default every free vertex that ends below the belt is
+//!    put on it and lands (`project`: second-order accurate with BDF2, one solve
+//!    per sub-step); as options, **capture by roll-back**: if a free vertex would
+//!    end below the belt, discard the solve and redo it with that vertex captured
+//!    ([`Capture`]), a capture the belt would have to pull down being released,
+//!    until no unexpected penetration remains and every capture is pushed up
+//!    ([`Landing::RollBack`]; the first landing is predicted from the velocities at
+//!    the start of the step). If more than `max_captures` vertices would land in
+//!    one roll-back, the sub-step is split in two halves (recursively, up to
+//!    `max_halvings` times);
 //! 4. advance positions; captured vertices become landed;
 //! 5. emission at the nozzle, refinement, truncation of the landed tail.
 
@@ -42,16 +45,21 @@ pub enum Landing {
     /// vertices are those the belt must push up, the complementarity solution of
     /// the linearised step up to one rule: a vertex is released at most once per
     /// (sub-)step and kept if captured again, so that the loop ends (allowing any
-    /// number of releases changes Omega at H^ = 0.86 by 1e-5). With `capture = "stop"` no capture is predicted or released
-    /// ([`Landing::RollBackGreedy`]). Written `active_set` before 0.2.
-    #[default]
+    /// number of releases changes Omega at H^ = 0.86 by 1e-5). With `capture = "stop"`
+    /// no capture is predicted or released ([`Landing::RollBackGreedy`]). Written
+    /// `active_set` before 0.2; the default of 0.2. First order in `h` whatever the
+    /// scheme: the capture acts on the thread from the start of the step (docs/model.md
+    /// §8).
     #[serde(alias = "active_set")]
     RollBack,
     /// Greedy roll-back (the default before 0.2): every vertex the trial solve sends
     /// below the belt is captured and kept, including those that the capture of a
     /// lower vertex would have held above it; they land in bursts.
     RollBackGreedy,
-    /// Naive: project penetrating vertices onto the belt after the step.
+    /// Project every free vertex that ends the (sub-)step below the belt onto it
+    /// (`z = 0`); it lands. One solve per sub-step; with the two-step scheme the
+    /// coiling frequency is second-order accurate in `h` (docs/model.md §8).
+    #[default]
     Project,
 }
 
@@ -76,17 +84,25 @@ pub enum Capture {
     Crossing,
 }
 
-/// The time-stepping scheme (docs/model.md, Time stepping).
+/// The time-stepping scheme (docs/model.md §6).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Scheme {
-    /// Linearised implicit Euler (first order), the paper's scheme.
-    #[default]
+    /// Linearised implicit Euler (first order), the paper's scheme and the only
+    /// one before 0.3.
     Euler,
     /// Linearised variable-step BDF2 (second order): the viscous matrix and the
     /// forces at positions extrapolated to the end of the step, one step of
     /// implicit Euler for a vertex without a past (the start, emitted vertices).
+    #[default]
     Bdf2,
+}
+
+impl Scheme {
+    /// The scheme of a checkpoint that does not name one (written by 0.2).
+    fn legacy() -> Scheme {
+        Scheme::Euler
+    }
 }
 
 /// Numerical parameters of a run.
@@ -95,9 +111,12 @@ pub enum Scheme {
 pub struct Numerics {
     /// Time step `h` (dimensionless).
     pub h: f64,
-    /// Time-stepping scheme.
+    /// Time-stepping scheme (default `bdf2`; a checkpoint without the field, from
+    /// 0.2, resumes with `euler`).
+    #[serde(default = "Scheme::legacy")]
     pub scheme: Scheme,
-    /// Capture method.
+    /// Capture method (default `project`, the accurate one with the two-step scheme:
+    /// docs/model.md §8).
     pub landing: Landing,
     /// How roll-back constrains a captured vertex.
     pub capture: Capture,
@@ -107,7 +126,9 @@ pub struct Numerics {
     pub max_halvings: u32,
     /// Sub-steps per step: as many equal sub-steps as keep the belt's landing rate
     /// (a running mean of the captures) at most this many vertices per sub-step;
-    /// 0: the step is not divided (but for roll-back halvings).
+    /// 0: the step is not divided (but for roll-back halvings). Default 2; a
+    /// checkpoint without the field, from 0.2, resumes with 0.
+    #[serde(default)]
     pub landings_per_substep: f64,
     /// Most sub-steps per step.
     pub max_substeps: u32,
@@ -129,12 +150,12 @@ impl Default for Numerics {
     fn default() -> Self {
         Numerics {
             h: 0.1,
-            scheme: Scheme::Euler,
-            landing: Landing::RollBack,
+            scheme: Scheme::Bdf2,
+            landing: Landing::Project,
             capture: Capture::Exact,
             max_captures: 3,
             max_halvings: 5,
-            landings_per_substep: 0.0,
+            landings_per_substep: 2.0,
             max_substeps: 16,
             refine: RefineProfile {
                 l_far: 0.01,

@@ -70,6 +70,17 @@ pub fn scenario(height: f64, landing: &str, duration: f64) -> Scenario {
     .unwrap()
 }
 
+/// [`scenario`] with extra `[numerics]` lines (`key = value`, one per line).
+pub fn scenario_with(height: f64, numerics: &str, duration: f64) -> Scenario {
+    Scenario::from_toml(
+        &format!(
+            "[setup]\nheight = {height}\nduration = {duration}\n[numerics]\n{numerics}\n[output]\nsnapshot_every = 0.0\n"
+        ),
+        "test",
+    )
+    .unwrap()
+}
+
 /// Run `sim` for `time`, returning the contact samples (t, x, y).
 pub fn advance(sim: &mut Simulation, time: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let steps = (time / sim.numerics.h).round() as usize;
