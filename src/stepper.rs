@@ -15,8 +15,8 @@
 
 use crate::error::{Result, StitchError};
 use crate::linalg::SymBanded;
-use crate::model::{ModeSplit, Model};
 use crate::math::Vec3;
+use crate::model::{ModeSplit, Model};
 use crate::thread::{DofMap, Geometry, Thread};
 
 /// Coefficients of a backward differentiation formula for one vertex,
@@ -76,6 +76,114 @@ pub struct TwoStep<'a> {
     pub base: &'a [Vec3],
     /// `c`, the factor of the implicit capillary stiffness.
     pub stiffness_factor: f64,
+}
+
+/// The per-vertex data of one sub-step of the two-step scheme ([`TwoStep`]),
+/// built from the thread and its history.
+#[derive(Clone, Debug, Default)]
+pub struct TwoStepPlan {
+    pub geom: Vec<Vec3>,
+    pub coef: Vec<Bdf>,
+    pub prev_vel: Vec<Vec3>,
+    pub base: Vec<Vec3>,
+    pub stiffness_factor: f64,
+}
+
+impl TwoStepPlan {
+    /// Plan a sub-step of length `h` after one of length `h_prev` (0: none, the
+    /// start): each free vertex gets BDF2 coefficients for the step ratio
+    /// `h / h_prev` where it has a past (implicit Euler otherwise) and the
+    /// extrapolated position `r~ = r^n + h u^n`; a vertex whose motion is prescribed
+    /// (`moves(i)` gives its velocity: the nozzle's, the belt's) gets its actual end
+    /// position `r^n + h v` and implicit Euler coefficients.
+    pub fn build(
+        &mut self,
+        th: &Thread,
+        h: f64,
+        h_prev: f64,
+        moves: impl Fn(usize) -> Option<Vec3>,
+    ) {
+        self.geom.clear();
+        self.coef.clear();
+        self.prev_vel.clear();
+        self.base.clear();
+        let bdf2 = (h_prev > 0.0).then(|| Bdf::bdf2(h / h_prev));
+        for i in 0..th.n_vertices() {
+            let (r, u) = (th.pos[i], th.vel[i]);
+            if let Some(v) = moves(i) {
+                let end = r + v * h;
+                self.geom.push(end);
+                self.coef.push(Bdf::EULER);
+                self.prev_vel.push(u);
+                // With the velocity unknown u, `base + h u` is the end position.
+                self.base.push(end - u * h);
+                continue;
+            }
+            self.geom.push(r + u * h);
+            match (bdf2, th.prev.get(i).copied().flatten()) {
+                (Some(b), Some(p)) => {
+                    self.coef.push(b);
+                    self.prev_vel.push(p.vel);
+                    self.base.push(b.base(r, p.pos));
+                }
+                _ => {
+                    self.coef.push(Bdf::EULER);
+                    self.prev_vel.push(u);
+                    self.base.push(r);
+                }
+            }
+        }
+        self.stiffness_factor = h / bdf2.map_or(1.0, |b| b.a0);
+    }
+
+    /// The view [`Stepper::assemble_two_step`] takes.
+    pub fn view(&self) -> TwoStep<'_> {
+        TwoStep {
+            geom: &self.geom,
+            coef: &self.coef,
+            prev_vel: &self.prev_vel,
+            base: &self.base,
+            stiffness_factor: self.stiffness_factor,
+        }
+    }
+
+    /// Where vertex `i` ends the sub-step of length `h` if its velocity is `u`.
+    pub fn end_position(&self, i: usize, u: Vec3, h: f64) -> Vec3 {
+        self.base[i] + u * (h / self.coef[i].a0)
+    }
+
+    /// The velocity that puts vertex `i` at `target` at the end of the sub-step.
+    pub fn velocity_to(&self, i: usize, target: Vec3, h: f64) -> Vec3 {
+        (target - self.base[i]) * (self.coef[i].a0 / h)
+    }
+
+    /// After the solve: record every vertex's past (its position and `vel0`, the
+    /// velocities at the start of the sub-step) and move the vertices of `range`
+    /// by the scheme, `r^{n+1} = base + (h / a0) u^{n+1}`, but for those
+    /// `prescribed` moves at their velocity (`r + h u`).
+    pub fn advance(
+        &self,
+        th: &mut Thread,
+        h: f64,
+        vel0: &[Vec3],
+        range: std::ops::Range<usize>,
+        prescribed: impl Fn(&Thread, usize) -> bool,
+    ) {
+        th.prev.clear();
+        th.prev.extend(
+            th.pos
+                .iter()
+                .zip(vel0)
+                .map(|(&pos, &vel)| Some(crate::thread::Past { pos, vel })),
+        );
+        for i in range {
+            th.pos[i] = if prescribed(th, i) {
+                th.pos[i] + th.vel[i] * h
+            } else {
+                self.base[i] + th.vel[i] * (h / self.coef[i].a0)
+            };
+        }
+    }
 }
 
 /// Prescribed values of some unknowns for one step (indices from [`DofMap`]).

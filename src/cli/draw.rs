@@ -5,6 +5,7 @@ use plotters::style::{BLUE, RED};
 use std::path::PathBuf;
 use stitch::experiments::drawn::{self, DrawnConfig};
 use stitch::plot::lines::{Series, xy_plot};
+use stitch::sim::Scheme;
 
 /// Run the drawn-thread validation: nozzle emitting at U0, take-up plane at depth H.
 #[derive(Debug, Args)]
@@ -21,6 +22,12 @@ pub struct DrawArgs {
     /// Duration, in transit times.
     #[arg(long, default_value_t = 6.0)]
     pub transits: f64,
+    /// Time step, in emission periods (l_e / U0).
+    #[arg(long, default_value_t = 0.05)]
+    pub h: f64,
+    /// Time-stepping scheme: bdf2 or euler.
+    #[arg(long, default_value = "bdf2", value_parser = ["bdf2", "euler"])]
+    pub scheme: String,
 }
 
 pub fn run(a: &DrawArgs) -> anyhow::Result<()> {
@@ -28,6 +35,12 @@ pub fn run(a: &DrawArgs) -> anyhow::Result<()> {
         vertices: a.vertices,
         height_over_l: a.height,
         transits: a.transits,
+        h_over_emission_period: a.h,
+        scheme: if a.scheme == "euler" {
+            Scheme::Euler
+        } else {
+            Scheme::Bdf2
+        },
         ..DrawnConfig::default()
     };
     let t0 = std::time::Instant::now();

@@ -104,6 +104,8 @@ fn demo(a: &DemoArgs) -> anyhow::Result<()> {
         vertices: 100,
         height: 2.0,
         transits: 6.0,
+        h: 0.05,
+        scheme: "bdf2".into(),
     })?;
     println!(
         "demo 3/3: a small sweep (part of line AB, a belt-speed ramp at H^ = 0.86) and its \

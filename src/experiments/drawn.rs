@@ -11,7 +11,8 @@ use crate::bc::{Nozzle, TakeUp};
 use crate::error::{Result, StitchError};
 use crate::math::Vec3;
 use crate::model::Model;
-use crate::stepper::{Constraints, Stepper, advance_positions};
+use crate::sim::Scheme;
+use crate::stepper::{Constraints, Stepper, TwoStepPlan, advance_positions};
 use serde::Serialize;
 
 /// Parameters of the drawn-thread run.
@@ -29,6 +30,8 @@ pub struct DrawnConfig {
     pub h_over_emission_period: f64,
     /// Duration in transit times.
     pub transits: f64,
+    /// Time-stepping scheme (default: the simulation's, BDF2).
+    pub scheme: Scheme,
 }
 
 impl Default for DrawnConfig {
@@ -40,6 +43,7 @@ impl Default for DrawnConfig {
             diameter_over_l: 0.05,
             h_over_emission_period: 0.05,
             transits: 6.0,
+            scheme: Scheme::default(),
         }
     }
 }
@@ -132,35 +136,58 @@ pub fn run(cfg: &DrawnConfig) -> Result<DrawnResult> {
     let steps = (cfg.transits * transit / h).ceil() as u64;
     let v_init = th.total_volume();
     let mut stepper = Stepper::new();
+    let mut diag = Stepper::new();
+    let mut plan = TwoStepPlan::default();
+    let two = cfg.scheme == Scheme::Bdf2;
+    let mut h_prev = 0.0;
     let mut cons = Constraints::default();
     let sample_from = steps.saturating_sub((transit / h).ceil() as u64);
     let mut sampled = Vec::new();
+    let fail = |step: u64, cause: String| StitchError::StepFailed {
+        time: step as f64 * h,
+        cause,
+    };
     for step in 1..=steps {
         cons.clear();
         nozzle.constrain(&th, &mut cons);
         take.constrain(&th, &mut cons);
-        stepper
-            .solve(&model, &mut th, &cons, h, false)
-            .map_err(|e| StitchError::StepFailed {
-                time: step as f64 * h,
-                cause: e.to_string(),
-            })?;
         let n = th.n_vertices();
-        advance_positions(&mut th, h, 2..n - 1);
+        if two {
+            // The nozzle's vertices and the take-up vertex stay where they are.
+            plan.build(&th, h, h_prev, |i| {
+                (i < 2 || i == n - 1).then_some(Vec3::ZERO)
+            });
+            stepper.assemble_two_step(&model, &th, h, false, &plan.view());
+            let vel0 = th.vel.clone();
+            stepper
+                .solve_velocities_final(&mut th, &cons)
+                .map_err(|e| fail(step, e.to_string()))?;
+            plan.advance(&mut th, h, &vel0, 2..n - 1, |_, _| false);
+            h_prev = h;
+        } else {
+            stepper
+                .solve(&model, &mut th, &cons, h, false)
+                .map_err(|e| fail(step, e.to_string()))?;
+            advance_positions(&mut th, h, 2..n - 1);
+        }
         nozzle.after_step(&mut th, h, step);
         take.after_step(&mut th, h);
         let ne = th.n_edges();
         adapt::refine(&mut th, &profile, -height, 2..ne - 1, step);
-        th.check().map_err(|c| StitchError::StepFailed {
-            time: step as f64 * h,
-            cause: c,
-        })?;
+        th.check().map_err(|c| fail(step, c))?;
         if step > sample_from && step % 8 == 0 {
-            // Error of the velocities solved at the start of this step.
-            let e = (2..th.n_vertices() - 1)
+            // The velocities of the current geometry (a diagnostic solve on a copy)
+            // against the exact speed at the same positions, whatever the scheme.
+            let mut probe = th.clone();
+            cons.clear();
+            nozzle.constrain(&probe, &mut cons);
+            take.constrain(&probe, &mut cons);
+            diag.solve(&model, &mut probe, &cons, h, false)
+                .map_err(|e| fail(step, e.to_string()))?;
+            let e = (2..probe.n_vertices() - 1)
                 .map(|i| {
-                    let zi = nozzle.exit.z() - th.pos[i].z();
-                    (-th.vel[i].z() - exact(zi)).abs() / exact(zi)
+                    let zi = nozzle.exit.z() - probe.pos[i].z();
+                    (-probe.vel[i].z() - exact(zi)).abs() / exact(zi)
                 })
                 .fold(0.0, f64::max);
             sampled.push(e);

@@ -78,7 +78,16 @@ pub fn assemble(mu: f64, ct: f64, eps: f64, th: &Thread, g: &Geometry, band: &mu
         let ib = g.ibar(i);
         let cb = 3.0 * mu * ib / g.vor[i];
         let ctw = 2.0 * mu * ct * ib / g.vor[i];
-        closed_form_block(g.tan[i - 1], g.tan[i], g.len[i - 1], g.len[i], tau, cb, ctw, &mut blk);
+        closed_form_block(
+            g.tan[i - 1],
+            g.tan[i],
+            g.len[i - 1],
+            g.len[i],
+            tau,
+            cb,
+            ctw,
+            &mut blk,
+        );
         band.add_block(d.stencil(i), 11, &blk);
         if eps != 0.0 {
             let c = eps * 2.0 * mu * ib / g.vor[i];
@@ -225,7 +234,9 @@ mod tests {
     fn closed_form_block_matches_the_jacobian_product() {
         let mut seed = 7u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
         };
         let mut worst: f64 = 0.0;
@@ -245,6 +256,9 @@ mod tests {
                 }
             }
         }
-        assert!(worst < 1e-14, "largest difference {worst:e} of the block's scale");
+        assert!(
+            worst < 1e-14,
+            "largest difference {worst:e} of the block's scale"
+        );
     }
 }

@@ -29,8 +29,8 @@ use crate::bc::{Belt, Nozzle};
 use crate::error::{Result, StitchError};
 use crate::math::Vec3;
 use crate::model::Model;
-use crate::stepper::{Bdf, Constraints, Stepper, TwoStep, advance_positions};
-use crate::thread::{Past, Thread};
+use crate::stepper::{Constraints, Stepper, TwoStepPlan, advance_positions};
+use crate::thread::Thread;
 use serde::{Deserialize, Serialize};
 
 /// How vertices are captured by the belt.
@@ -243,7 +243,7 @@ pub struct Simulation {
     pub h_prev: f64,
     /// The two-step scheme's plan of the current sub-step.
     #[serde(skip)]
-    plan: Plan,
+    plan: TwoStepPlan,
 }
 
 fn is_zero(v: &f64) -> bool {
@@ -256,17 +256,6 @@ fn one() -> u32 {
 
 fn is_one(v: &u32) -> bool {
     *v == 1
-}
-
-/// Per-vertex data of one sub-step of the two-step scheme (see
-/// [`crate::stepper::TwoStep`]).
-#[derive(Clone, Debug, Default)]
-struct Plan {
-    geom: Vec<Vec3>,
-    coef: Vec<Bdf>,
-    prev_vel: Vec<Vec3>,
-    base: Vec<Vec3>,
-    stiffness_factor: f64,
 }
 
 impl Simulation {
@@ -293,7 +282,7 @@ impl Simulation {
             h_prev: 0.0,
             landing_rate: 0.0,
             last_substeps: 1,
-            plan: Plan::default(),
+            plan: TwoStepPlan::default(),
         }
     }
 
@@ -384,55 +373,27 @@ impl Simulation {
         self.numerics.scheme == Scheme::Bdf2
     }
 
-    /// The two-step scheme's plan for a sub-step of length `h`: each vertex's BDF
-    /// coefficients (BDF2 where it has a past and the last sub-step a length,
-    /// implicit Euler otherwise), the extrapolated positions `r~ = r^n + h u^n`
-    /// (the nozzle's and landed vertices' actual end positions) and the known part
-    /// `base` of the position update.
+    /// The two-step scheme's plan for a sub-step of length `h` (see
+    /// [`TwoStepPlan::build`]): the nozzle's two vertices move with the nozzle, the
+    /// landed ones with the belt (their velocity).
     fn plan_two_step(&mut self, h: f64) {
         let th = &self.thread;
-        let n = th.n_vertices();
-        let p = &mut self.plan;
-        p.geom.clear();
-        p.coef.clear();
-        p.prev_vel.clear();
-        p.base.clear();
-        let bdf2 = (self.h_prev > 0.0).then(|| Bdf::bdf2(h / self.h_prev));
-        for i in 0..n {
-            let (r, u) = (th.pos[i], th.vel[i]);
-            if i < 2 || th.landed[i] {
-                // Prescribed motion: the nozzle's, or the belt's.
-                let v = if i < 2 { self.nozzle.velocity } else { u };
-                let end = r + v * h;
-                p.geom.push(end);
-                p.coef.push(Bdf::EULER);
-                p.prev_vel.push(u);
-                p.base.push(end - u * h);
-                continue;
+        let vn = self.nozzle.velocity;
+        self.plan.build(th, h, self.h_prev, |i| {
+            if i < 2 {
+                Some(vn)
+            } else if th.landed[i] {
+                Some(th.vel[i])
+            } else {
+                None
             }
-            p.geom.push(r + u * h);
-            match (bdf2, th.prev.get(i).copied().flatten()) {
-                (Some(b), Some(Past { pos, vel })) => {
-                    p.coef.push(b);
-                    p.prev_vel.push(vel);
-                    p.base.push(b.base(r, pos));
-                }
-                _ => {
-                    p.coef.push(Bdf::EULER);
-                    p.prev_vel.push(u);
-                    p.base.push(r);
-                }
-            }
-        }
-        let a0 = bdf2.map_or(1.0, |b| b.a0);
-        p.stiffness_factor = h / a0;
+        });
     }
 
     /// Where vertex `i` ends the sub-step of length `h` if its velocity is `u`.
     fn end_position(&self, i: usize, u: Vec3, h: f64) -> Vec3 {
         if self.two_step() {
-            let b = self.plan.coef[i];
-            self.plan.base[i] + u * (h / b.a0)
+            self.plan.end_position(i, u, h)
         } else {
             self.thread.pos[i] + u * h
         }
@@ -441,8 +402,7 @@ impl Simulation {
     /// The velocity that puts vertex `i` at `target` at the end of the sub-step.
     fn velocity_to(&self, i: usize, target: Vec3, h: f64) -> Vec3 {
         if self.two_step() {
-            let b = self.plan.coef[i];
-            (target - self.plan.base[i]) * (b.a0 / h)
+            self.plan.velocity_to(i, target, h)
         } else {
             (target - self.thread.pos[i]) * (1.0 / h)
         }
@@ -516,7 +476,12 @@ impl Simulation {
             (2..th.n_vertices())
                 .rev()
                 .find(|&i| !th.landed[i] && self.end_position(i, th.vel[i], h).z() < 0.0)
-                .map(|i| (i, self.crossing_target(i, self.end_position(i, th.vel[i], h), h)))
+                .map(|i| {
+                    (
+                        i,
+                        self.crossing_target(i, self.end_position(i, th.vel[i], h), h),
+                    )
+                })
                 .into_iter()
                 .collect()
         } else {
@@ -524,16 +489,13 @@ impl Simulation {
         };
         let mut released: Vec<usize> = Vec::new();
         if two {
-            let p = &self.plan;
-            let ts = TwoStep {
-                geom: &p.geom,
-                coef: &p.coef,
-                prev_vel: &p.prev_vel,
-                base: &p.base,
-                stiffness_factor: p.stiffness_factor,
-            };
-            self.stepper
-                .assemble_two_step(&self.model, &self.thread, h, self.inertia, &ts);
+            self.stepper.assemble_two_step(
+                &self.model,
+                &self.thread,
+                h,
+                self.inertia,
+                &self.plan.view(),
+            );
         } else if same_state {
             self.stepper.reassemble(&self.model, &self.thread, h);
         } else {
@@ -612,18 +574,8 @@ impl Simulation {
             }
         }
         if two {
-            // The past of every vertex is its state at the start of this sub-step.
-            th.prev.clear();
-            th.prev
-                .extend(th.pos.iter().zip(vel0).map(|(&pos, &vel)| Some(Past { pos, vel })));
-            let p = &self.plan;
-            for i in 2..n {
-                th.pos[i] = if th.landed[i] {
-                    th.pos[i] + th.vel[i] * h
-                } else {
-                    p.base[i] + th.vel[i] * (h / p.coef[i].a0)
-                };
-            }
+            self.plan
+                .advance(th, h, vel0, 2..n, |th: &Thread, i| th.landed[i]);
             self.h_prev = h;
         } else {
             advance_positions(th, h, 2..n);
