@@ -22,7 +22,14 @@ fn run(scheme: Scheme, h: f64, t_end: f64) -> Vec<Vec3> {
     let mut pos = vec![nozzle.top(), nozzle.exit];
     for k in 1..n - 1 {
         let s = k as f64 / (n - 2) as f64;
-        pos.push(nozzle.exit + Vec3::new(0.1 * (6.0 * s).sin() * s, 0.1 * (1.0 - (6.0 * s).cos()) * s, -0.8 * s));
+        pos.push(
+            nozzle.exit
+                + Vec3::new(
+                    0.1 * (6.0 * s).sin() * s,
+                    0.1 * (1.0 - (6.0 * s).cos()) * s,
+                    -0.8 * s,
+                ),
+        );
     }
     let mut th = Thread::from_polyline(pos, 0.25 * nozzle.area());
     th.vol[0] = nozzle.area() * nozzle.emission_length;
@@ -34,7 +41,10 @@ fn run(scheme: Scheme, h: f64, t_end: f64) -> Vec<Vec3> {
         refine: RefineProfile::uniform(100.0),
         ..Numerics::default()
     };
-    let model = Model { gamma: 0.0, ..Model::default() };
+    let model = Model {
+        gamma: 0.0,
+        ..Model::default()
+    };
     let mut sim = Simulation::new(model, nozzle, Belt::new(0.0), th, numerics);
     let steps = (t_end / h).round() as usize;
     for _ in 0..steps {
@@ -55,7 +65,12 @@ fn main() {
                 .zip(&res[k + 1])
                 .map(|(a, b)| (*a - *b).norm())
                 .fold(0.0, f64::max);
-            println!("{scheme:?} h={} diff to h/2 {:.3e} ratio {:.2}", hs[k], e, prev / e);
+            println!(
+                "{scheme:?} h={} diff to h/2 {:.3e} ratio {:.2}",
+                hs[k],
+                e,
+                prev / e
+            );
             prev = e;
         }
     }

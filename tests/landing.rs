@@ -79,12 +79,17 @@ fn default_landing_accelerations_are_those_of_small_steps() {
     let (_, coarse) = landing_accelerations_with("h = 0.1");
     let (_, fine) = landing_accelerations_with("h = 0.025");
     let (_, euler_project) = landing_accelerations("project");
-    eprintln!("max acceleration: h = 0.1 {coarse:.4e}, h = 0.025 {fine:.4e}, Euler projection {euler_project:.4e}");
+    eprintln!(
+        "max acceleration: h = 0.1 {coarse:.4e}, h = 0.025 {fine:.4e}, Euler projection {euler_project:.4e}"
+    );
     assert!(
         (coarse / fine - 1.0).abs() < 0.25,
         "h = 0.1: {coarse:e} vs h = 0.025: {fine:e}"
     );
-    assert!(euler_project > 2.5 * coarse, "{euler_project:e} vs {coarse:e}");
+    assert!(
+        euler_project > 2.5 * coarse,
+        "{euler_project:e} vs {coarse:e}"
+    );
 }
 
 /// Diagnostic: the three landing methods side by side (`--ignored --nocapture`).
