@@ -1,18 +1,26 @@
-//! The exactly solvable drawn thread (issue 2).
+//! The exactly solvable drawn thread (docs/model.md §12 Drawn thread).
 //!
 //! Inertia off, gravity on, no surface tension; the nozzle emits at `U0` and a
 //! take-up plane at depth `H` draws the thread at `U_H = U0 (1 + H/L)^2`, with
 //! `L = sqrt(6 nu U0 / g)`. The steady axial velocity is then exactly
 //! `U(z) = U0 (1 + z/L)^2`, `z` measured down from the nozzle: the balance
 //! `3 nu (U'/U)' = -g/U` of a Trouton thread under its own weight.
+//!
+//! The error is measured where the velocities are solved: each solve (no inertia,
+//! so quasi-static) against `U` at the positions it was solved at. It is first order
+//! in the emission length, set by the take-up plane: the volume between the exit
+//! and the plane fluctuates each time the outflow edge is swallowed, and the speed
+//! profile follows it (`cargo run --release --example drawn_convergence` prints the
+//! orders in the emission length and in `h`).
 
 use crate::adapt::{self, RefineProfile};
 use crate::bc::{Nozzle, TakeUp};
-use crate::error::{Result, StitchError};
+use crate::error::{Result, StepCause, StepError, StitchError};
 use crate::math::Vec3;
 use crate::model::Model;
 use crate::sim::Scheme;
 use crate::stepper::{Constraints, Stepper, TwoStepPlan, advance_positions};
+use crate::thread::Thread;
 use serde::Serialize;
 
 /// Parameters of the drawn-thread run.
@@ -30,7 +38,7 @@ pub struct DrawnConfig {
     pub h_over_emission_period: f64,
     /// Duration in transit times.
     pub transits: f64,
-    /// Time-stepping scheme (default: the simulation's, BDF2).
+    /// Time-stepping scheme (default: the simulation's default).
     pub scheme: Scheme,
 }
 
@@ -58,12 +66,20 @@ pub struct DrawnResult {
     pub h: f64,
     pub vertices: usize,
     pub steps: u64,
-    /// Largest relative error of the vertex speeds over the last transit time.
+    /// Largest relative error of the vertex speeds over the last transit time, each
+    /// sample comparing the velocities of a solve with the exact speed at the
+    /// positions they were solved at.
     pub max_rel_error: f64,
     /// Time mean, over the last transit, of the largest relative error.
     pub mean_max_rel_error: f64,
     /// RMS relative error of the final profile.
     pub rms_rel_error: f64,
+    /// Largest, over the depths `z = k H / 10` (`k = 1..9`), of the magnitude of
+    /// the time mean over the last transit of the signed relative error there
+    /// (interpolated linearly between vertices): the steady part of the error,
+    /// without the fluctuation the take-up plane causes each time it swallows an
+    /// edge.
+    pub mean_profile_error: f64,
     /// Mass balance: emitted - (in thread + taken up - initial), relative to emitted.
     pub mass_defect: f64,
     /// Depth below the nozzle of each free vertex, with simulated and exact speed.
@@ -88,6 +104,36 @@ impl DrawnConfig {
         }
         Ok(())
     }
+}
+
+/// Largest relative error `|u_z + U(z)| / U(z)` over the free vertices (from the
+/// first vertex below the exit to the last above the take-up plane), `z` measured
+/// down from the exit at height `exit_z`.
+fn worst_rel_error(th: &crate::thread::Thread, exit_z: f64, exact: &impl Fn(f64) -> f64) -> f64 {
+    (Nozzle::FIRST_FREE..th.n_vertices() - 1)
+        .map(|i| {
+            let zi = exit_z - th.pos[i].z();
+            (-th.vel[i].z() - exact(zi)).abs() / exact(zi)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Signed relative error `(-u_z - U(z)) / U(z)` interpolated linearly at depth
+/// `depth` below the exit (`None` outside the free vertices).
+fn signed_rel_error_at(
+    th: &crate::thread::Thread,
+    exit_z: f64,
+    exact: &impl Fn(f64) -> f64,
+    depth: f64,
+) -> Option<f64> {
+    let err = |i: usize| {
+        let zi = exit_z - th.pos[i].z();
+        (zi, (-th.vel[i].z() - exact(zi)) / exact(zi))
+    };
+    (Nozzle::FIRST_FREE..th.n_vertices() - 2).find_map(|i| {
+        let ((za, ea), (zb, eb)) = (err(i), err(i + 1));
+        (za <= depth && depth < zb).then(|| ea + (eb - ea) * (depth - za) / (zb - za))
+    })
 }
 
 /// Run the drawn thread to a steady state and compare with the exact profile.
@@ -143,66 +189,92 @@ pub fn run(cfg: &DrawnConfig) -> Result<DrawnResult> {
     let mut cons = Constraints::default();
     let sample_from = steps.saturating_sub((transit / h).ceil() as u64);
     let mut sampled = Vec::new();
-    let fail = |step: u64, cause: String| StitchError::StepFailed {
-        time: step as f64 * h,
-        cause,
+    let mut depth_sums = [0.0; 9];
+    let solve_failed = |step: u64, e| StepError {
+        time: (step - 1) as f64 * h,
+        cause: StepCause::Solve(e),
     };
     for step in 1..=steps {
         cons.clear();
         nozzle.constrain(&th, &mut cons);
         take.constrain(&th, &mut cons);
         let n = th.n_vertices();
+        let vel0 = th.vel.clone();
         if two {
             // The nozzle's vertices and the take-up vertex stay where they are.
             plan.build(&th, h, h_prev, |i| {
-                (i < 2 || i == n - 1).then_some(Vec3::ZERO)
+                (i < Nozzle::FIRST_FREE || i == n - 1).then_some(Vec3::ZERO)
             });
             stepper.assemble_two_step(&model, &th, h, false, &plan.view());
-            let vel0 = th.vel.clone();
             stepper
                 .solve_velocities_final(&mut th, &cons)
-                .map_err(|e| fail(step, e.to_string()))?;
-            plan.advance(&mut th, h, &vel0, 2..n - 1, |_, _| false);
-            h_prev = h;
+                .map_err(|e| solve_failed(step, e))?;
         } else {
             stepper
                 .solve(&model, &mut th, &cons, h, false)
-                .map_err(|e| fail(step, e.to_string()))?;
-            advance_positions(&mut th, h, 2..n - 1);
+                .map_err(|e| solve_failed(step, e))?;
+        }
+        if step > sample_from && step % 8 == 0 {
+            // Error of the velocities of the current positions (the start of the
+            // step) against the exact speed there: the solve is quasi-static (no
+            // inertia), so its velocities belong to the positions it was solved at.
+            // Those of implicit Euler are the current ones; the two-step scheme
+            // solves at extrapolated positions, so a diagnostic implicit Euler solve
+            // on a copy gives the velocities of the current ones.
+            let probe_thread;
+            let probe: &Thread = if two {
+                let mut p = th.clone();
+                p.vel.clone_from(&vel0);
+                diag.solve(&model, &mut p, &cons, h, false)
+                    .map_err(|e| solve_failed(step, e))?;
+                probe_thread = p;
+                &probe_thread
+            } else {
+                &th
+            };
+            sampled.push(worst_rel_error(probe, nozzle.exit.z(), &exact));
+            for (k, sum) in depth_sums.iter_mut().enumerate() {
+                let depth = (k + 1) as f64 * height / 10.0;
+                *sum += signed_rel_error_at(probe, nozzle.exit.z(), &exact, depth).ok_or_else(
+                    || StepError {
+                        time: (step - 1) as f64 * h,
+                        cause: StepCause::BadState(format!(
+                            "depth {depth} is not between two free vertices"
+                        )),
+                    },
+                )?;
+            }
+        }
+        if two {
+            plan.advance(&mut th, h, &vel0, Nozzle::FIRST_FREE..n - 1, |_, _| false);
+            h_prev = h;
+        } else {
+            advance_positions(&mut th, h, Nozzle::FIRST_FREE..n - 1);
         }
         nozzle.after_step(&mut th, h, step);
         take.after_step(&mut th, h);
         let ne = th.n_edges();
-        adapt::refine(&mut th, &profile, -height, 2..ne - 1, step);
-        th.check().map_err(|c| fail(step, c))?;
-        if step > sample_from && step % 8 == 0 {
-            // The velocities of the current geometry (a diagnostic solve on a copy)
-            // against the exact speed at the same positions, whatever the scheme.
-            let mut probe = th.clone();
-            cons.clear();
-            nozzle.constrain(&probe, &mut cons);
-            take.constrain(&probe, &mut cons);
-            diag.solve(&model, &mut probe, &cons, h, false)
-                .map_err(|e| fail(step, e.to_string()))?;
-            let e = (2..probe.n_vertices() - 1)
-                .map(|i| {
-                    let zi = nozzle.exit.z() - probe.pos[i].z();
-                    (-probe.vel[i].z() - exact(zi)).abs() / exact(zi)
-                })
-                .fold(0.0, f64::max);
-            sampled.push(e);
-        }
+        adapt::refine(&mut th, &profile, -height, Nozzle::FIRST_FREE..ne - 1, step);
+        th.check().map_err(|c| StepError {
+            time: (step - 1) as f64 * h,
+            cause: StepCause::BadState(c),
+        })?;
     }
     // Final velocities at the final geometry.
     cons.clear();
     nozzle.constrain(&th, &mut cons);
     take.constrain(&th, &mut cons);
-    stepper.solve(&model, &mut th, &cons, h, false)?;
+    stepper
+        .solve(&model, &mut th, &cons, h, false)
+        .map_err(|e| StepError {
+            time: steps as f64 * h,
+            cause: StepCause::Solve(e),
+        })?;
     let n = th.n_vertices();
     let mut z = Vec::new();
     let mut u_sim = Vec::new();
     let mut u_ex = Vec::new();
-    for i in 2..n - 1 {
+    for i in Nozzle::FIRST_FREE..n - 1 {
         let zi = nozzle.exit.z() - th.pos[i].z();
         z.push(zi);
         u_sim.push(-th.vel[i].z());
@@ -216,7 +288,12 @@ pub fn run(cfg: &DrawnConfig) -> Result<DrawnResult> {
     let final_max = errs.iter().cloned().fold(0.0, f64::max);
     sampled.push(final_max);
     let max_rel_error = sampled.iter().cloned().fold(0.0, f64::max);
+    let samples = (sampled.len() - 1) as f64;
     let mean_max_rel_error = sampled.iter().sum::<f64>() / sampled.len() as f64;
+    let mean_profile_error = depth_sums
+        .iter()
+        .map(|s| (s / samples).abs())
+        .fold(0.0, f64::max);
     let rms_rel_error = (errs.iter().map(|e| e * e).sum::<f64>() / errs.len() as f64).sqrt();
     let mass_defect = (nozzle.emitted - (th.total_volume() - v_init + take.taken)) / nozzle.emitted;
     Ok(DrawnResult {
@@ -230,6 +307,7 @@ pub fn run(cfg: &DrawnConfig) -> Result<DrawnResult> {
         max_rel_error,
         mean_max_rel_error,
         rms_rel_error,
+        mean_profile_error,
         mass_defect,
         z,
         u_sim,
@@ -253,6 +331,7 @@ pub struct Summary<'a> {
     pub max_rel_error: f64,
     pub mean_max_rel_error: f64,
     pub rms_rel_error: f64,
+    pub mean_profile_error: f64,
     pub mass_defect: f64,
     /// Vertices, steps and the wall time of the run.
     pub vertices: usize,
@@ -283,6 +362,7 @@ pub fn run_to_dir(cfg: &DrawnConfig, out: &std::path::Path) -> Result<DrawnResul
         max_rel_error: r.max_rel_error,
         mean_max_rel_error: r.mean_max_rel_error,
         rms_rel_error: r.rms_rel_error,
+        mean_profile_error: r.mean_profile_error,
         mass_defect: r.mass_defect,
         vertices: r.vertices,
         steps: r.steps,

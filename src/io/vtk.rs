@@ -266,10 +266,8 @@ impl PvdWriter {
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Self::create(path),
             Err(e) => return Err(StitchError::io(path, e)),
         };
-        let entries = parse_pvd(&text).map_err(|reason| StitchError::Parse {
-            path: path.display().to_string(),
-            reason,
-        })?;
+        let entries =
+            parse_pvd(&text).map_err(|reason| StitchError::parse(path.display(), reason))?;
         Ok(PvdWriter {
             path: path.to_path_buf(),
             entries,
@@ -284,6 +282,17 @@ impl PvdWriter {
     /// The `(time, file)` entries so far, file names relative to the `.pvd`.
     pub fn entries(&self) -> &[(f64, String)] {
         &self.entries
+    }
+
+    /// Drop the entries after `time` (a resumed run writes them again) and rewrite
+    /// the collection.
+    pub fn truncate_after(&mut self, time: f64) -> Result<()> {
+        let keep = self.entries.partition_point(|e| e.0 <= time);
+        if keep < self.entries.len() {
+            self.entries.truncate(keep);
+            self.flush()?;
+        }
+        Ok(())
     }
 
     /// Add a dataset at `time` (`file` relative to the `.pvd`'s directory) and

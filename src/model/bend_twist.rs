@@ -17,7 +17,7 @@
 use super::rates::bend_twist_rates;
 use crate::linalg::SymBanded;
 use crate::math::{Vec3, skew};
-use crate::thread::{Geometry, Thread};
+use crate::thread::{DofMap, Geometry, Thread};
 
 /// `(D_bending, D_twisting)` from the rates.
 pub fn dissipation(mu: f64, ct: f64, eps: f64, th: &Thread, g: &Geometry, q: &[f64]) -> (f64, f64) {
@@ -72,7 +72,7 @@ pub fn density(
 /// the test oracle.
 pub fn assemble(mu: f64, ct: f64, eps: f64, th: &Thread, g: &Geometry, band: &mut SymBanded) {
     let d = th.dofs();
-    let mut blk = [0.0f64; 121];
+    let mut blk = [0.0f64; DofMap::STENCIL * DofMap::STENCIL];
     for i in 1..th.n_vertices().saturating_sub(1) {
         let tau = g.vtan[i];
         let ib = g.ibar(i);
@@ -88,7 +88,7 @@ pub fn assemble(mu: f64, ct: f64, eps: f64, th: &Thread, g: &Geometry, band: &mu
             ctw,
             &mut blk,
         );
-        band.add_block(d.stencil(i), 11, &blk);
+        band.add_block(d.stencil(i), DofMap::STENCIL, &blk);
         if eps != 0.0 {
             let c = eps * 2.0 * mu * ib / g.vor[i];
             let (wa, wb) = (d.w(i - 1), d.w(i));

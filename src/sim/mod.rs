@@ -1,24 +1,33 @@
 //! The sewing machine: nozzle, thread and belt advanced together (model.md §6–9).
 //!
-//! One step of length `h`, in as many equal sub-steps as keep the running landing
-//! rate at most `landings_per_substep` vertices per sub-step (two by default); each
-//! sub-step:
-//! 1. prescribe the nozzle, the landed vertices and the spins of edges on the belt;
-//! 2. solve the linearised step ([`crate::stepper`]): BDF2 by default ([`Scheme`]),
-//!    with the viscous matrix and the forces at the positions extrapolated to the
-//!    end of the sub-step, implicit Euler (the paper's scheme) as an option;
-//! 3. land ([`Landing`]): by default every free vertex that ends below the belt is
-//!    put on it and lands (`project`: second-order accurate with BDF2, one solve
-//!    per sub-step); as options, **capture by roll-back**: if a free vertex would
-//!    end below the belt, discard the solve and redo it with that vertex captured
-//!    ([`Capture`]), a capture the belt would have to pull down being released,
-//!    until no unexpected penetration remains and every capture is pushed up
-//!    ([`Landing::RollBack`]; the first landing is predicted from the velocities at
-//!    the start of the step). If more than `max_captures` vertices would land in
-//!    one roll-back, the sub-step is split in two halves (recursively, up to
-//!    `max_halvings` times);
-//! 4. advance positions; captured vertices become landed;
-//! 5. emission at the nozzle, refinement, truncation of the landed tail.
+//! One step of length `h` ([`Simulation::step`]) is taken in `m` equal sub-steps,
+//! `m` from the running landing rate (`substeps_due`, [`Numerics::landings_per_substep`];
+//! one when it is 0), each sub-step in stages, each a method of its own:
+//! 0. *plan* (`plan_two_step`, [`Scheme::Bdf2`] only): each vertex's BDF coefficients
+//!    and the positions extrapolated to the end of the sub-step;
+//! 1. *prediction* (`predict_landing`): the lowest free vertex whose velocity at the
+//!    start of the step takes it below the belt is captured from the first solve;
+//! 2. *assembly* (`assemble`) of the linearised step ([`crate::stepper`]: implicit
+//!    Euler, or BDF2 with the viscous matrix and the forces at the extrapolated
+//!    positions, [`Scheme`]) and its *solve* (`solve_with_captures`) with the nozzle,
+//!    the landed vertices, the spins of edges on the belt and the captures prescribed;
+//! 3. **capture by roll-back**: a capture the belt would have to pull down is
+//!    *released* (`release`, at most once per sub-step), a free vertex that would end
+//!    below the belt is captured (`penetrating`), and the solve is discarded and redone
+//!    (`discard_solve`) until no unexpected penetration remains and every capture is
+//!    pushed up ([`Landing::RollBack`]). A captured vertex is by default prescribed
+//!    to arrive exactly on the belt at the end of the step (`u_z = -z / h`,
+//!    [`Capture`]; `crossing`: at its own crossing time). If more than `max_captures` vertices would land in one step, the
+//!    step is *halved* (`halve`, recursively, up to `max_halvings` times): a
+//!    linearised scheme captures only a few vertices per step accurately. The naive
+//!    alternative ([`Landing::Project`]) projects penetrating vertices onto the belt
+//!    after the step, for comparison;
+//! 4. `finish_substep`: *runaway check* (`check_runaway`), *advance* of the free
+//!    vertices (`move_free_vertices`), *landing* of the captured ones (`land`),
+//!    *projection* (`project_onto_belt`, [`Landing::Project`] only);
+//! 5. *emission* at the nozzle (`emit`), the nozzle *jitter* ([`Nozzle::jitter`]),
+//!    *refinement* (`refine`), *truncation* of the landed tail (`truncate`), and a
+//!    check of the new state.
 
 pub mod checkpoint;
 pub mod contact;
@@ -27,6 +36,7 @@ pub mod start;
 use crate::adapt::{self, RefineProfile};
 use crate::bc::{Belt, Nozzle};
 use crate::error::{Result, StitchError};
+pub use crate::error::{StepCause, StepError};
 use crate::math::Vec3;
 use crate::model::Model;
 use crate::stepper::{Constraints, Stepper, TwoStepPlan, advance_positions};
@@ -45,21 +55,16 @@ pub enum Landing {
     /// vertices are those the belt must push up, the complementarity solution of
     /// the linearised step up to one rule: a vertex is released at most once per
     /// (sub-)step and kept if captured again, so that the loop ends (allowing any
-    /// number of releases changes Omega at H^ = 0.86 by 1e-5). With `capture = "stop"`
-    /// no capture is predicted or released ([`Landing::RollBackGreedy`]). Written
-    /// `active_set` before 0.2; the default of 0.2. First order in `h` whatever the
-    /// scheme: the capture acts on the thread from the start of the step (docs/model.md
-    /// §8).
+    /// number of releases changes Omega at H^ = 0.86 by 1e-5). With `capture = "stop"` no capture is predicted or released
+    /// ([`Landing::RollBackGreedy`]). Written `active_set` before 0.2.
+    #[default]
     #[serde(alias = "active_set")]
     RollBack,
     /// Greedy roll-back (the default before 0.2): every vertex the trial solve sends
     /// below the belt is captured and kept, including those that the capture of a
     /// lower vertex would have held above it; they land in bursts.
     RollBackGreedy,
-    /// Project every free vertex that ends the (sub-)step below the belt onto it
-    /// (`z = 0`); it lands. One solve per sub-step; with the two-step scheme the
-    /// coiling frequency is second-order accurate in `h` (docs/model.md §8).
-    #[default]
+    /// Naive: project penetrating vertices onto the belt after the step.
     Project,
 }
 
@@ -80,11 +85,11 @@ pub enum Capture {
     /// belt, at the fraction `theta` of the step where that path crosses it, and moves
     /// with the belt for the rest of the step. Its velocity is prescribed to the
     /// mean that puts it at that end point, so that the landing point is second-order
-    /// accurate in `h` and several vertices can land in one step (docs/model.md, Belt).
+    /// accurate in `h` (docs/model.md, Belt).
     Crossing,
 }
 
-/// The time-stepping scheme (docs/model.md §6).
+/// The time-stepping scheme (docs/model.md, Time stepping).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Scheme {
@@ -115,8 +120,7 @@ pub struct Numerics {
     /// 0.2, resumes with `euler`).
     #[serde(default = "Scheme::legacy")]
     pub scheme: Scheme,
-    /// Capture method (default `project`, the accurate one with the two-step scheme:
-    /// docs/model.md §8).
+    /// Capture method.
     pub landing: Landing,
     /// How roll-back constrains a captured vertex.
     pub capture: Capture,
@@ -130,7 +134,7 @@ pub struct Numerics {
     /// checkpoint without the field, from 0.2, resumes with 0.
     #[serde(default)]
     pub landings_per_substep: f64,
-    /// Most sub-steps per step.
+    /// Most sub-steps per step (default 16).
     pub max_substeps: u32,
     /// Nominal edge lengths against height (a scenario's default `l_far` is twice
     /// its emission length).
@@ -171,22 +175,6 @@ impl Default for Numerics {
     }
 }
 
-/// SplitMix64 finaliser: a well-mixed 64-bit hash.
-fn splitmix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// Two uniform numbers in [-1, 1) from `(seed, step)`.
-pub fn jitter_offsets(seed: u64, step: u64) -> (f64, f64) {
-    let a = splitmix64(seed ^ splitmix64(step));
-    let b = splitmix64(a);
-    let u = |v: u64| (v >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
-    (u(a), u(b))
-}
-
 /// What one call to [`Simulation::step`] did.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct StepReport {
@@ -211,6 +199,9 @@ pub struct StepReport {
     /// Largest vertical acceleration among the same vertices.
     pub max_low_vertical_acceleration: f64,
 }
+
+/// Free vertices nearest the belt whose accelerations [`StepReport`] reports.
+const LOW_VERTICES: usize = 5;
 
 /// The full state of a run: everything needed to continue it bit for bit.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -279,9 +270,9 @@ impl Simulation {
             stepper: Stepper::new(),
             cons: Constraints::default(),
             landing_h: 0.0,
-            h_prev: 0.0,
             landing_rate: 0.0,
             last_substeps: 1,
+            h_prev: 0.0,
             plan: TwoStepPlan::default(),
         }
     }
@@ -301,17 +292,12 @@ impl Simulation {
         contact::locate(&self.thread, self.numerics.contact_height)
     }
 
-    /// Advance by one step of length `numerics.h`.
+    /// Advance by one step of length `numerics.h` (the stages of the module doc;
+    /// halved sub-steps when too many vertices land at once).
     pub fn step(&mut self) -> Result<StepReport> {
         let mut rep = StepReport::default();
-        // The lowest free vertices at the start of the step (by Lagrangian coordinate).
-        let th = &self.thread;
-        let low: Vec<(f64, Vec3)> = (2..th.n_vertices())
-            .rev()
-            .filter(|&i| !th.landed[i])
-            .take(5)
-            .map(|i| (th.lag[i], th.vel[i]))
-            .collect();
+        self.thread.ensure_ids();
+        let low = self.lowest_free(LOW_VERTICES);
         let h = self.numerics.h;
         let m = self.substeps_due();
         if m == 1 {
@@ -330,9 +316,30 @@ impl Simulation {
             let rate = rep.captures as f64 / h;
             self.landing_rate += 0.2 * (rate - self.landing_rate);
         }
+        self.low_accelerations(&low, h, &mut rep);
+        rep.time = self.time;
+        rep.vertices = self.thread.n_vertices();
+        Ok(rep)
+    }
+
+    /// Identity and velocity of the `k` free vertices nearest the belt end of the
+    /// thread (the last free ones).
+    fn lowest_free(&self, k: usize) -> Vec<(u64, Vec3)> {
         let th = &self.thread;
-        for (lag, u0) in low {
-            if let Some(i) = th.lag.iter().rposition(|&l| l == lag)
+        Nozzle::free(th.n_vertices())
+            .rev()
+            .filter(|&i| !th.landed[i])
+            .take(k)
+            .map(|i| (th.id[i], th.vel[i]))
+            .collect()
+    }
+
+    /// The report's accelerations of the vertices `low` (identity, velocity at the
+    /// start of the step) that are still free at its end.
+    fn low_accelerations(&self, low: &[(u64, Vec3)], h: f64, rep: &mut StepReport) {
+        let th = &self.thread;
+        for &(id, u0) in low {
+            if let Some(i) = th.index_of(id)
                 && !th.landed[i]
             {
                 let du = th.vel[i] - u0;
@@ -341,9 +348,6 @@ impl Simulation {
                     rep.max_low_vertical_acceleration.max(du.z().abs() / h);
             }
         }
-        rep.time = self.time;
-        rep.vertices = self.thread.n_vertices();
-        Ok(rep)
     }
 
     /// Sub-steps of the coming step: enough to keep the running landing rate at
@@ -362,25 +366,33 @@ impl Simulation {
         want.max(self.last_substeps.div_ceil(2)).min(cap)
     }
 
-    fn fail(&self, cause: impl Into<String>) -> StitchError {
-        StitchError::StepFailed {
+    /// The step failed at the current time (the start of the failing sub-step).
+    fn fail(&self, cause: StepCause) -> StitchError {
+        StepError {
             time: self.time,
-            cause: cause.into(),
+            cause,
         }
+        .into()
+    }
+
+    /// Whether captures are unilateral (predicted and released): roll-back with
+    /// exact or crossing capture.
+    fn unilateral(&self) -> bool {
+        self.numerics.landing == Landing::RollBack && self.numerics.capture != Capture::Stop
     }
 
     fn two_step(&self) -> bool {
         self.numerics.scheme == Scheme::Bdf2
     }
 
-    /// The two-step scheme's plan for a sub-step of length `h` (see
+    /// **Plan** of the two-step scheme for a sub-step of length `h` (see
     /// [`TwoStepPlan::build`]): the nozzle's two vertices move with the nozzle, the
     /// landed ones with the belt (their velocity).
     fn plan_two_step(&mut self, h: f64) {
         let th = &self.thread;
         let vn = self.nozzle.velocity;
         self.plan.build(th, h, self.h_prev, |i| {
-            if i < 2 {
+            if i < Nozzle::FIRST_FREE {
                 Some(vn)
             } else if th.landed[i] {
                 Some(th.vel[i])
@@ -408,12 +420,13 @@ impl Simulation {
         }
     }
 
-    /// End point of a vertex captured at its crossing time ([`Capture::Crossing`]):
-    /// on the path from its position to `end` (where it would end the sub-step if
-    /// free) at the fraction `theta` where the path crosses the belt, then moved
-    /// with the belt for the rest of the sub-step.
-    fn crossing_target(&self, i: usize, end: Vec3, h: f64) -> Vec3 {
+    /// End point of a vertex captured at its crossing time ([`Capture::Crossing`])
+    /// whose free velocity is `u`: on the path from its position to where it would
+    /// end the sub-step, at the fraction `theta` where the path crosses the belt,
+    /// then moved with the belt for the rest of the sub-step.
+    fn crossing_target(&self, i: usize, u: Vec3, h: f64) -> Vec3 {
         let r = self.thread.pos[i];
+        let end = self.end_position(i, u, h);
         let dz = r.z() - end.z();
         let theta = if dz > 0.0 {
             (r.z() / dz).clamp(0.0, 1.0)
@@ -424,71 +437,39 @@ impl Simulation {
         Vec3::new(land.x(), land.y(), 0.0)
     }
 
-    fn constrain(&mut self, landing: &[(usize, Vec3)]) {
-        self.cons.clear();
-        self.nozzle.constrain(&self.thread, &mut self.cons);
-        self.belt.constrain(&self.thread, &mut self.cons);
-        let d = self.thread.dofs();
-        let vb = self.belt.velocity();
-        let h = self.landing_h;
-        for &(i, target) in landing {
-            match self.numerics.capture {
-                Capture::Exact => {
-                    let uz = if self.two_step() {
-                        self.velocity_to(i, Vec3::ZERO, h).z()
-                    } else {
-                        -self.thread.pos[i].z() / h
-                    };
-                    self.cons.fixed.push((d.u(i, 2), uz));
-                }
-                Capture::Stop => self.cons.vertex(&d, i, vb),
-                Capture::Crossing => {
-                    let u = self.velocity_to(i, target, h);
-                    self.cons.vertex(&d, i, u);
-                }
-            }
-        }
+    /// A capture of vertex `i`: its end point for [`Capture::Crossing`] from its free
+    /// velocity (the current one), unused otherwise.
+    fn capture_of(&self, i: usize, h: f64) -> (usize, Vec3) {
+        let target = if self.numerics.capture == Capture::Crossing {
+            self.crossing_target(i, self.thread.vel[i], h)
+        } else {
+            Vec3::ZERO
+        };
+        (i, target)
     }
 
-    /// One (sub)step of length `h`; `same_state`: nothing changed since the last
-    /// assembly but the step length (a halved step's first half).
-    fn advance(
-        &mut self,
-        h: f64,
-        depth: u32,
-        same_state: bool,
-        rep: &mut StepReport,
-    ) -> Result<()> {
-        self.landing_h = h;
-        let vel0 = self.thread.vel.clone();
-        let spin0 = self.thread.spin.clone();
-        let unilateral =
-            self.numerics.landing == Landing::RollBack && self.numerics.capture != Capture::Stop;
-        let two = self.two_step();
-        if two {
-            self.plan_two_step(h);
+    /// **Prediction**: the lowest free vertex whose velocity at the start of the step
+    /// takes it below the belt within `h` (unilateral captures only): captured from
+    /// the first solve, which is then usually the right one. Only the lowest: its
+    /// capture slows down the vertices above it.
+    fn predict_landing(&self, h: f64) -> Vec<(usize, Vec3)> {
+        if !self.unilateral() {
+            return Vec::new();
         }
         let th = &self.thread;
-        // Predict the landings from the velocities at the start of the step, so that
-        // the first solve is usually the right one.
-        // Only the lowest such vertex: its capture slows down the vertices above it.
-        let mut landing: Vec<(usize, Vec3)> = if unilateral {
-            (2..th.n_vertices())
-                .rev()
-                .find(|&i| !th.landed[i] && self.end_position(i, th.vel[i], h).z() < 0.0)
-                .map(|i| {
-                    (
-                        i,
-                        self.crossing_target(i, self.end_position(i, th.vel[i], h), h),
-                    )
-                })
-                .into_iter()
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let mut released: Vec<usize> = Vec::new();
-        if two {
+        Nozzle::free(th.n_vertices())
+            .rev()
+            .find(|&i| !th.landed[i] && self.end_position(i, th.vel[i], h).z() < 0.0)
+            .map(|i| self.capture_of(i, h))
+            .into_iter()
+            .collect()
+    }
+
+    /// **Assembly** of the step matrix and right-hand side for a step of length `h`;
+    /// `same_state`: nothing changed since the last assembly but the step length (a
+    /// halved step's first half), so the viscous matrix is reused.
+    fn assemble(&mut self, h: f64, same_state: bool) {
+        if self.two_step() {
             self.stepper.assemble_two_step(
                 &self.model,
                 &self.thread,
@@ -502,57 +483,141 @@ impl Simulation {
             self.stepper
                 .assemble(&self.model, &self.thread, h, self.inertia);
         }
+    }
+
+    /// Prescribe the nozzle, the belt and the captures `landing` (see [`Capture`]).
+    fn constrain(&mut self, landing: &[(usize, Vec3)]) {
+        self.cons.clear();
+        self.nozzle.constrain(&self.thread, &mut self.cons);
+        self.belt.constrain(&self.thread, &mut self.cons);
+        let d = self.thread.dofs();
+        let vb = self.belt.velocity();
+        let h = self.landing_h;
+        for &(i, target) in landing {
+            match self.numerics.capture {
+                Capture::Exact => {
+                    // The vertical velocity that ends the sub-step on the belt
+                    // (`-z / h` with implicit Euler).
+                    let uz = self.velocity_to(i, Vec3::ZERO, h).z();
+                    self.cons.fixed.push((d.u(i, 2), uz));
+                }
+                Capture::Stop => self.cons.vertex(&d, i, vb),
+                Capture::Crossing => {
+                    let u = self.velocity_to(i, target, h);
+                    self.cons.vertex(&d, i, u);
+                }
+            }
+        }
+    }
+
+    /// **Solve** the assembled system with the captures `landing`: new velocities in
+    /// the thread. A roll-back changes only the constraints, so the assembled system
+    /// (and the factor above the first changed row) is reused.
+    fn solve_with_captures(&mut self, landing: &[(usize, Vec3)]) -> Result<()> {
+        self.constrain(landing);
+        let r = if self.numerics.landing == Landing::Project {
+            // No roll-back will follow: the assembled matrix is factored in place.
+            self.stepper
+                .solve_velocities_final(&mut self.thread, &self.cons)
+        } else {
+            self.stepper.solve_velocities(&mut self.thread, &self.cons)
+        };
+        r.map_err(|e| self.fail(StepCause::Solve(e)))
+    }
+
+    /// **Release** (unilateral contact): split the captures `landing` into those kept
+    /// and those the belt would have to pull down (the vertex would not reach the belt
+    /// without them), which are released — each at most once per (sub-)step
+    /// (`released`), so that the roll-back loop ends.
+    #[allow(clippy::type_complexity)]
+    fn release(
+        &self,
+        landing: &[(usize, Vec3)],
+        released: &[usize],
+    ) -> (Vec<(usize, Vec3)>, Vec<(usize, Vec3)>) {
+        if !self.unilateral() {
+            return (landing.to_vec(), Vec::new());
+        }
+        let d = self.thread.dofs();
+        landing
+            .iter()
+            .partition(|&&(i, _)| released.contains(&i) || self.stepper.reaction(d.u(i, 2)) >= 0.0)
+    }
+
+    /// **Penetration**: the free vertices, not captured yet, that the solved
+    /// velocities take below the belt within `h`.
+    fn penetrating(&self, h: f64, landing: &[(usize, Vec3)]) -> Vec<(usize, Vec3)> {
+        let th = &self.thread;
+        Nozzle::free(th.n_vertices())
+            .filter(|&i| !th.landed[i] && !landing.iter().any(|&(j, _)| j == i))
+            .filter(|&i| self.end_position(i, th.vel[i], h).z() < 0.0)
+            .map(|i| self.capture_of(i, h))
+            .collect()
+    }
+
+    /// **Roll-back**: discard the last solve, restoring the velocities and spins at
+    /// the start of the (sub-)step.
+    fn discard_solve(&mut self, start: &(Vec<Vec3>, Vec<f64>), rep: &mut StepReport) {
+        self.thread.vel.clone_from(&start.0);
+        self.thread.spin.clone_from(&start.1);
+        rep.rollbacks += 1;
+    }
+
+    /// **Halving**: take the (sub-)step of length `h` as two halves one level deeper
+    /// (the first reuses the viscous matrix: nothing but `h` changed).
+    fn halve(&mut self, h: f64, depth: u32, rep: &mut StepReport) -> Result<()> {
+        self.advance(0.5 * h, depth + 1, true, rep)?;
+        self.advance(0.5 * h, depth + 1, false, rep)
+    }
+
+    /// One (sub)step of length `h` at halving depth `depth`: prediction, assembly,
+    /// then solve, release and penetration until the captures are consistent (each
+    /// inconsistent solve rolled back, the step halved when too many vertices land),
+    /// then [`finish_substep`](Self::finish_substep). `same_state`: see
+    /// [`assemble`](Self::assemble).
+    fn advance(
+        &mut self,
+        h: f64,
+        depth: u32,
+        same_state: bool,
+        rep: &mut StepReport,
+    ) -> Result<()> {
+        self.landing_h = h;
+        let start = (self.thread.vel.clone(), self.thread.spin.clone());
+        if self.two_step() {
+            self.plan_two_step(h);
+        }
+        let mut landing = self.predict_landing(h);
+        let mut released: Vec<usize> = Vec::new();
+        self.assemble(h, same_state);
         loop {
-            self.constrain(&landing);
+            self.solve_with_captures(&landing)?;
             if self.numerics.landing == Landing::Project {
-                // No roll-back: the assembled matrix is factored in place.
-                self.stepper
-                    .solve_velocities_final(&mut self.thread, &self.cons)
-                    .map_err(|e| self.fail(e.to_string()))?;
                 break;
             }
-            // A roll-back changes only the constraints: the assembled system is reused.
-            self.stepper
-                .solve_velocities(&mut self.thread, &self.cons)
-                .map_err(|e| self.fail(e.to_string()))?;
-            let th = &self.thread;
-            let d = th.dofs();
-            // Unilateral contact: a capture the belt would have to pull down (the
-            // vertex would not reach the belt without it) is released, once.
-            let (keep, release): (Vec<(usize, Vec3)>, Vec<(usize, Vec3)>) = if unilateral {
-                landing.iter().partition(|&&(i, _)| {
-                    released.contains(&i) || self.stepper.reaction(d.u(i, 2)) >= 0.0
-                })
-            } else {
-                (landing.clone(), Vec::new())
-            };
-            let new: Vec<(usize, Vec3)> = (2..th.n_vertices())
-                .filter(|&i| !th.landed[i] && !landing.iter().any(|&(j, _)| j == i))
-                .filter_map(|i| {
-                    let end = self.end_position(i, th.vel[i], h);
-                    (end.z() < 0.0).then(|| (i, self.crossing_target(i, end, h)))
-                })
-                .collect();
+            let (keep, release) = self.release(&landing, &released);
+            let new = self.penetrating(h, &landing);
             if new.is_empty() && release.is_empty() {
                 break;
             }
-            // Discard this solve.
-            self.thread.vel.clone_from(&vel0);
-            self.thread.spin.clone_from(&spin0);
-            rep.rollbacks += 1;
+            self.discard_solve(&start, rep);
             if keep.len() + new.len() > self.numerics.max_captures
                 && depth < self.numerics.max_halvings
             {
-                self.advance(0.5 * h, depth + 1, true, rep)?;
-                return self.advance(0.5 * h, depth + 1, false, rep);
+                return self.halve(h, depth, rep);
             }
             released.extend(release.iter().map(|&(i, _)| i));
             landing = keep;
             landing.extend(new);
         }
-        self.finish_substep(h, &landing, &vel0, rep)
+        self.finish_substep(h, &landing, &start.0, rep)
     }
 
+    /// After the solve of a (sub)step of length `h` with the captures `landing`:
+    /// runaway check, advance, landing, projection ([`Landing::Project`]), emission,
+    /// jitter, refinement, truncation, and a check of the new state.
+    /// `vel0`: the velocities at the start of the sub-step (the two-step scheme's
+    /// history).
     fn finish_substep(
         &mut self,
         h: f64,
@@ -562,27 +627,68 @@ impl Simulation {
     ) -> Result<()> {
         self.substep += 1;
         rep.substeps += 1;
-        let two = self.two_step();
-        let th = &mut self.thread;
-        let n = th.n_vertices();
-        for i in 2..n {
+        self.check_runaway()?;
+        self.move_free_vertices(h, vel0);
+        self.land(landing, rep);
+        if self.numerics.landing == Landing::Project {
+            self.project_onto_belt(rep);
+        }
+        self.time += h;
+        self.emit(h, rep);
+        self.nozzle.jitter(
+            &mut self.thread,
+            self.numerics.jitter,
+            self.numerics.seed,
+            self.substep,
+        );
+        self.refine(rep);
+        self.truncate(rep);
+        self.check_state()
+    }
+
+    /// **Runaway check**: a free vertex faster than `numerics.max_speed` stops the run.
+    fn check_runaway(&self) -> Result<()> {
+        let th = &self.thread;
+        for i in Nozzle::free(th.n_vertices()) {
             if !th.landed[i] && th.vel[i].norm() > self.numerics.max_speed {
-                return Err(StitchError::StepFailed {
-                    time: self.time,
-                    cause: format!("runaway velocity {:.3e} at vertex {i}", th.vel[i].norm()),
-                });
+                return Err(self.fail(StepCause::Runaway {
+                    speed: th.vel[i].norm(),
+                    vertex: i,
+                }));
             }
         }
-        if two {
-            self.plan
-                .advance(th, h, vel0, 2..n, |th: &Thread, i| th.landed[i]);
+        Ok(())
+    }
+
+    /// **Advance** of the vertices the nozzle does not hold (the nozzle places its
+    /// own after the step): `r_i += h u_i` with implicit Euler; with BDF2
+    /// `r_i = base_i + (h / a0) u_i` ([`TwoStepPlan::advance`], which also records
+    /// each vertex's past), landed vertices moving with the belt.
+    fn move_free_vertices(&mut self, h: f64, vel0: &[Vec3]) {
+        let n = self.thread.n_vertices();
+        if self.two_step() {
+            self.plan.advance(
+                &mut self.thread,
+                h,
+                vel0,
+                Nozzle::free(n),
+                |th: &Thread, i| th.landed[i],
+            );
             self.h_prev = h;
         } else {
-            advance_positions(th, h, 2..n);
+            advance_positions(&mut self.thread, h, Nozzle::free(n));
         }
+    }
+
+    /// **Landing**: the captured vertices are put on the belt and become landed
+    /// (with [`Capture::Crossing`], at their crossing end point and the belt's
+    /// velocity).
+    fn land(&mut self, landing: &[(usize, Vec3)], rep: &mut StepReport) {
         let vb = self.belt.velocity();
+        let crossing = self.numerics.capture == Capture::Crossing;
+        let th = &mut self.thread;
         for &(i, target) in landing {
-            if self.numerics.capture == Capture::Crossing {
+            if crossing {
                 th.pos[i] = target;
                 th.vel[i] = vb;
             } else {
@@ -591,44 +697,122 @@ impl Simulation {
             th.landed[i] = true;
             rep.captures += 1;
         }
-        if self.numerics.landing == Landing::Project {
-            for i in 2..n {
-                if !th.landed[i] && th.pos[i].z() < 0.0 {
-                    th.pos[i] = Vec3::new(th.pos[i].x(), th.pos[i].y(), 0.0);
-                    th.landed[i] = true;
-                    rep.captures += 1;
-                }
+    }
+
+    /// **Projection** ([`Landing::Project`]): free vertices below the belt are put on
+    /// it and become landed.
+    fn project_onto_belt(&mut self, rep: &mut StepReport) {
+        let th = &mut self.thread;
+        for i in Nozzle::free(th.n_vertices()) {
+            if !th.landed[i] && th.pos[i].z() < 0.0 {
+                th.pos[i] = Vec3::new(th.pos[i].x(), th.pos[i].y(), 0.0);
+                th.landed[i] = true;
+                rep.captures += 1;
             }
         }
-        self.time += h;
-        if self.nozzle.after_step(th, h, self.substep) {
+    }
+
+    /// **Emission**: the nozzle moves, feeds the inflow edge and emits a vertex when
+    /// it is due ([`Nozzle::after_step`]).
+    fn emit(&mut self, h: f64, rep: &mut StepReport) {
+        if self.nozzle.after_step(&mut self.thread, h, self.substep) {
             rep.emissions += 1;
         }
-        if self.numerics.jitter > 0.0 {
-            // A tiny seeded lateral jitter of the nozzle's two vertices keeps the
-            // symmetry of planar states broken (model.md §10). Stateless: a hash of
-            // (seed, sub-step), so checkpoints resume it exactly.
-            let (jx, jy) = jitter_offsets(self.numerics.seed, self.substep);
-            let off = Vec3::new(jx, jy, 0.0) * self.numerics.jitter;
-            th.pos[0] += off;
-            th.pos[1] += off;
-        }
+    }
+
+    /// **Refinement** ([`adapt::refine`]) of the free thread: the edges between the
+    /// nozzle and the first edge lying on the belt.
+    fn refine(&mut self, rep: &mut StepReport) {
+        let th = &mut self.thread;
         let ne = th.n_edges();
-        let first_landed_edge = (2..ne)
+        let first_landed_edge = (Nozzle::FIRST_FREE..ne)
             .find(|&j| th.landed[j] && th.landed[j + 1])
             .unwrap_or(ne);
         rep.splits += adapt::refine(
             th,
             &self.numerics.refine,
             0.0,
-            2..first_landed_edge,
+            Nozzle::FIRST_FREE..first_landed_edge,
             self.substep,
         ) as u32;
-        rep.dropped += self.belt.truncate(th) as u32;
-        th.check().map_err(|c| StitchError::StepFailed {
-            time: self.time,
-            cause: c,
-        })?;
-        Ok(())
+    }
+
+    /// **Truncation** of the laid thread ([`Belt::truncate`]).
+    fn truncate(&mut self, rep: &mut StepReport) {
+        rep.dropped += self.belt.truncate(&mut self.thread) as u32;
+    }
+
+    /// Every stored number finite and every volume positive, or the step fails.
+    fn check_state(&self) -> Result<()> {
+        self.thread
+            .check()
+            .map_err(|c| self.fail(StepCause::BadState(c)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::{LinalgError, SolveError, chain};
+
+    fn sim() -> Simulation {
+        let fluid = crate::units::Dimensionless::from_groups(crate::units::Groups {
+            pi1: 610.0,
+            pi2: 0.37,
+            pi3: 0.0,
+        })
+        .unwrap();
+        start::vertical(
+            &fluid,
+            0.5,
+            0.0,
+            &start::VerticalStart::default(),
+            Some(0.0025),
+            3.0,
+            Numerics::default(),
+            Model::default(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_failed_solve_keeps_its_time_its_unknown_and_its_pivot_row() {
+        let mut s = sim();
+        for _ in 0..3 {
+            s.step().unwrap();
+        }
+        let t = s.time;
+        // A negative viscosity makes the viscous matrix negative: the first free
+        // unknown, the spin of the inflow edge (massless), fails.
+        s.model.mu = -1.0;
+        let e = s.step().unwrap_err();
+        let StitchError::Step(StepError { time, cause }) = &e else {
+            panic!("{e:?}")
+        };
+        assert_eq!(*time, t);
+        let StepCause::Solve(SolveError::Factor { unknown, source }) = cause else {
+            panic!("{cause:?}")
+        };
+        let row = s.thread.dofs().w(1);
+        assert_eq!(unknown, "w^1");
+        assert!(matches!(source, LinalgError::NonPositivePivot { row: r, .. } if *r == row));
+        let line = chain(&e);
+        assert!(
+            line.starts_with(&format!(
+                "step failed at t = {t}: Cholesky factorisation failed at w^1: non-positive pivot"
+            )) && line.ends_with(&format!("at row {row}")),
+            "{line}"
+        );
+    }
+
+    #[test]
+    fn a_runaway_names_the_vertex() {
+        let mut s = sim();
+        s.numerics.max_speed = 1e-3;
+        let e = chain(&s.step().unwrap_err());
+        assert!(
+            e.starts_with("step failed at t = 0: runaway velocity") && e.contains("at vertex"),
+            "{e}"
+        );
     }
 }

@@ -20,7 +20,7 @@ use crate::analysis::report::{OmegaCInfo, analyze};
 use crate::drive::Progress;
 use crate::drive::runner::{self, RunOptions, RunStats};
 use crate::error::{Result, StitchError};
-use crate::io::{ensure_dir, write_json};
+use crate::io::{ensure_dir, round_param, write_json};
 use crate::scenario::Scenario;
 use crate::sim::{Simulation, checkpoint};
 use serde::{Deserialize, Serialize};
@@ -75,10 +75,8 @@ struct PhaseDone {
 
 fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
     let text = std::fs::read_to_string(path).map_err(|e| StitchError::io(path, e))?;
-    serde_json::from_str(&text).map_err(|e| StitchError::Parse {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    })
+    serde_json::from_str(&text)
+        .map_err(|e| StitchError::parse(path.display().to_string(), e.to_string()))
 }
 
 /// Run (or continue) one phase in `dir`, starting from `start` when it has not begun.
@@ -113,7 +111,9 @@ fn phase(
         if keep_record && csv.exists() {
             let full = ContactRecord::read_csv(&csv)?;
             for i in 0..full.len() {
-                if full.t[i] <= sim.time + 1e-9 {
+                // Recorded times are rounded (crate::io::round_param): compare
+                // within half a step.
+                if full.t[i] <= sim.time + 0.5 * sim.numerics.h {
                     rec.push(full.t[i], full.x[i], full.y[i], full.h[i], full.v[i]);
                 }
             }
@@ -143,14 +143,16 @@ fn phase(
             record,
             record_with_checkpoint: keep_record,
             step_budget: *budget,
+            continue_snapshots: resumed,
+            cancel: None,
         },
     )?;
     if let Some(b) = budget.as_mut() {
         *b = b.saturating_sub(res.stats.steps);
     }
     let done = PhaseDone {
-        end_h: res.sim.height(),
-        end_v: res.sim.belt.speed,
+        end_h: round_param(res.sim.height()),
+        end_v: round_param(res.sim.belt.speed),
         stats: res.stats,
         resumed,
     };

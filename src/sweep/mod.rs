@@ -107,9 +107,10 @@ pub struct SweepOptions<'a> {
     pub step_budget: Option<u64>,
 }
 
-/// `OUT/sweep.json` holds the sweep and the stitch version that began it
-/// (`stitch_version`; absent before 0.2.0). Continuing needs the same sweep and the
-/// same version: jobs half run by another version would mix two sets of physics.
+/// `OUT/sweep.json` holds the sweep's configuration, the stitch version that began it
+/// (`stitch_version`; absent before 0.2.0) and the command (`command`, always
+/// `"sweep"`; absent from files written by 0.2.0 and earlier). Continuing needs the same sweep and the same
+/// version: jobs half run by another version would mix two sets of physics.
 fn check_same_sweep(out: &Path, cfg: &SweepConfig) -> Result<()> {
     let path = out.join("sweep.json");
     let version = env!("CARGO_PKG_VERSION");
@@ -117,14 +118,14 @@ fn check_same_sweep(out: &Path, cfg: &SweepConfig) -> Result<()> {
         serde_json::to_value(cfg).map_err(|e| StitchError::invalid("sweep", e.to_string()))?;
     if path.exists() {
         let text = std::fs::read_to_string(&path).map_err(|e| StitchError::io(&path, e))?;
-        let mut old: serde_json::Value =
-            serde_json::from_str(&text).map_err(|e| StitchError::Parse {
-                path: path.display().to_string(),
-                reason: e.to_string(),
-            })?;
+        let mut old: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| StitchError::parse(path.display().to_string(), e.to_string()))?;
         let old_version = old
             .as_object_mut()
-            .and_then(|o| o.remove("stitch_version"))
+            .and_then(|o| {
+                o.remove("command");
+                o.remove("stitch_version")
+            })
             .and_then(|v| v.as_str().map(String::from))
             .unwrap_or_else(|| "0.1.0".into());
         if old_version != version {
@@ -156,6 +157,7 @@ fn check_same_sweep(out: &Path, cfg: &SweepConfig) -> Result<()> {
     let mut stamped = now;
     if let Some(o) = stamped.as_object_mut() {
         o.insert("stitch_version".into(), version.into());
+        o.insert("command".into(), "sweep".into());
     }
     write_json(&path, &stamped)
 }
@@ -275,7 +277,7 @@ pub fn run_sweep(cfg: &SweepConfig, out: &Path, opts: &SweepOptions) -> Result<S
             Ok(_) => missing.push(j.index),
             Err(e) => {
                 missing.push(j.index);
-                errors.push(format!("job {}: {e}", j.index));
+                errors.push(format!("job {}: {}", j.index, crate::error::chain(&e)));
             }
         }
     }
@@ -353,9 +355,11 @@ fn summarize(
 pub fn read_summary(dir: &Path) -> Result<SweepSummary> {
     let path = dir.join("summary.json");
     let text = std::fs::read_to_string(&path).map_err(|e| StitchError::io(&path, e))?;
-    serde_json::from_str(&text).map_err(|e| StitchError::Parse {
-        path: path.display().to_string(),
-        reason: format!("not a sweep summary: {e}"),
+    serde_json::from_str(&text).map_err(|e| {
+        StitchError::parse(
+            path.display().to_string(),
+            format!("not a sweep summary: {e}"),
+        )
     })
 }
 
