@@ -27,6 +27,10 @@ pub struct LineAbArgs {
     /// Seeded nozzle jitter amplitude (keeps the planar catenary from sticking).
     #[arg(long, default_value_t = LineAb::default().jitter)]
     pub jitter: f64,
+    /// Scenario file whose [numerics] both phases use (the defaults without it;
+    /// the jitter is --jitter's).
+    #[arg(long)]
+    pub numerics: Option<PathBuf>,
     /// Hide the progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -63,6 +67,12 @@ pub fn run(a: &LineAbArgs) -> anyhow::Result<()> {
     let ab = LineAb {
         pi3: a.pi3,
         jitter: a.jitter,
+        numerics: a
+            .numerics
+            .as_deref()
+            .map(Scenario::from_file)
+            .transpose()?
+            .map(|s| s.numerics),
     };
     let settle = ab.settle_scenario()?;
     let sdir = a.out.join("settle");

@@ -1,6 +1,7 @@
 //! Command-line interface: thin wrappers that parse arguments, call the library
 //! and report. No physics lives here.
 
+pub mod accuracy;
 pub mod analyze;
 pub mod bench;
 pub mod coil;
@@ -38,6 +39,8 @@ pub enum Command {
     Coil(coil::CoilArgs),
     /// Steady coiling at one height with h, edge lengths and emission length halved.
     Converge(converge::ConvergeArgs),
+    /// Coiling frequency and radius against the time step, with the h -> 0 limit.
+    Accuracy(accuracy::AccuracyArgs),
     /// The paper's line AB (V^ = 0.02, H^ 0.55 -> 1.55) with its pattern analysis.
     LineAb(line_ab::LineAbArgs),
     /// Run a scenario file (TOML) and write its records, snapshots and plots.
@@ -190,6 +193,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::LineAb(a) => line_ab::run(&a),
         Command::Coil(a) => coil::run(&a),
         Command::Converge(a) => converge::run(&a),
+        Command::Accuracy(a) => accuracy::run(&a),
         Command::Analyze(a) => analyze::run(a),
         Command::Kinematic(a) => kinematic::run(a),
         Command::View(a) => view::run(&a),

@@ -31,6 +31,8 @@ pub struct LineAb {
     pub pi3: f64,
     /// Seeded nozzle jitter (default 1e-6: keeps the planar catenary from sticking).
     pub jitter: f64,
+    /// The `[numerics]` of both phases (default: the defaults), but for the jitter.
+    pub numerics: Option<crate::scenario::NumericsSpec>,
 }
 
 impl Default for LineAb {
@@ -38,6 +40,7 @@ impl Default for LineAb {
         LineAb {
             pi3: 0.0,
             jitter: 1e-6,
+            numerics: None,
         }
     }
 }
@@ -55,6 +58,9 @@ impl LineAb {
             },
             ..Scenario::default()
         };
+        if let Some(n) = &self.numerics {
+            settle.numerics = n.clone();
+        }
         settle.numerics.jitter = self.jitter;
         if self.pi3 > 0.0 {
             settle.defer_surface_tension(DEFERRED_GAMMA_START, None)?;

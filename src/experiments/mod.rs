@@ -6,8 +6,10 @@
 //! * [`falling`] — the benchmark scene;
 //! * [`coil`] — the steady-coiling curve `Omega^_c(H^)`;
 //! * [`converge`] — steady coiling with the time step and the lengths halved;
+//! * [`accuracy`] — coiling against the time step, with its `h -> 0` limit;
 //! * [`line_ab`] — the paper's line AB.
 
+pub mod accuracy;
 pub mod coil;
 pub mod converge;
 pub mod drawn;
