@@ -96,7 +96,7 @@ pub fn split_edge(
     let u_new = combine(&wts, &us[..m]);
     // The two-step scheme's history: the same interpolation of the stencil's past
     // (the new vertex is a material point between material points), when every
-    // vertex of the stencil has one (docs/model.md, Time stepping).
+    // vertex of the stencil has one (docs/model.md §6).
     let past_new = if th.keeps_history() {
         let mut pp = [Vec3::ZERO; 4];
         let mut pu = [Vec3::ZERO; 4];

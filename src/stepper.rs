@@ -12,6 +12,11 @@
 //!
 //! [`Stepper::solve`] computes the new velocities; the caller advances positions,
 //! so that boundary conditions can prescribe how their own vertices move.
+//!
+//! The two-step scheme (linearised variable-step BDF2, [`TwoStep`],
+//! [`Stepper::assemble_two_step`], [`TwoStepPlan`]) assembles the same system at
+//! positions extrapolated to the end of the step, with each vertex's BDF
+//! coefficients on its mass.
 
 pub use crate::error::SolveError;
 use crate::linalg::{LinalgError, SymBanded};
@@ -20,7 +25,7 @@ use crate::model::{ModeSplit, Model};
 use crate::thread::{DofMap, Geometry, Thread};
 
 /// Coefficients of a backward differentiation formula for one vertex,
-/// `a0 y^{n+1} + a1 y^n + a2 y^{n-1} = h f^{n+1}` (docs/model.md, Time stepping).
+/// `a0 y^{n+1} + a1 y^n + a2 y^{n-1} = h f^{n+1}` (docs/model.md §6).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bdf {
     pub a0: f64,
@@ -54,8 +59,7 @@ impl Bdf {
     }
 }
 
-/// What the two-step scheme adds to the assembly of one step (docs/model.md, Time
-/// stepping): the linearised BDF2 step
+/// What the two-step scheme adds to the assembly of one step (docs/model.md §6): the linearised BDF2 step
 ///
 /// ```text
 /// (a0 M/h + H(r~) + c K(r~)) q^{n+1} = (M/h)(-a1 u^n - a2 u^{n-1}) + F(r~) + K(r~) (r~ - r^)

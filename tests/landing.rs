@@ -82,11 +82,12 @@ fn roll_back_removes_the_landing_acceleration_spikes() {
 
 /// The default numerics (BDF2, projection, sub-steps from the landing rate) land the
 /// thread with the accelerations of small steps: the largest acceleration of the
-/// lowest free vertices over 100 time units at h = 0.1 is within 25% of its value
-/// at h = 0.025, where every method agrees (docs/validation.md). MEASURED: 0.0969
-/// at h = 0.1 against 0.0977 at h = 0.025 (-1%); the implicit Euler scheme at
-/// h = 0.1 is 0.041 with roll-back (over-damped, 0.090 at h = 0.025) and 0.313 with
-/// projection (spikes), asserted at least 2.5x above the default's.
+/// lowest free vertices over 100 time units at h = 0.1 is within 10% of its value
+/// at h = 0.025 (docs/validation.md, Time stepping and landing). MEASURED: 0.0969 at
+/// h = 0.1 against 0.0977 at h = 0.025 (-0.8%; the 10% bracket allows for the
+/// statistic being one landing event); 0.2's roll-back reaches 0.090 at h = 0.025 but
+/// only 0.041 at h = 0.1 (damped), and implicit Euler with projection gives 0.313 at
+/// h = 0.1 (spikes), asserted at least 2.5x above the default's (MEASURED 3.2x).
 #[test]
 fn default_landing_accelerations_are_those_of_small_steps() {
     let (_, coarse) = landing_accelerations_with("h = 0.1");
@@ -96,7 +97,7 @@ fn default_landing_accelerations_are_those_of_small_steps() {
         "max acceleration: h = 0.1 {coarse:.4e}, h = 0.025 {fine:.4e}, Euler projection {euler_project:.4e}"
     );
     assert!(
-        (coarse / fine - 1.0).abs() < 0.25,
+        (coarse / fine - 1.0).abs() < 0.10,
         "h = 0.1: {coarse:e} vs h = 0.025: {fine:e}"
     );
     assert!(

@@ -162,7 +162,7 @@ impl Nozzle {
             adapt::split_edge(th, 1, top / l1, k, &[(0, fluid), (1, fluid)], step);
             // The exit is not a material point: the emitted vertex has no past, and
             // a two-step scheme restarts it with one implicit Euler step
-            // (docs/model.md, Time stepping).
+            // (docs/model.md §6).
             if th.keeps_history() {
                 th.prev[2] = None;
             }

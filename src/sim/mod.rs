@@ -85,11 +85,11 @@ pub enum Capture {
     /// belt, at the fraction `theta` of the step where that path crosses it, and moves
     /// with the belt for the rest of the step. Its velocity is prescribed to the
     /// mean that puts it at that end point, so that the landing point is second-order
-    /// accurate in `h` (docs/model.md, Belt).
+    /// accurate in `h` (docs/model.md §8).
     Crossing,
 }
 
-/// The time-stepping scheme (docs/model.md, Time stepping).
+/// The time-stepping scheme (docs/model.md §6).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Scheme {

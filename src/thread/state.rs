@@ -119,7 +119,7 @@ pub struct Thread {
     #[serde(default)]
     pub landed: Vec<bool>,
     /// Each vertex's position and velocity one step back, for the two-step scheme
-    /// (docs/model.md, Time stepping): `None` for a vertex without a past (just
+    /// (docs/model.md §6): `None` for a vertex without a past (just
     /// emitted, or the first step); empty when no history is kept (one-step scheme).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub prev: Vec<Option<Past>>,
