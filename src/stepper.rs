@@ -491,6 +491,7 @@ impl Stepper {
             let LinalgError::NonPositivePivot { row, .. } = source;
             SolveError::Factor {
                 unknown: d.name(row),
+                near: th.edges_near(row),
                 source,
             }
         })?;
@@ -548,6 +549,7 @@ impl Stepper {
             let LinalgError::NonPositivePivot { row, .. } = source;
             SolveError::Factor {
                 unknown: d.name(row),
+                near: th.edges_near(row),
                 source,
             }
         })?;

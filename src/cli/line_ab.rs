@@ -31,6 +31,10 @@ pub struct LineAbArgs {
     /// the jitter is --jitter's).
     #[arg(long)]
     pub numerics: Option<PathBuf>,
+    /// With --pi3 > 0: settle without surface tension and switch it on between
+    /// t = 500 and 800 (the deferred start) instead of starting vertical with it.
+    #[arg(long)]
+    pub defer_gamma: bool,
     /// Hide the progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -73,6 +77,7 @@ pub fn run(a: &LineAbArgs) -> anyhow::Result<()> {
             .map(Scenario::from_file)
             .transpose()?
             .map(|s| s.numerics),
+        defer_gamma: a.defer_gamma,
     };
     let settle = ab.settle_scenario()?;
     let sdir = a.out.join("settle");

@@ -26,8 +26,8 @@
 //!    vertices (`move_free_vertices`), *landing* of the captured ones (`land`),
 //!    *projection* (`project_onto_belt`, [`Landing::Project`] only);
 //! 5. *emission* at the nozzle (`emit`), the nozzle *jitter* ([`Nozzle::jitter`]),
-//!    *refinement* (`refine`), *truncation* of the landed tail (`truncate`), and a
-//!    check of the new state.
+//!    *refinement* (`refine`), *coarsening* (`coarsen`), *truncation* of the landed
+//!    tail (`truncate`), and a check of the new state.
 
 pub mod checkpoint;
 pub mod contact;
@@ -166,6 +166,7 @@ impl Default for Numerics {
                 l_near: 0.005,
                 decay: 0.1,
                 min_volume: 0.0,
+                merge_fraction: adapt::MERGE_FRACTION,
             },
             contact_height: 0.005,
             max_speed: 1e3,
@@ -186,8 +187,10 @@ pub struct StepReport {
     pub rollbacks: u32,
     /// Vertices captured by the belt.
     pub captures: u32,
-    /// Edges split by refinement, vertices emitted, vertices dropped.
+    /// Edges split by refinement, vertices removed by coarsening (merges), vertices
+    /// emitted, vertices dropped.
     pub splits: u32,
+    pub merges: u32,
     pub emissions: u32,
     pub dropped: u32,
     /// Vertices at the end of the step.
@@ -642,6 +645,7 @@ impl Simulation {
             self.substep,
         );
         self.refine(rep);
+        self.coarsen(rep);
         self.truncate(rep);
         self.check_state()
     }
@@ -737,6 +741,25 @@ impl Simulation {
         ) as u32;
     }
 
+    /// **Coarsening** ([`adapt::coarsen`]) of the same edges: those crushed below
+    /// `merge_fraction` of their nominal length are merged.
+    fn coarsen(&mut self, rep: &mut StepReport) {
+        let th = &mut self.thread;
+        let ne = th.n_edges();
+        let first_landed_edge = (Nozzle::FIRST_FREE..ne)
+            .find(|&j| th.landed[j] && th.landed[j + 1])
+            .unwrap_or(ne);
+        let c = adapt::coarsen(
+            th,
+            &self.numerics.refine,
+            0.0,
+            Nozzle::FIRST_FREE..first_landed_edge,
+            self.substep,
+        );
+        rep.merges += c.merges as u32;
+        rep.splits += c.resplits as u32;
+    }
+
     /// **Truncation** of the laid thread ([`Belt::truncate`]).
     fn truncate(&mut self, rep: &mut StepReport) {
         rep.dropped += self.belt.truncate(&mut self.thread) as u32;
@@ -790,16 +813,22 @@ mod tests {
             panic!("{e:?}")
         };
         assert_eq!(*time, t);
-        let StepCause::Solve(SolveError::Factor { unknown, source }) = cause else {
+        let StepCause::Solve(SolveError::Factor {
+            unknown,
+            near,
+            source,
+        }) = cause
+        else {
             panic!("{cause:?}")
         };
         let row = s.thread.dofs().w(1);
         assert_eq!(unknown, "w^1");
+        assert!(near.starts_with("edge 1: l = "), "{near}");
         assert!(matches!(source, LinalgError::NonPositivePivot { row: r, .. } if *r == row));
         let line = chain(&e);
         assert!(
             line.starts_with(&format!(
-                "step failed at t = {t}: Cholesky factorisation failed at w^1: non-positive pivot"
+                "step failed at t = {t}: Cholesky factorisation failed at w^1 (edge 1: l = "
             )) && line.ends_with(&format!("at row {row}")),
             "{line}"
         );
