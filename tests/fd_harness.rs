@@ -352,7 +352,13 @@ fn capillary_stiffness_product_is_the_matrix_times_the_vector() {
         let nd = d.len();
         let mut r = rng(900 + case as u64);
         let x: Vec<Vec3> = (0..th.n_vertices())
-            .map(|_| Vec3::new(r.random_range(-1.0..1.0), r.random_range(-1.0..1.0), r.random_range(-1.0..1.0)))
+            .map(|_| {
+                Vec3::new(
+                    r.random_range(-1.0..1.0),
+                    r.random_range(-1.0..1.0),
+                    r.random_range(-1.0..1.0),
+                )
+            })
             .collect();
         let mut xf = vec![0.0; nd];
         for (i, v) in x.iter().enumerate() {

@@ -166,30 +166,26 @@ impl Model {
         }
         match self.capillary {
             CapillaryMode::Explicit => {}
-            CapillaryMode::TransverseImplicit => {
-                surface_tension::add_stiffness_product(
-                    self.gamma,
-                    self.capillary_area,
-                    th,
-                    g,
-                    c,
-                    false,
-                    x,
-                    f,
-                )
-            }
-            CapillaryMode::FullImplicit => {
-                surface_tension::add_stiffness_product(
-                    self.gamma,
-                    self.capillary_area,
-                    th,
-                    g,
-                    c,
-                    true,
-                    x,
-                    f,
-                )
-            }
+            CapillaryMode::TransverseImplicit => surface_tension::add_stiffness_product(
+                self.gamma,
+                self.capillary_area,
+                th,
+                g,
+                c,
+                false,
+                x,
+                f,
+            ),
+            CapillaryMode::FullImplicit => surface_tension::add_stiffness_product(
+                self.gamma,
+                self.capillary_area,
+                th,
+                g,
+                c,
+                true,
+                x,
+                f,
+            ),
         }
     }
 
