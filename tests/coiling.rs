@@ -376,10 +376,11 @@ fn a_tiny_seeded_jitter_breaks_the_symmetry_of_a_straight_start() {
         "contact excursion: no jitter {:e}, jitter 1e-6 {:e}",
         spread[0], spread[1]
     );
-    // MEASURED: 0 exactly (the symmetric state is exact), and 0.379 with the
-    // jitter (the coil's transient excursion; a coil of radius 0.043 needs > 0.04).
+    // MEASURED: 0 exactly (the symmetric state is exact), and 0.276 with the
+    // jitter (the coil's transient excursion, 0.379 with 0.2's implicit Euler and
+    // roll-back; a coil of radius 0.043 needs > 0.04); bracket +-20%.
     within("contact excursion without jitter", spread[0], 1e-12);
-    between("contact excursion with jitter 1e-6", spread[1], 0.3, 0.45);
+    between("contact excursion with jitter 1e-6", spread[1], 0.22, 0.33);
 }
 
 #[test]

@@ -118,8 +118,15 @@ fn landing_names_and_the_greedy_variant() {
     assert_eq!(of("roll_back"), Landing::RollBack);
     assert_eq!(of("roll_back_greedy"), Landing::RollBackGreedy);
     assert!(Scenario::from_toml("[numerics]\nlanding = \"sticky\"\n", "test").is_err());
+    // Under 0.2's numerics (implicit Euler, one sub-step per step).
     let rollbacks = |name: &str| {
-        let mut sim = scenario(0.86, name, 1.0).build().unwrap();
+        let mut sim = scenario_with(
+            0.86,
+            &format!("scheme = \"euler\"\nlandings_per_substep = 0\nlanding = \"{name}\""),
+            1.0,
+        )
+        .build()
+        .unwrap();
         advance(&mut sim, 300.0);
         (0..300).map(|_| sim.step().unwrap().rollbacks).sum::<u32>()
     };

@@ -25,8 +25,8 @@ pub struct DrawArgs {
     /// Time step, in emission periods (l_e / U0).
     #[arg(long, default_value_t = 0.05)]
     pub h: f64,
-    /// Time-stepping scheme: bdf2 or euler.
-    #[arg(long, default_value = "bdf2", value_parser = ["bdf2", "euler"])]
+    /// Time-stepping scheme: euler or bdf2.
+    #[arg(long, default_value = "euler", value_parser = ["euler", "bdf2"])]
     pub scheme: String,
 }
 

@@ -111,7 +111,7 @@ fn demo(a: &DemoArgs) -> anyhow::Result<()> {
         height: 2.0,
         transits: 6.0,
         h: 0.05,
-        scheme: "bdf2".into(),
+        scheme: "euler".into(),
     })?;
     println!(
         "demo 3/3: a small sweep (part of line AB, a belt-speed ramp at H^ = 0.86) and its \

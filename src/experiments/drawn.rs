@@ -38,7 +38,9 @@ pub struct DrawnConfig {
     pub h_over_emission_period: f64,
     /// Duration in transit times.
     pub transits: f64,
-    /// Time-stepping scheme (default: the simulation's default).
+    /// Time-stepping scheme (default implicit Euler: the error of this quasi-static
+    /// problem is set by the emission length, and BDF2 does not reduce it; at the
+    /// default step and 214 vertices the two give 1.05e-3 and 1.07e-3).
     pub scheme: Scheme,
 }
 
@@ -51,7 +53,7 @@ impl Default for DrawnConfig {
             diameter_over_l: 0.05,
             h_over_emission_period: 0.05,
             transits: 6.0,
-            scheme: Scheme::default(),
+            scheme: Scheme::Euler,
         }
     }
 }
