@@ -291,11 +291,17 @@ pub fn merge_edges(th: &mut Thread, j: usize, step: u64) {
     let m_free = if free_up { m_up } else { 0.0 } + if free_dn { m_dn } else { 0.0 };
     if m_free > 0.0 {
         let du = dp * (1.0 / m_free);
-        if free_up {
-            th.vel[j] += du;
-        }
-        if free_dn {
-            th.vel[k + 1] += du;
+        for (i, free) in [(j, free_up), (k + 1, free_dn)] {
+            if !free {
+                continue;
+            }
+            th.vel[i] += du;
+            // The two-step scheme's history gets the same share of momentum, so
+            // that the remeshing is read as little as possible as an acceleration
+            // (docs/model.md §6).
+            if let Some(Some(p)) = th.prev.get_mut(i) {
+                p.vel += du;
+            }
         }
     }
     th.spin[j] = (la * th.spin[j] + lb * th.spin[k]) / (la + lb);
