@@ -113,10 +113,7 @@ fn default_landing_accelerations_are_those_of_small_steps() {
         (c99 / f99 - 1.0).abs() < 0.15,
         "h = 0.1: {c99:e} vs h = 0.025: {f99:e}"
     );
-    assert!(
-        euler_project > 1.5 * cmax,
-        "{euler_project:e} vs {cmax:e}"
-    );
+    assert!(euler_project > 1.5 * cmax, "{euler_project:e} vs {cmax:e}");
 }
 
 /// The landing methods by name: `active_set` (0.1.0's name of the unilateral
