@@ -7,7 +7,7 @@ use crate::error::{
 };
 use crate::model::{CapillaryArea, CapillaryMode, Model};
 use crate::sim::start::{self, VerticalStart};
-use crate::sim::{Capture, Landing, Numerics, Simulation};
+use crate::sim::{Capture, Landing, Numerics, Scheme, Simulation};
 use crate::units::{Dimensionless, Groups, Physical};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -102,6 +102,8 @@ pub enum Twist {
 #[serde(deny_unknown_fields, default)]
 pub struct NumericsSpec {
     pub h: f64,
+    /// Time-stepping scheme (`euler` or `bdf2`).
+    pub scheme: Scheme,
     /// Emission length `l_e` (converged default 0.0025: half the paper's 0.86/172).
     pub emission_length: f64,
     /// Inflow edge length after an emission, in units of `l_e` (see `Nozzle`).
@@ -114,6 +116,9 @@ pub struct NumericsSpec {
     pub capture: Capture,
     pub max_captures: usize,
     pub max_halvings: u32,
+    /// Sub-steps per step from the landing rate (`sim::Numerics`); 0: none.
+    pub landings_per_substep: f64,
+    pub max_substeps: u32,
     /// Nominal edge length far from the belt (0: twice the emission length).
     pub l_far: f64,
     /// Nominal edge length at the belt.
@@ -143,12 +148,15 @@ impl Default for NumericsSpec {
         let n = Numerics::default();
         NumericsSpec {
             h: n.h,
+            scheme: n.scheme,
             emission_length: 0.0025,
             top_fraction: 3.0,
             landing: n.landing,
             capture: n.capture,
             max_captures: n.max_captures,
             max_halvings: n.max_halvings,
+            landings_per_substep: n.landings_per_substep,
+            max_substeps: n.max_substeps,
             l_far: 0.0,
             l_near: n.refine.l_near,
             decay: n.refine.decay,
@@ -305,6 +313,13 @@ impl Scenario {
         positive("numerics.contact_height", n.contact_height)?;
         positive("numerics.max_speed", n.max_speed)?;
         non_negative("numerics.jitter", n.jitter)?;
+        non_negative("numerics.landings_per_substep", n.landings_per_substep)?;
+        if n.max_substeps == 0 {
+            return Err(StitchError::invalid(
+                "numerics.max_substeps",
+                "must be at least 1",
+            ));
+        }
         if n.max_captures == 0 {
             return Err(StitchError::invalid(
                 "numerics.max_captures",
@@ -338,10 +353,13 @@ impl Scenario {
         let n = &self.numerics;
         Numerics {
             h: n.h,
+            scheme: n.scheme,
             landing: n.landing,
             capture: n.capture,
             max_captures: n.max_captures,
             max_halvings: n.max_halvings,
+            landings_per_substep: n.landings_per_substep,
+            max_substeps: n.max_substeps,
             refine: RefineProfile {
                 l_far: if n.l_far > 0.0 {
                     n.l_far

@@ -12,11 +12,183 @@
 //!
 //! [`Stepper::solve`] computes the new velocities; the caller advances positions,
 //! so that boundary conditions can prescribe how their own vertices move.
+//!
+//! The two-step scheme (linearised variable-step BDF2, [`TwoStep`],
+//! [`Stepper::assemble_two_step`], [`TwoStepPlan`]) assembles the same system at
+//! positions extrapolated to the end of the step, with each vertex's BDF
+//! coefficients on its mass.
 
 pub use crate::error::SolveError;
 use crate::linalg::{LinalgError, SymBanded};
+use crate::math::Vec3;
 use crate::model::{ModeSplit, Model};
 use crate::thread::{DofMap, Geometry, Thread};
+
+/// Coefficients of a backward differentiation formula for one vertex,
+/// `a0 y^{n+1} + a1 y^n + a2 y^{n-1} = h f^{n+1}` (docs/model.md §6).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bdf {
+    pub a0: f64,
+    pub a1: f64,
+    pub a2: f64,
+}
+
+impl Bdf {
+    /// Implicit Euler (BDF1): `y^{n+1} - y^n = h f^{n+1}`.
+    pub const EULER: Bdf = Bdf {
+        a0: 1.0,
+        a1: -1.0,
+        a2: 0.0,
+    };
+
+    /// Variable-step BDF2 for the step ratio `omega = h_n / h_{n-1}`:
+    /// `a0 = (1 + 2 omega) / (1 + omega)`, `a1 = -(1 + omega)`,
+    /// `a2 = omega^2 / (1 + omega)` (3/2, -2, 1/2 at constant step).
+    pub fn bdf2(omega: f64) -> Bdf {
+        Bdf {
+            a0: (1.0 + 2.0 * omega) / (1.0 + omega),
+            a1: -(1.0 + omega),
+            a2: omega * omega / (1.0 + omega),
+        }
+    }
+
+    /// The part of `y^{n+1}` known before the step, `(-a1 y^n - a2 y^{n-1}) / a0`:
+    /// `y^{n+1} = base + (h / a0) f^{n+1}`.
+    pub fn base(&self, y: Vec3, y_prev: Vec3) -> Vec3 {
+        (y * (-self.a1) - y_prev * self.a2) * (1.0 / self.a0)
+    }
+}
+
+/// What the two-step scheme adds to the assembly of one step (docs/model.md §6): the linearised BDF2 step
+///
+/// ```text
+/// (a0 M/h + H(r~) + c K(r~)) q^{n+1} = (M/h)(-a1 u^n - a2 u^{n-1}) + F(r~) + K(r~) (r~ - r^)
+/// r^{n+1} = base + (h/a0) u^{n+1},   r^ = base + (h/a0 - c) u^n
+/// ```
+///
+/// with `r~` positions extrapolated to the end of the step (where `H` and `F` are
+/// evaluated), one [`Bdf`] per vertex, and `c = h / a0` of the common step.
+#[derive(Clone, Copy, Debug)]
+pub struct TwoStep<'a> {
+    /// `r~`, one per vertex.
+    pub geom: &'a [Vec3],
+    /// One per vertex.
+    pub coef: &'a [Bdf],
+    /// `u^{n-1}`, one per vertex (read where `a2 != 0`).
+    pub prev_vel: &'a [Vec3],
+    /// `base` of each vertex's position (see [`Bdf::base`]).
+    pub base: &'a [Vec3],
+    /// `c`, the factor of the implicit capillary stiffness.
+    pub stiffness_factor: f64,
+}
+
+/// The per-vertex data of one sub-step of the two-step scheme ([`TwoStep`]),
+/// built from the thread and its history.
+#[derive(Clone, Debug, Default)]
+pub struct TwoStepPlan {
+    pub geom: Vec<Vec3>,
+    pub coef: Vec<Bdf>,
+    pub prev_vel: Vec<Vec3>,
+    pub base: Vec<Vec3>,
+    pub stiffness_factor: f64,
+}
+
+impl TwoStepPlan {
+    /// Plan a sub-step of length `h` after one of length `h_prev` (0: none, the
+    /// start): each free vertex gets BDF2 coefficients for the step ratio
+    /// `h / h_prev` where it has a past (implicit Euler otherwise) and the
+    /// extrapolated position `r~ = r^n + h u^n`; a vertex whose motion is prescribed
+    /// (`moves(i)` gives its velocity: the nozzle's, the belt's) gets its actual end
+    /// position `r^n + h v` and implicit Euler coefficients.
+    pub fn build(
+        &mut self,
+        th: &Thread,
+        h: f64,
+        h_prev: f64,
+        moves: impl Fn(usize) -> Option<Vec3>,
+    ) {
+        self.geom.clear();
+        self.coef.clear();
+        self.prev_vel.clear();
+        self.base.clear();
+        let bdf2 = (h_prev > 0.0).then(|| Bdf::bdf2(h / h_prev));
+        for i in 0..th.n_vertices() {
+            let (r, u) = (th.pos[i], th.vel[i]);
+            if let Some(v) = moves(i) {
+                let end = r + v * h;
+                self.geom.push(end);
+                self.coef.push(Bdf::EULER);
+                self.prev_vel.push(u);
+                // With the velocity unknown u, `base + h u` is the end position.
+                self.base.push(end - u * h);
+                continue;
+            }
+            self.geom.push(r + u * h);
+            match (bdf2, th.prev.get(i).copied().flatten()) {
+                (Some(b), Some(p)) => {
+                    self.coef.push(b);
+                    self.prev_vel.push(p.vel);
+                    self.base.push(b.base(r, p.pos));
+                }
+                _ => {
+                    self.coef.push(Bdf::EULER);
+                    self.prev_vel.push(u);
+                    self.base.push(r);
+                }
+            }
+        }
+        self.stiffness_factor = h / bdf2.map_or(1.0, |b| b.a0);
+    }
+
+    /// The view [`Stepper::assemble_two_step`] takes.
+    pub fn view(&self) -> TwoStep<'_> {
+        TwoStep {
+            geom: &self.geom,
+            coef: &self.coef,
+            prev_vel: &self.prev_vel,
+            base: &self.base,
+            stiffness_factor: self.stiffness_factor,
+        }
+    }
+
+    /// Where vertex `i` ends the sub-step of length `h` if its velocity is `u`.
+    pub fn end_position(&self, i: usize, u: Vec3, h: f64) -> Vec3 {
+        self.base[i] + u * (h / self.coef[i].a0)
+    }
+
+    /// The velocity that puts vertex `i` at `target` at the end of the sub-step.
+    pub fn velocity_to(&self, i: usize, target: Vec3, h: f64) -> Vec3 {
+        (target - self.base[i]) * (self.coef[i].a0 / h)
+    }
+
+    /// After the solve: record every vertex's past (its position and `vel0`, the
+    /// velocities at the start of the sub-step) and move the vertices of `range`
+    /// by the scheme, `r^{n+1} = base + (h / a0) u^{n+1}`, but for those
+    /// `prescribed` moves at their velocity (`r + h u`).
+    pub fn advance(
+        &self,
+        th: &mut Thread,
+        h: f64,
+        vel0: &[Vec3],
+        range: std::ops::Range<usize>,
+        prescribed: impl Fn(&Thread, usize) -> bool,
+    ) {
+        th.prev.clear();
+        th.prev.extend(
+            th.pos
+                .iter()
+                .zip(vel0)
+                .map(|(&pos, &vel)| Some(crate::thread::Past { pos, vel })),
+        );
+        for i in range {
+            th.pos[i] = if prescribed(th, i) {
+                th.pos[i] + th.vel[i] * h
+            } else {
+                self.base[i] + th.vel[i] * (h / self.coef[i].a0)
+            };
+        }
+    }
+}
 
 /// Prescribed values of some unknowns for one step (indices from [`DofMap`]).
 #[derive(Clone, Debug, Default)]
@@ -79,6 +251,9 @@ pub struct Stepper {
     /// Whether `band` holds the factor of the last solve since `assemble`, and the
     /// (sorted) unknowns it prescribed.
     factor_valid: bool,
+    /// Whether `band_free` holds the assembled matrix (false after
+    /// [`solve_velocities_final`](Stepper::solve_velocities_final) factored it).
+    free_valid: bool,
     factor_ps: Vec<usize>,
     pub geom: Geometry,
 }
@@ -98,6 +273,7 @@ impl Default for Stepper {
             mass: Vec::new(),
             free: Vec::new(),
             factor_valid: false,
+            free_valid: false,
             factor_ps: Vec::new(),
             geom: Geometry::default(),
         }
@@ -133,6 +309,72 @@ impl Stepper {
         self.assemble_step(model, th, h, inertia);
     }
 
+    /// [`assemble`](Self::assemble) for the two-step scheme (see [`TwoStep`]): the
+    /// geometry at `ts.geom`, the masses with each vertex's BDF coefficients.
+    pub fn assemble_two_step(
+        &mut self,
+        model: &Model,
+        th: &Thread,
+        h: f64,
+        inertia: bool,
+        ts: &TwoStep,
+    ) {
+        let d = th.dofs();
+        let n = d.len();
+        let nv = th.n_vertices();
+        assert!(
+            ts.geom.len() == nv && ts.coef.len() == nv && ts.base.len() == nv,
+            "one entry per vertex"
+        );
+        self.geom.update_at(th, ts.geom);
+        // The viscous matrix goes straight into the step matrix: a two-step sub-step
+        // is never re-assembled for another `h` at the same state.
+        self.band_visc.reset(0);
+        self.band_free.reset(n);
+        model.assemble_viscous(th, &self.geom, &mut self.band_free);
+        self.h = h;
+        self.inertia = inertia;
+        self.factor_valid = false;
+        self.free_valid = true;
+        let g = &self.geom;
+        let c = ts.stiffness_factor;
+        model.add_implicit_stiffness(th, g, c, &mut self.band_free);
+        model.masses(th, &mut self.mass);
+        th.pack_q(&mut self.q_old);
+        self.force.clear();
+        self.force.resize(n, 0.0);
+        model.add_external_force(th, g, &mut self.force);
+        if model.gamma != 0.0 {
+            // K (r~ - r^): the capillary force at the end of the step, linearised
+            // about r~.
+            let x: Vec<Vec3> = (0..nv)
+                .map(|i| {
+                    let b = ts.coef[i];
+                    ts.geom[i] - ts.base[i] - th.vel[i] * (h / b.a0 - c)
+                })
+                .collect();
+            model.add_implicit_stiffness_product(th, g, 1.0, &x, &mut self.force);
+        }
+        self.rhs_free.clear();
+        self.rhs_free.extend_from_slice(&self.force);
+        if inertia {
+            for i in 0..nv {
+                let b = ts.coef[i];
+                let mh = self.mass[i] / h;
+                let up = if b.a2 != 0.0 {
+                    ts.prev_vel[i]
+                } else {
+                    Vec3::ZERO
+                };
+                for k in 0..3 {
+                    let p = d.u(i, k);
+                    self.band_free.add(p, p, b.a0 * mh);
+                    self.rhs_free[p] += mh * (-b.a1 * self.q_old[p] - b.a2 * up.0[k]);
+                }
+            }
+        }
+    }
+
     /// [`assemble`](Self::assemble) for a new step length `h` at the same state
     /// (positions, volumes and velocities unchanged since the last `assemble`, as
     /// after a discarded solve): the viscous matrix, which does not depend on `h`,
@@ -153,6 +395,7 @@ impl Stepper {
         self.h = h;
         self.inertia = inertia;
         self.factor_valid = false;
+        self.free_valid = true;
         let g = &self.geom;
         self.band_free.copy_from(&self.band_visc);
         model.add_implicit_stiffness(th, g, h, &mut self.band_free);
@@ -201,6 +444,7 @@ impl Stepper {
             n,
             "solve_assembled on a thread that changed since assemble"
         );
+        assert!(self.free_valid, "solve after solve_velocities_final");
         // Roll-back re-solves the same matrix with a few more (or other) prescribed
         // unknowns near the belt end. Prescribing `p` changes rows `p..` only, and row
         // `i` of the Cholesky factor depends only on rows `0..=i`: the factor rows
@@ -261,6 +505,62 @@ impl Stepper {
         Ok(())
     }
 
+    /// [`solve_velocities`](Self::solve_velocities) for the last solve of an
+    /// assembly (no roll-back will follow): the assembled matrix is constrained and
+    /// factored in place, without a copy. The same velocities, bit for bit; the
+    /// assembled system is then gone ([`reaction`](Self::reaction) and further
+    /// solves need a new assembly).
+    pub fn solve_velocities_final(
+        &mut self,
+        th: &mut Thread,
+        cons: &Constraints,
+    ) -> Result<(), SolveError> {
+        let d = th.dofs();
+        let n = d.len();
+        assert_eq!(
+            self.rhs_free.len(),
+            n,
+            "solve_assembled on a thread that changed since assemble"
+        );
+        assert!(self.free_valid, "solve after solve_velocities_final");
+        self.free_valid = false;
+        self.factor_valid = false;
+        std::mem::swap(&mut self.band, &mut self.band_free);
+        self.rhs.clone_from(&self.rhs_free);
+        self.free.clear();
+        self.free.resize(n, true);
+        let w = DofMap::BANDWIDTH;
+        for &(p, v) in &cons.fixed {
+            // Move `A[:, p] v` to the free rows' right-hand side before row and
+            // column `p` are cleared (the entries of free rows are still those of the
+            // unconstrained matrix).
+            if self.free[p] {
+                for i in p.saturating_sub(w)..=(p + w).min(n - 1) {
+                    if i != p && self.free[i] {
+                        self.rhs[i] -= self.band.get(i, p) * v;
+                    }
+                }
+            }
+            self.band.prescribe_rows(p, 0);
+            self.rhs[p] = v;
+            self.free[p] = false;
+        }
+        self.band.factor_from(0).map_err(|source| {
+            let LinalgError::NonPositivePivot { row, .. } = source;
+            SolveError::Factor {
+                unknown: d.name(row),
+                near: th.edges_near(row),
+                source,
+            }
+        })?;
+        self.band.solve_in_place(&mut self.rhs);
+        if let Some(p) = self.rhs.iter().position(|v| !v.is_finite()) {
+            return Err(SolveError::NonFinite { unknown: d.name(p) });
+        }
+        th.unpack_q(&self.rhs);
+        Ok(())
+    }
+
     /// The energy report of the last solve (its solution is `th`'s velocities).
     fn report(&self, model: &Model, th: &Thread) -> SolveReport {
         let d = th.dofs();
@@ -308,6 +608,7 @@ impl Stepper {
     /// positive means the constraint pushes the vertex up: released alone, the
     /// vertex would move further down than prescribed.
     pub fn reaction(&self, p: usize) -> f64 {
+        assert!(self.free_valid, "reaction after solve_velocities_final");
         let q = &self.rhs;
         let w = DofMap::BANDWIDTH;
         let (lo, hi) = (p.saturating_sub(w), (p + w).min(q.len() - 1));

@@ -336,3 +336,55 @@ fn gravity_force_is_minus_energy_gradient() {
         WEIGHT_TOL,
     );
 }
+
+/// The two-step scheme's capillary product `c K x` (`surface_tension::
+/// add_stiffness_product`) equals the matrix of `add_stiffness` times `x`, full and
+/// transverse, for both areas, on lumpy random threads. MEASURED: 1e-16 of the
+/// largest entry of the product (rounding; asserted below 1e-12).
+#[test]
+fn capillary_stiffness_product_is_the_matrix_times_the_vector() {
+    use stitch::math::Vec3;
+    let mut worst = 0.0f64;
+    for case in 0..6 {
+        let th = lumpy_thread(8 + 3 * case, 700 + case as u64);
+        let g = Geometry::new(&th);
+        let d = th.dofs();
+        let nd = d.len();
+        let mut r = rng(900 + case as u64);
+        let x: Vec<Vec3> = (0..th.n_vertices())
+            .map(|_| {
+                Vec3::new(
+                    r.random_range(-1.0..1.0),
+                    r.random_range(-1.0..1.0),
+                    r.random_range(-1.0..1.0),
+                )
+            })
+            .collect();
+        let mut xf = vec![0.0; nd];
+        for (i, v) in x.iter().enumerate() {
+            for k in 0..3 {
+                xf[d.u(i, k)] = v.0[k];
+            }
+        }
+        for area in [CapillaryArea::Cylinders, CapillaryArea::Frustums] {
+            for full in [false, true] {
+                let c = 0.37;
+                let mut band = SymBanded::new(nd, DofMap::BANDWIDTH);
+                surface_tension::add_stiffness(1.3, area, &th, &g, c, full, &mut band);
+                let mut want = vec![0.0; nd];
+                band.mul_vec(&xf, &mut want);
+                let mut got = vec![0.0; nd];
+                surface_tension::add_stiffness_product(1.3, area, &th, &g, c, full, &x, &mut got);
+                let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let err = want
+                    .iter()
+                    .zip(&got)
+                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+                    / scale;
+                worst = worst.max(err);
+            }
+        }
+    }
+    eprintln!("capillary product against the matrix: {worst:.2e}");
+    assert!(worst < 1e-12, "{worst:e}");
+}

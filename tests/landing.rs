@@ -3,22 +3,43 @@
 
 mod common;
 
-use common::{advance, between, scenario, within};
+use common::{advance, between, scenario, scenario_with, within};
 use stitch::scenario::Scenario;
 
 /// Largest acceleration of the lowest free vertices ([`StepReport`]
-/// `max_low_acceleration`) over 1000 steps of steady coiling at H = 0.86, h = 0.1,
-/// after 700 time units: (median, max) over the steps.
+/// `max_low_acceleration`) over 100 time units of steady coiling at H = 0.86 after
+/// 700 time units, with the extra `[numerics]` lines `numerics`: (median, max) over
+/// the steps.
 ///
 /// [`StepReport`]: stitch::sim::StepReport
-fn landing_accelerations(landing: &str) -> (f64, f64) {
-    let mut sim = scenario(0.86, landing, 1.0).build().unwrap();
+fn landing_accelerations_with(numerics: &str) -> (f64, f64) {
+    let a = sorted_landing_accelerations(numerics);
+    (pct(&a, 0.5), pct(&a, 1.0))
+}
+
+/// The accelerations of [`landing_accelerations_with`], sorted.
+fn sorted_landing_accelerations(numerics: &str) -> Vec<f64> {
+    let mut sim = scenario_with(0.86, numerics, 1.0).build().unwrap();
     advance(&mut sim, 700.0);
-    let mut a: Vec<f64> = (0..1000)
+    let n = (100.0 / sim.numerics.h).round() as usize;
+    let mut a: Vec<f64> = (0..n)
         .map(|_| sim.step().unwrap().max_low_acceleration)
         .collect();
     a.sort_by(|p, q| p.partial_cmp(q).unwrap());
-    (a[500], a[999])
+    a
+}
+
+/// The `p` quantile of sorted `v` (nearest rank, as `examples/landing_stats`).
+fn pct(v: &[f64], p: f64) -> f64 {
+    v[((v.len() - 1) as f64 * p).round() as usize]
+}
+
+/// [`landing_accelerations_with`] for a landing method under the implicit Euler
+/// scheme of 0.2, one sub-step per step (h = 0.1): the numerics of 0.2.
+fn landing_accelerations(landing: &str) -> (f64, f64) {
+    landing_accelerations_with(&format!(
+        "scheme = \"euler\"\nlandings_per_substep = 0\nlanding = \"{landing}\""
+    ))
 }
 
 /// The acceleration of the lowest free vertices has no spikes with
@@ -70,6 +91,31 @@ fn roll_back_removes_the_landing_acceleration_spikes() {
     );
 }
 
+/// The default numerics (BDF2, projection, sub-steps from the landing rate) land the
+/// thread with the accelerations of small steps: the 99th percentile of the
+/// acceleration of the lowest free vertices over 100 time units at h = 0.1 is within
+/// 15% of its value at h = 0.025 (docs/validation.md, Time stepping and landing), and
+/// implicit Euler with projection (the naive landing) has a maximum at least 1.5x
+/// the default's. MEASURED (with mesh coarsening): p99 0.0944 at h = 0.1 against 0.0857
+/// at h = 0.025 (+10%); maxima 0.180 (default) and 0.306 (Euler with projection, 1.7x).
+/// The maximum of the default is one landing event next to a merge of edges: 0.097
+/// without coarsening (docs/limitations.md).
+#[test]
+fn default_landing_accelerations_are_those_of_small_steps() {
+    let coarse = sorted_landing_accelerations("h = 0.1");
+    let fine = sorted_landing_accelerations("h = 0.025");
+    let (_, euler_project) = landing_accelerations("project");
+    let (c99, f99, cmax) = (pct(&coarse, 0.99), pct(&fine, 0.99), pct(&coarse, 1.0));
+    eprintln!(
+        "p99 acceleration: h = 0.1 {c99:.4e}, h = 0.025 {f99:.4e}; max: default {cmax:.4e}, Euler projection {euler_project:.4e}"
+    );
+    assert!(
+        (c99 / f99 - 1.0).abs() < 0.15,
+        "h = 0.1: {c99:e} vs h = 0.025: {f99:e}"
+    );
+    assert!(euler_project > 1.5 * cmax, "{euler_project:e} vs {cmax:e}");
+}
+
 /// The landing methods by name: `active_set` (0.1.0's name of the unilateral
 /// roll-back) still reads as `roll_back`; the greedy variant, which neither predicts
 /// the first landing nor releases captures, discards more solves than the default
@@ -82,8 +128,15 @@ fn landing_names_and_the_greedy_variant() {
     assert_eq!(of("roll_back"), Landing::RollBack);
     assert_eq!(of("roll_back_greedy"), Landing::RollBackGreedy);
     assert!(Scenario::from_toml("[numerics]\nlanding = \"sticky\"\n", "test").is_err());
+    // Under 0.2's numerics (implicit Euler, one sub-step per step).
     let rollbacks = |name: &str| {
-        let mut sim = scenario(0.86, name, 1.0).build().unwrap();
+        let mut sim = scenario_with(
+            0.86,
+            &format!("scheme = \"euler\"\nlandings_per_substep = 0\nlanding = \"{name}\""),
+            1.0,
+        )
+        .build()
+        .unwrap();
         advance(&mut sim, 300.0);
         (0..300).map(|_| sim.step().unwrap().rollbacks).sum::<u32>()
     };

@@ -27,6 +27,10 @@ pub struct LineAbArgs {
     /// Seeded nozzle jitter amplitude (keeps the planar catenary from sticking).
     #[arg(long, default_value_t = LineAb::default().jitter)]
     pub jitter: f64,
+    /// Scenario file whose [numerics] both phases use (the defaults without it;
+    /// the jitter is --jitter's).
+    #[arg(long)]
+    pub numerics: Option<PathBuf>,
     /// With --pi3 > 0: settle without surface tension and switch it on between
     /// t = 500 and 800 (the deferred start) instead of starting vertical with it.
     #[arg(long)]
@@ -67,6 +71,12 @@ pub fn run(a: &LineAbArgs) -> anyhow::Result<()> {
     let ab = LineAb {
         pi3: a.pi3,
         jitter: a.jitter,
+        numerics: a
+            .numerics
+            .as_deref()
+            .map(Scenario::from_file)
+            .transpose()?
+            .map(|s| s.numerics),
         defer_gamma: a.defer_gamma,
     };
     let settle = ab.settle_scenario()?;

@@ -18,7 +18,9 @@ use crate::bc::{Nozzle, TakeUp};
 use crate::error::{Result, StepCause, StepError, StitchError};
 use crate::math::Vec3;
 use crate::model::Model;
-use crate::stepper::{Constraints, Stepper, advance_positions};
+use crate::sim::Scheme;
+use crate::stepper::{Constraints, Stepper, TwoStepPlan, advance_positions};
+use crate::thread::Thread;
 use serde::Serialize;
 
 /// Parameters of the drawn-thread run.
@@ -36,6 +38,10 @@ pub struct DrawnConfig {
     pub h_over_emission_period: f64,
     /// Duration in transit times.
     pub transits: f64,
+    /// Time-stepping scheme (default implicit Euler: the error of this quasi-static
+    /// problem is set by the emission length, and BDF2 does not reduce it; at the
+    /// default step and 214 vertices the two give 1.05e-3 and 1.07e-3).
+    pub scheme: Scheme,
 }
 
 impl Default for DrawnConfig {
@@ -47,6 +53,7 @@ impl Default for DrawnConfig {
             diameter_over_l: 0.05,
             h_over_emission_period: 0.05,
             transits: 6.0,
+            scheme: Scheme::Euler,
         }
     }
 }
@@ -177,41 +184,75 @@ pub fn run(cfg: &DrawnConfig) -> Result<DrawnResult> {
     let steps = (cfg.transits * transit / h).ceil() as u64;
     let v_init = th.total_volume();
     let mut stepper = Stepper::new();
+    let mut diag = Stepper::new();
+    let mut plan = TwoStepPlan::default();
+    let two = cfg.scheme == Scheme::Bdf2;
+    let mut h_prev = 0.0;
     let mut cons = Constraints::default();
     let sample_from = steps.saturating_sub((transit / h).ceil() as u64);
     let mut sampled = Vec::new();
     let mut depth_sums = [0.0; 9];
+    let solve_failed = |step: u64, e| StepError {
+        time: (step - 1) as f64 * h,
+        cause: StepCause::Solve(e),
+    };
     for step in 1..=steps {
         cons.clear();
         nozzle.constrain(&th, &mut cons);
         take.constrain(&th, &mut cons);
-        stepper
-            .solve(&model, &mut th, &cons, h, false)
-            .map_err(|e| StepError {
-                time: (step - 1) as f64 * h,
-                cause: StepCause::Solve(e),
-            })?;
+        let n = th.n_vertices();
+        let vel0 = th.vel.clone();
+        if two {
+            // The nozzle's vertices and the take-up vertex stay where they are.
+            plan.build(&th, h, h_prev, |i| {
+                (i < Nozzle::FIRST_FREE || i == n - 1).then_some(Vec3::ZERO)
+            });
+            stepper.assemble_two_step(&model, &th, h, false, &plan.view());
+            stepper
+                .solve_velocities_final(&mut th, &cons)
+                .map_err(|e| solve_failed(step, e))?;
+        } else {
+            stepper
+                .solve(&model, &mut th, &cons, h, false)
+                .map_err(|e| solve_failed(step, e))?;
+        }
         if step > sample_from && step % 8 == 0 {
-            // Error of the velocities just solved, against the exact speed at the
-            // positions they were solved at (the start of the step): the solve is
-            // quasi-static (no inertia), so its velocities belong to these
-            // positions, not to the advanced ones.
-            sampled.push(worst_rel_error(&th, nozzle.exit.z(), &exact));
+            // Error of the velocities of the current positions (the start of the
+            // step) against the exact speed there: the solve is quasi-static (no
+            // inertia), so its velocities belong to the positions it was solved at.
+            // Those of implicit Euler are the current ones; the two-step scheme
+            // solves at extrapolated positions, so a diagnostic implicit Euler solve
+            // on a copy gives the velocities of the current ones.
+            let probe_thread;
+            let probe: &Thread = if two {
+                let mut p = th.clone();
+                p.vel.clone_from(&vel0);
+                diag.solve(&model, &mut p, &cons, h, false)
+                    .map_err(|e| solve_failed(step, e))?;
+                probe_thread = p;
+                &probe_thread
+            } else {
+                &th
+            };
+            sampled.push(worst_rel_error(probe, nozzle.exit.z(), &exact));
             for (k, sum) in depth_sums.iter_mut().enumerate() {
                 let depth = (k + 1) as f64 * height / 10.0;
-                *sum +=
-                    signed_rel_error_at(&th, nozzle.exit.z(), &exact, depth).ok_or_else(|| {
-                        StepError {
-                            time: (step - 1) as f64 * h,
-                            cause: StepCause::BadState(format!(
-                                "depth {depth} is not between two free vertices"
-                            )),
-                        }
-                    })?;
+                *sum += signed_rel_error_at(probe, nozzle.exit.z(), &exact, depth).ok_or_else(
+                    || StepError {
+                        time: (step - 1) as f64 * h,
+                        cause: StepCause::BadState(format!(
+                            "depth {depth} is not between two free vertices"
+                        )),
+                    },
+                )?;
             }
         }
-        let n = th.n_vertices();
-        advance_positions(&mut th, h, Nozzle::FIRST_FREE..n - 1);
+        if two {
+            plan.advance(&mut th, h, &vel0, Nozzle::FIRST_FREE..n - 1, |_, _| false);
+            h_prev = h;
+        } else {
+            advance_positions(&mut th, h, Nozzle::FIRST_FREE..n - 1);
+        }
         nozzle.after_step(&mut th, h, step);
         take.after_step(&mut th, h);
         let ne = th.n_edges();

@@ -31,6 +31,8 @@ pub struct LineAb {
     pub pi3: f64,
     /// Seeded nozzle jitter (default 1e-6: keeps the planar catenary from sticking).
     pub jitter: f64,
+    /// The `[numerics]` of both phases (default: the defaults), but for the jitter.
+    pub numerics: Option<crate::scenario::NumericsSpec>,
     /// With `pi3 > 0`: the deferred start instead of a vertical start with surface
     /// tension (default false).
     pub defer_gamma: bool,
@@ -41,6 +43,7 @@ impl Default for LineAb {
         LineAb {
             pi3: 0.0,
             jitter: 1e-6,
+            numerics: None,
             defer_gamma: false,
         }
     }
@@ -59,6 +62,9 @@ impl LineAb {
             },
             ..Scenario::default()
         };
+        if let Some(n) = &self.numerics {
+            settle.numerics = n.clone();
+        }
         settle.numerics.jitter = self.jitter;
         if self.pi3 > 0.0 && self.defer_gamma {
             settle.defer_surface_tension(DEFERRED_GAMMA_START, None)?;

@@ -275,3 +275,57 @@ pub fn add_stiffness(
         }
     }
 }
+
+/// Add `c K x` to `f`, `K` the stiffness of [`add_stiffness`] (transverse part with
+/// clipped tensions unless `full`) and `x` one vector per vertex: per edge `j`,
+/// `c K_j (x_j - x_{j+1})` on `r_j` and its opposite on `r_{j+1}`, and with `full`
+/// the axial coupling `c gamma d2E/dl_p dl_q (a_p (a_q . x) + a_q (a_p . x))` of
+/// neighbouring edges. The product of [`add_stiffness`]'s matrix, without forming it
+/// (the two-step scheme's right-hand side, docs/model.md §6).
+#[allow(clippy::too_many_arguments)]
+pub fn add_stiffness_product(
+    gamma: f64,
+    area: CapillaryArea,
+    th: &Thread,
+    g: &Geometry,
+    c: f64,
+    full: bool,
+    x: &[crate::math::Vec3],
+    f: &mut [f64],
+) {
+    let d = th.dofs();
+    let (mut t, mut hd, mut ho) = (Vec::new(), Vec::new(), Vec::new());
+    area_and_derivatives(area, th, g, &mut t, &mut hd, &mut ho);
+    let ne = th.n_edges();
+    for j in 0..ne {
+        let l = g.len[j];
+        let tj = gamma * if full { t[j] } else { t[j].max(0.0) };
+        let axial = if full { gamma * hd[j] } else { 0.0 };
+        let tv = g.tan[j];
+        let dx = x[j] - x[j + 1];
+        let along = tv.dot(dx);
+        for k in 0..3 {
+            let v = c * (axial * tv.0[k] * along + (tj / l) * (dx.0[k] - tv.0[k] * along));
+            f[d.u(j, k)] += v;
+            f[d.u(j + 1, k)] -= v;
+        }
+    }
+    if !full {
+        return;
+    }
+    for j in 0..ne.saturating_sub(1) {
+        let cc = c * gamma * ho[j];
+        if cc == 0.0 {
+            continue;
+        }
+        let (tp, tq) = (g.tan[j], g.tan[j + 1]);
+        // a_p = (-t_p on r_j, +t_p on r_{j+1}), a_q = (-t_q on r_{j+1}, +t_q on r_{j+2}).
+        let ap_x = tp.dot(x[j + 1] - x[j]);
+        let aq_x = tq.dot(x[j + 2] - x[j + 1]);
+        for k in 0..3 {
+            f[d.u(j, k)] += cc * (-tp.0[k]) * aq_x;
+            f[d.u(j + 1, k)] += cc * (tp.0[k] * aq_x - tq.0[k] * ap_x);
+            f[d.u(j + 2, k)] += cc * tq.0[k] * ap_x;
+        }
+    }
+}

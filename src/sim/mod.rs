@@ -1,10 +1,15 @@
 //! The sewing machine: nozzle, thread and belt advanced together (model.md §6–9).
 //!
-//! One step of length `h` ([`Simulation::step`]), each stage a method of its own:
+//! One step of length `h` ([`Simulation::step`]) is taken in `m` equal sub-steps,
+//! `m` from the running landing rate (`substeps_due`, [`Numerics::landings_per_substep`];
+//! one when it is 0), each sub-step in stages, each a method of its own:
+//! 0. *plan* (`plan_two_step`, [`Scheme::Bdf2`] only): each vertex's BDF coefficients
+//!    and the positions extrapolated to the end of the sub-step;
 //! 1. *prediction* (`predict_landing`): the lowest free vertex whose velocity at the
 //!    start of the step takes it below the belt is captured from the first solve;
-//! 2. *assembly* (`assemble`) of the linearised implicit Euler step
-//!    ([`crate::stepper`]) and its *solve* (`solve_with_captures`) with the nozzle,
+//! 2. *assembly* (`assemble`) of the linearised step ([`crate::stepper`]: implicit
+//!    Euler, or BDF2 with the viscous matrix and the forces at the extrapolated
+//!    positions, [`Scheme`]) and its *solve* (`solve_with_captures`) with the nozzle,
 //!    the landed vertices, the spins of edges on the belt and the captures prescribed;
 //! 3. **capture by roll-back**: a capture the belt would have to pull down is
 //!    *released* (`release`, at most once per sub-step), a free vertex that would end
@@ -12,7 +17,7 @@
 //!    (`discard_solve`) until no unexpected penetration remains and every capture is
 //!    pushed up ([`Landing::RollBack`]). A captured vertex is by default prescribed
 //!    to arrive exactly on the belt at the end of the step (`u_z = -z / h`,
-//!    [`Capture`]). If more than `max_captures` vertices would land in one step, the
+//!    [`Capture`]; `crossing`: at its own crossing time). If more than `max_captures` vertices would land in one step, the
 //!    step is *halved* (`halve`, recursively, up to `max_halvings` times): a
 //!    linearised scheme captures only a few vertices per step accurately. The naive
 //!    alternative ([`Landing::Project`]) projects penetrating vertices onto the belt
@@ -34,7 +39,7 @@ use crate::error::{Result, StitchError};
 pub use crate::error::{StepCause, StepError};
 use crate::math::Vec3;
 use crate::model::Model;
-use crate::stepper::{Constraints, Stepper, advance_positions};
+use crate::stepper::{Constraints, Stepper, TwoStepPlan, advance_positions};
 use crate::thread::Thread;
 use serde::{Deserialize, Serialize};
 
@@ -75,6 +80,34 @@ pub enum Capture {
     /// vertex is put on the belt at the end of it (a height correction below the
     /// rejected trial's `h |u_z|`).
     Stop,
+    /// At its own crossing time: the vertex flies on the path of the solve in which
+    /// it was free (the start-of-step velocity for a predicted landing) down to the
+    /// belt, at the fraction `theta` of the step where that path crosses it, and moves
+    /// with the belt for the rest of the step. Its velocity is prescribed to the
+    /// mean that puts it at that end point, so that the landing point is second-order
+    /// accurate in `h` (docs/model.md §8).
+    Crossing,
+}
+
+/// The time-stepping scheme (docs/model.md §6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Scheme {
+    /// Linearised implicit Euler (first order), the paper's scheme and the only
+    /// one before 0.3.
+    Euler,
+    /// Linearised variable-step BDF2 (second order): the viscous matrix and the
+    /// forces at positions extrapolated to the end of the step, one step of
+    /// implicit Euler for a vertex without a past (the start, emitted vertices).
+    #[default]
+    Bdf2,
+}
+
+impl Scheme {
+    /// The scheme of a checkpoint that does not name one (written by 0.2).
+    fn legacy() -> Scheme {
+        Scheme::Euler
+    }
 }
 
 /// Numerical parameters of a run.
@@ -83,6 +116,10 @@ pub enum Capture {
 pub struct Numerics {
     /// Time step `h` (dimensionless).
     pub h: f64,
+    /// Time-stepping scheme (default `bdf2`; a checkpoint without the field, from
+    /// 0.2, resumes with `euler`).
+    #[serde(default = "Scheme::legacy")]
+    pub scheme: Scheme,
     /// Capture method.
     pub landing: Landing,
     /// How roll-back constrains a captured vertex.
@@ -91,6 +128,14 @@ pub struct Numerics {
     pub max_captures: usize,
     /// Most successive halvings of one step.
     pub max_halvings: u32,
+    /// Sub-steps per step: as many equal sub-steps as keep the belt's landing rate
+    /// (a running mean of the captures) at most this many vertices per sub-step;
+    /// 0: the step is not divided (but for roll-back halvings). Default 2; a
+    /// checkpoint without the field, from 0.2, resumes with 0.
+    #[serde(default)]
+    pub landings_per_substep: f64,
+    /// Most sub-steps per step (default 16).
+    pub max_substeps: u32,
     /// Nominal edge lengths against height (a scenario's default `l_far` is twice
     /// its emission length).
     pub refine: RefineProfile,
@@ -109,10 +154,13 @@ impl Default for Numerics {
     fn default() -> Self {
         Numerics {
             h: 0.1,
-            landing: Landing::RollBack,
+            scheme: Scheme::Bdf2,
+            landing: Landing::Project,
             capture: Capture::Exact,
             max_captures: 3,
             max_halvings: 5,
+            landings_per_substep: 2.0,
+            max_substeps: 16,
             refine: RefineProfile {
                 l_far: 0.01,
                 l_near: 0.005,
@@ -177,6 +225,31 @@ pub struct Simulation {
     cons: Constraints,
     #[serde(skip)]
     landing_h: f64,
+    /// Running mean of the landing rate (captures per unit time), which sets the
+    /// sub-steps of a step (see [`Numerics::landings_per_substep`]).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub landing_rate: f64,
+    /// Sub-steps of the last step.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub last_substeps: u32,
+    /// Length of the last sub-step (the two-step scheme's step ratio; 0: none).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub h_prev: f64,
+    /// The two-step scheme's plan of the current sub-step.
+    #[serde(skip)]
+    plan: TwoStepPlan,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+fn one() -> u32 {
+    1
+}
+
+fn is_one(v: &u32) -> bool {
+    *v == 1
 }
 
 impl Simulation {
@@ -200,6 +273,10 @@ impl Simulation {
             stepper: Stepper::new(),
             cons: Constraints::default(),
             landing_h: 0.0,
+            landing_rate: 0.0,
+            last_substeps: 1,
+            h_prev: 0.0,
+            plan: TwoStepPlan::default(),
         }
     }
 
@@ -225,7 +302,23 @@ impl Simulation {
         self.thread.ensure_ids();
         let low = self.lowest_free(LOW_VERTICES);
         let h = self.numerics.h;
-        self.advance(h, 0, false, &mut rep)?;
+        let m = self.substeps_due();
+        if m == 1 {
+            self.advance(h, 0, false, &mut rep)?;
+        } else {
+            let t0 = self.time;
+            for _ in 0..m {
+                self.advance(h / m as f64, 0, false, &mut rep)?;
+            }
+            self.time = t0 + h;
+        }
+        self.last_substeps = m;
+        if self.numerics.landings_per_substep > 0.0 {
+            // Running mean of the landing rate (captures per unit time) over about
+            // five steps.
+            let rate = rep.captures as f64 / h;
+            self.landing_rate += 0.2 * (rate - self.landing_rate);
+        }
         self.low_accelerations(&low, h, &mut rep);
         rep.time = self.time;
         rep.vertices = self.thread.n_vertices();
@@ -260,6 +353,22 @@ impl Simulation {
         }
     }
 
+    /// Sub-steps of the coming step: enough to keep the running landing rate at
+    /// most `landings_per_substep` captures per sub-step, at most `max_substeps`,
+    /// and at least half those of the last step (the two-step scheme's step ratio
+    /// stays at most 2); one when `landings_per_substep` is 0.
+    fn substeps_due(&self) -> u32 {
+        let n = &self.numerics;
+        if n.landings_per_substep <= 0.0 {
+            return 1;
+        }
+        let cap = n.max_substeps.max(1);
+        let want = (self.landing_rate * n.h / n.landings_per_substep)
+            .ceil()
+            .clamp(1.0, cap as f64) as u32;
+        want.max(self.last_substeps.div_ceil(2)).min(cap)
+    }
+
     /// The step failed at the current time (the start of the failing sub-step).
     fn fail(&self, cause: StepCause) -> StitchError {
         StepError {
@@ -270,23 +379,91 @@ impl Simulation {
     }
 
     /// Whether captures are unilateral (predicted and released): roll-back with
-    /// exact capture.
+    /// exact or crossing capture.
     fn unilateral(&self) -> bool {
-        self.numerics.landing == Landing::RollBack && self.numerics.capture == Capture::Exact
+        self.numerics.landing == Landing::RollBack && self.numerics.capture != Capture::Stop
+    }
+
+    fn two_step(&self) -> bool {
+        self.numerics.scheme == Scheme::Bdf2
+    }
+
+    /// **Plan** of the two-step scheme for a sub-step of length `h` (see
+    /// [`TwoStepPlan::build`]): the nozzle's two vertices move with the nozzle, the
+    /// landed ones with the belt (their velocity).
+    fn plan_two_step(&mut self, h: f64) {
+        let th = &self.thread;
+        let vn = self.nozzle.velocity;
+        self.plan.build(th, h, self.h_prev, |i| {
+            if i < Nozzle::FIRST_FREE {
+                Some(vn)
+            } else if th.landed[i] {
+                Some(th.vel[i])
+            } else {
+                None
+            }
+        });
+    }
+
+    /// Where vertex `i` ends the sub-step of length `h` if its velocity is `u`.
+    fn end_position(&self, i: usize, u: Vec3, h: f64) -> Vec3 {
+        if self.two_step() {
+            self.plan.end_position(i, u, h)
+        } else {
+            self.thread.pos[i] + u * h
+        }
+    }
+
+    /// The velocity that puts vertex `i` at `target` at the end of the sub-step.
+    fn velocity_to(&self, i: usize, target: Vec3, h: f64) -> Vec3 {
+        if self.two_step() {
+            self.plan.velocity_to(i, target, h)
+        } else {
+            (target - self.thread.pos[i]) * (1.0 / h)
+        }
+    }
+
+    /// End point of a vertex captured at its crossing time ([`Capture::Crossing`])
+    /// whose free velocity is `u`: on the path from its position to where it would
+    /// end the sub-step, at the fraction `theta` where the path crosses the belt,
+    /// then moved with the belt for the rest of the sub-step.
+    fn crossing_target(&self, i: usize, u: Vec3, h: f64) -> Vec3 {
+        let r = self.thread.pos[i];
+        let end = self.end_position(i, u, h);
+        let dz = r.z() - end.z();
+        let theta = if dz > 0.0 {
+            (r.z() / dz).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let land = r + (end - r) * theta + self.belt.velocity() * ((1.0 - theta) * h);
+        Vec3::new(land.x(), land.y(), 0.0)
+    }
+
+    /// A capture of vertex `i`: its end point for [`Capture::Crossing`] from its free
+    /// velocity (the current one), unused otherwise.
+    fn capture_of(&self, i: usize, h: f64) -> (usize, Vec3) {
+        let target = if self.numerics.capture == Capture::Crossing {
+            self.crossing_target(i, self.thread.vel[i], h)
+        } else {
+            Vec3::ZERO
+        };
+        (i, target)
     }
 
     /// **Prediction**: the lowest free vertex whose velocity at the start of the step
     /// takes it below the belt within `h` (unilateral captures only): captured from
     /// the first solve, which is then usually the right one. Only the lowest: its
     /// capture slows down the vertices above it.
-    fn predict_landing(&self, h: f64) -> Vec<usize> {
+    fn predict_landing(&self, h: f64) -> Vec<(usize, Vec3)> {
         if !self.unilateral() {
             return Vec::new();
         }
         let th = &self.thread;
         Nozzle::free(th.n_vertices())
             .rev()
-            .find(|&i| !th.landed[i] && th.pos[i].z() + h * th.vel[i].z() < 0.0)
+            .find(|&i| !th.landed[i] && self.end_position(i, th.vel[i], h).z() < 0.0)
+            .map(|i| self.capture_of(i, h))
             .into_iter()
             .collect()
     }
@@ -295,7 +472,15 @@ impl Simulation {
     /// `same_state`: nothing changed since the last assembly but the step length (a
     /// halved step's first half), so the viscous matrix is reused.
     fn assemble(&mut self, h: f64, same_state: bool) {
-        if same_state {
+        if self.two_step() {
+            self.stepper.assemble_two_step(
+                &self.model,
+                &self.thread,
+                h,
+                self.inertia,
+                &self.plan.view(),
+            );
+        } else if same_state {
             self.stepper.reassemble(&self.model, &self.thread, h);
         } else {
             self.stepper
@@ -304,19 +489,26 @@ impl Simulation {
     }
 
     /// Prescribe the nozzle, the belt and the captures `landing` (see [`Capture`]).
-    fn constrain(&mut self, landing: &[usize]) {
+    fn constrain(&mut self, landing: &[(usize, Vec3)]) {
         self.cons.clear();
         self.nozzle.constrain(&self.thread, &mut self.cons);
         self.belt.constrain(&self.thread, &mut self.cons);
         let d = self.thread.dofs();
         let vb = self.belt.velocity();
-        for &i in landing {
+        let h = self.landing_h;
+        for &(i, target) in landing {
             match self.numerics.capture {
                 Capture::Exact => {
-                    let uz = -self.thread.pos[i].z() / self.landing_h;
+                    // The vertical velocity that ends the sub-step on the belt
+                    // (`-z / h` with implicit Euler).
+                    let uz = self.velocity_to(i, Vec3::ZERO, h).z();
                     self.cons.fixed.push((d.u(i, 2), uz));
                 }
                 Capture::Stop => self.cons.vertex(&d, i, vb),
+                Capture::Crossing => {
+                    let u = self.velocity_to(i, target, h);
+                    self.cons.vertex(&d, i, u);
+                }
             }
         }
     }
@@ -324,34 +516,45 @@ impl Simulation {
     /// **Solve** the assembled system with the captures `landing`: new velocities in
     /// the thread. A roll-back changes only the constraints, so the assembled system
     /// (and the factor above the first changed row) is reused.
-    fn solve_with_captures(&mut self, landing: &[usize]) -> Result<()> {
+    fn solve_with_captures(&mut self, landing: &[(usize, Vec3)]) -> Result<()> {
         self.constrain(landing);
-        self.stepper
-            .solve_velocities(&mut self.thread, &self.cons)
-            .map_err(|e| self.fail(StepCause::Solve(e)))
+        let r = if self.numerics.landing == Landing::Project {
+            // No roll-back will follow: the assembled matrix is factored in place.
+            self.stepper
+                .solve_velocities_final(&mut self.thread, &self.cons)
+        } else {
+            self.stepper.solve_velocities(&mut self.thread, &self.cons)
+        };
+        r.map_err(|e| self.fail(StepCause::Solve(e)))
     }
 
     /// **Release** (unilateral contact): split the captures `landing` into those kept
     /// and those the belt would have to pull down (the vertex would not reach the belt
     /// without them), which are released — each at most once per (sub-)step
     /// (`released`), so that the roll-back loop ends.
-    fn release(&self, landing: &[usize], released: &[usize]) -> (Vec<usize>, Vec<usize>) {
+    #[allow(clippy::type_complexity)]
+    fn release(
+        &self,
+        landing: &[(usize, Vec3)],
+        released: &[usize],
+    ) -> (Vec<(usize, Vec3)>, Vec<(usize, Vec3)>) {
         if !self.unilateral() {
             return (landing.to_vec(), Vec::new());
         }
         let d = self.thread.dofs();
         landing
             .iter()
-            .partition(|&&i| released.contains(&i) || self.stepper.reaction(d.u(i, 2)) >= 0.0)
+            .partition(|&&(i, _)| released.contains(&i) || self.stepper.reaction(d.u(i, 2)) >= 0.0)
     }
 
     /// **Penetration**: the free vertices, not captured yet, that the solved
     /// velocities take below the belt within `h`.
-    fn penetrating(&self, h: f64, landing: &[usize]) -> Vec<usize> {
+    fn penetrating(&self, h: f64, landing: &[(usize, Vec3)]) -> Vec<(usize, Vec3)> {
         let th = &self.thread;
         Nozzle::free(th.n_vertices())
-            .filter(|&i| !th.landed[i] && !landing.contains(&i))
-            .filter(|&i| th.pos[i].z() + h * th.vel[i].z() < 0.0)
+            .filter(|&i| !th.landed[i] && !landing.iter().any(|&(j, _)| j == i))
+            .filter(|&i| self.end_position(i, th.vel[i], h).z() < 0.0)
+            .map(|i| self.capture_of(i, h))
             .collect()
     }
 
@@ -384,6 +587,9 @@ impl Simulation {
     ) -> Result<()> {
         self.landing_h = h;
         let start = (self.thread.vel.clone(), self.thread.spin.clone());
+        if self.two_step() {
+            self.plan_two_step(h);
+        }
         let mut landing = self.predict_landing(h);
         let mut released: Vec<usize> = Vec::new();
         self.assemble(h, same_state);
@@ -403,21 +609,29 @@ impl Simulation {
             {
                 return self.halve(h, depth, rep);
             }
-            released.extend(release);
+            released.extend(release.iter().map(|&(i, _)| i));
             landing = keep;
             landing.extend(new);
         }
-        self.finish_substep(h, &landing, rep)
+        self.finish_substep(h, &landing, &start.0, rep)
     }
 
     /// After the solve of a (sub)step of length `h` with the captures `landing`:
     /// runaway check, advance, landing, projection ([`Landing::Project`]), emission,
     /// jitter, refinement, truncation, and a check of the new state.
-    fn finish_substep(&mut self, h: f64, landing: &[usize], rep: &mut StepReport) -> Result<()> {
+    /// `vel0`: the velocities at the start of the sub-step (the two-step scheme's
+    /// history).
+    fn finish_substep(
+        &mut self,
+        h: f64,
+        landing: &[(usize, Vec3)],
+        vel0: &[Vec3],
+        rep: &mut StepReport,
+    ) -> Result<()> {
         self.substep += 1;
         rep.substeps += 1;
         self.check_runaway()?;
-        self.move_free_vertices(h);
+        self.move_free_vertices(h, vel0);
         self.land(landing, rep);
         if self.numerics.landing == Landing::Project {
             self.project_onto_belt(rep);
@@ -450,18 +664,40 @@ impl Simulation {
         Ok(())
     }
 
-    /// **Advance**: `r_i += h u_i` for the vertices the nozzle does not hold (the
-    /// nozzle places its own after the step).
-    fn move_free_vertices(&mut self, h: f64) {
+    /// **Advance** of the vertices the nozzle does not hold (the nozzle places its
+    /// own after the step): `r_i += h u_i` with implicit Euler; with BDF2
+    /// `r_i = base_i + (h / a0) u_i` ([`TwoStepPlan::advance`], which also records
+    /// each vertex's past), landed vertices moving with the belt.
+    fn move_free_vertices(&mut self, h: f64, vel0: &[Vec3]) {
         let n = self.thread.n_vertices();
-        advance_positions(&mut self.thread, h, Nozzle::free(n));
+        if self.two_step() {
+            self.plan.advance(
+                &mut self.thread,
+                h,
+                vel0,
+                Nozzle::free(n),
+                |th: &Thread, i| th.landed[i],
+            );
+            self.h_prev = h;
+        } else {
+            advance_positions(&mut self.thread, h, Nozzle::free(n));
+        }
     }
 
-    /// **Landing**: the captured vertices are put on the belt and become landed.
-    fn land(&mut self, landing: &[usize], rep: &mut StepReport) {
+    /// **Landing**: the captured vertices are put on the belt and become landed
+    /// (with [`Capture::Crossing`], at their crossing end point and the belt's
+    /// velocity).
+    fn land(&mut self, landing: &[(usize, Vec3)], rep: &mut StepReport) {
+        let vb = self.belt.velocity();
+        let crossing = self.numerics.capture == Capture::Crossing;
         let th = &mut self.thread;
-        for &i in landing {
-            th.pos[i] = Vec3::new(th.pos[i].x(), th.pos[i].y(), 0.0);
+        for &(i, target) in landing {
+            if crossing {
+                th.pos[i] = target;
+                th.vel[i] = vb;
+            } else {
+                th.pos[i] = Vec3::new(th.pos[i].x(), th.pos[i].y(), 0.0);
+            }
             th.landed[i] = true;
             rep.captures += 1;
         }

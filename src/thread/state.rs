@@ -118,6 +118,11 @@ pub struct Thread {
     /// Whether each vertex has landed on the belt (it then sticks to it).
     #[serde(default)]
     pub landed: Vec<bool>,
+    /// Each vertex's position and velocity one step back, for the two-step scheme
+    /// (docs/model.md §6): `None` for a vertex without a past (just
+    /// emitted, or the first step); empty when no history is kept (one-step scheme).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub prev: Vec<Option<Past>>,
     /// Identity of each vertex: unique over the thread's life, kept by the vertex
     /// through splits, removals and truncation (a new vertex takes
     /// [`next_id`](Self::next_id)). Empty in checkpoints written before 0.3, then
@@ -127,6 +132,13 @@ pub struct Thread {
     /// The identity the next new vertex takes.
     #[serde(default)]
     pub next_id: u64,
+}
+
+/// A vertex's state one step back.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Past {
+    pub pos: Vec3,
+    pub vel: Vec3,
 }
 
 impl Thread {
@@ -146,6 +158,7 @@ impl Thread {
             spin: vec![0.0; n.saturating_sub(1)],
             born: vec![0; n.saturating_sub(1)],
             landed: vec![false; n],
+            prev: Vec::new(),
             id: (0..n as u64).collect(),
             next_id: n as u64,
             vol,
@@ -204,6 +217,9 @@ impl Thread {
         if self.id.len() > i {
             self.id.remove(i);
         }
+        if !self.prev.is_empty() {
+            self.prev.remove(i);
+        }
     }
 
     /// Drop the vertices after index `last` (and their edges); returns the volume
@@ -214,6 +230,7 @@ impl Thread {
         self.vel.truncate(last + 1);
         self.lag.truncate(last + 1);
         self.landed.truncate(last + 1);
+        self.prev.truncate(last + 1);
         self.id.truncate(last + 1);
         self.vol.truncate(last);
         self.spin.truncate(last);
@@ -250,6 +267,11 @@ impl Thread {
         for (j, w) in self.spin.iter_mut().enumerate() {
             *w = q[d.w(j)];
         }
+    }
+
+    /// Whether a history is kept (the two-step scheme).
+    pub fn keeps_history(&self) -> bool {
+        !self.prev.is_empty()
     }
 
     /// The edges next to unknown `p` of the step matrix and their shape:
@@ -298,6 +320,13 @@ impl Thread {
 
     /// Check that every stored number is finite and every volume positive.
     pub fn check(&self) -> std::result::Result<(), String> {
+        if !self.prev.is_empty() && self.prev.len() != self.pos.len() {
+            return Err(format!(
+                "history of {} vertices for {}",
+                self.prev.len(),
+                self.pos.len()
+            ));
+        }
         for (i, (p, u)) in self.pos.iter().zip(&self.vel).enumerate() {
             if !p.is_finite() || !u.is_finite() {
                 return Err(format!("non-finite position or velocity at vertex {i}"));
