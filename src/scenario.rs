@@ -1,13 +1,26 @@
 //! Scenario files (TOML): fluid, set-up, numerics, outputs, ramps — validated with
-//! errors that name the offending field. See `examples/*.toml` and the README.
+//! errors that name the offending field. See `scenarios/*.toml` and the guide.
+//!
+//! **Restarting from a checkpoint** (`setup.checkpoint`): the run continues the
+//! checkpoint's state (thread, nozzle, belt, time). The scenario's other tables are
+//! then
+//! * `[fluid]`: checked, never applied — it must be the checkpoint's fluid (same
+//!   nozzle diameter and flow rate; same surface tension unless `[ramp]` changes it),
+//!   else an error naming `fluid`;
+//! * `setup.height`, `setup.belt_speed`: checked — they must be the checkpoint's
+//!   (move the nozzle or the belt with `[ramp]`);
+//! * `[setup.start]`: refused (there is no vertical start);
+//! * `[numerics]`: applied, defaults included ([`Numerics`]): a run can be
+//!   continued with another time step, landing method or mesh;
+//! * `setup.duration`, `[output]`, `[ramp]`: applied as for a fresh run.
 
-use crate::adapt::RefineProfile;
 use crate::error::{
     Result, StitchError, require_non_negative as non_negative, require_positive as positive,
 };
-use crate::model::{CapillaryMode, Model};
+use crate::model::Model;
+pub use crate::model::Twist;
 use crate::sim::start::{self, VerticalStart};
-use crate::sim::{Capture, Landing, Numerics, Simulation};
+use crate::sim::{Numerics, Simulation};
 use crate::units::{Dimensionless, Groups, Physical};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -16,8 +29,11 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FluidSpec {
+    /// Viscous-gravity group `Pi1` (default 610, Morris 2008).
     pub pi1: f64,
+    /// Nozzle group `Pi2` (default 0.37).
     pub pi2: f64,
+    /// Surface-tension group `Pi3` (default 0).
     pub pi3: f64,
     /// Physical values in SI units (`nu, rho, gamma, diameter, flow_rate, g`).
     pub physical: Option<Physical>,
@@ -62,15 +78,19 @@ impl FluidSpec {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Setup {
-    /// Fall height `H^` (nozzle exit above the belt).
+    /// Fall height `H^`, nozzle exit above the belt (default 0.86). From a checkpoint:
+    /// the checkpoint's height (checked).
     pub height: f64,
-    /// Belt speed `V^`.
+    /// Belt speed `V^` (default 0). From a checkpoint: the checkpoint's (checked).
     pub belt_speed: f64,
-    /// Duration of the run (dimensionless time).
+    /// Duration of the run, dimensionless time (default 100).
     pub duration: f64,
-    /// The vertical start (ignored when starting from a checkpoint).
-    pub start: VerticalStart,
-    /// Continue from this checkpoint instead of starting vertical.
+    /// The vertical start (default: [`VerticalStart::default`]); refused with a
+    /// checkpoint.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub start: Option<VerticalStart>,
+    /// Continue from this checkpoint instead of starting vertical (default: none).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub checkpoint: Option<PathBuf>,
 }
 
@@ -80,75 +100,8 @@ impl Default for Setup {
             height: 0.86,
             belt_speed: 0.0,
             duration: 100.0,
-            start: VerticalStart::default(),
+            start: None,
             checkpoint: None,
-        }
-    }
-}
-
-/// How the twisting modulus is modelled.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Twist {
-    /// Physical twisting modulus `2 mu I`.
-    #[default]
-    Physical,
-    /// Twist-compliant (modulus 1e-3 of the physical one; see README limitations).
-    Compliant,
-}
-
-/// Numerical parameters.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct NumericsSpec {
-    pub h: f64,
-    /// Emission length `l_e` (converged default 0.0025: half the paper's 0.86/172).
-    pub emission_length: f64,
-    /// Inflow edge length after an emission, in units of `l_e` (see `Nozzle`).
-    /// Default 3: the inflow edge then varies between 3 and 4 `l_e` (not 1 and 2),
-    /// which removes a slow modulation of the lower coiling branch at H^ = 1.3
-    /// (radius scatter 5.5% -> 2.1% with 0.1.0's roll-back; 1.24% now) and shrinks the emission-frequency ripple of a
-    /// dragged thread's contact point by ~0.7x (`tests/coiling.rs`, README).
-    pub top_fraction: f64,
-    pub landing: Landing,
-    pub capture: Capture,
-    pub max_captures: usize,
-    pub max_halvings: u32,
-    /// Nominal edge length far from the belt (0: twice the emission length).
-    pub l_far: f64,
-    /// Nominal edge length at the belt.
-    pub l_near: f64,
-    /// Decay height of the nominal length near the belt.
-    pub decay: f64,
-    pub contact_height: f64,
-    pub max_speed: f64,
-    /// Seeded lateral nozzle jitter per step (keeps planar states from sticking).
-    pub jitter: f64,
-    pub seed: u64,
-    pub twist: Twist,
-    pub capillary: CapillaryMode,
-}
-
-impl Default for NumericsSpec {
-    fn default() -> Self {
-        let n = Numerics::default();
-        NumericsSpec {
-            h: n.h,
-            emission_length: 0.0025,
-            top_fraction: 3.0,
-            landing: n.landing,
-            capture: n.capture,
-            max_captures: n.max_captures,
-            max_halvings: n.max_halvings,
-            l_far: 0.0,
-            l_near: n.refine.l_near,
-            decay: n.refine.decay,
-            contact_height: n.contact_height,
-            max_speed: n.max_speed,
-            jitter: n.jitter,
-            seed: n.seed,
-            twist: Twist::Physical,
-            capillary: CapillaryMode::default(),
         }
     }
 }
@@ -227,10 +180,15 @@ pub const DEFERRED_GAMMA_SPAN: f64 = 300.0;
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scenario {
+    /// The fluid (default: Morris 2008 without surface tension).
     pub fluid: FluidSpec,
+    /// Geometry, duration and start.
     pub setup: Setup,
-    pub numerics: NumericsSpec,
+    /// Numerical parameters.
+    pub numerics: Numerics,
+    /// What is written, and how often.
     pub output: OutputSpec,
+    /// Slow changes during the run (none by default).
     pub ramp: Ramp,
 }
 
@@ -241,19 +199,21 @@ impl Scenario {
         Self::from_toml(&text, &path.display().to_string())
     }
 
-    /// Parse and validate TOML text (`name` is used in error messages).
+    /// Parse and validate TOML text (`name` is used in error messages). Without a
+    /// checkpoint, an absent `[setup.start]` becomes the default start, so that the
+    /// scenario written back records it.
     pub fn from_toml(text: &str, name: &str) -> Result<Self> {
-        let sc: Scenario = toml::from_str(text).map_err(|e| {
-            StitchError::parse(
-                name.to_string(),
-                e.to_string().replace('\n', " ").trim().to_string(),
-            )
+        let mut sc: Scenario = toml::from_str(text).map_err(|e| {
+            StitchError::parse(name, e.to_string().replace('\n', " ").trim().to_string())
         })?;
+        if sc.setup.checkpoint.is_none() && sc.setup.start.is_none() {
+            sc.setup.start = Some(VerticalStart::default());
+        }
         sc.validate()?;
         Ok(sc)
     }
 
-    /// Check every value.
+    /// Check every value (and, with a checkpoint, that no `[setup.start]` is given).
     pub fn validate(&self) -> Result<()> {
         self.fluid.dimensionless()?;
         positive("setup.height", self.setup.height)?;
@@ -261,35 +221,29 @@ impl Scenario {
             return Err(StitchError::invalid("setup.belt_speed", "must be finite"));
         }
         positive("setup.duration", self.setup.duration)?;
-        if self.setup.start.segments < 4 {
-            return Err(StitchError::invalid(
-                "setup.start.segments",
-                "must be at least 4",
-            ));
+        match (&self.setup.start, &self.setup.checkpoint) {
+            (Some(_), Some(cp)) => {
+                return Err(StitchError::invalid(
+                    "setup.start",
+                    format!(
+                        "a run from the checkpoint {} has no vertical start: remove \
+                         [setup.start]",
+                        cp.display()
+                    ),
+                ));
+            }
+            (Some(st), None) => {
+                if st.segments < 4 {
+                    return Err(StitchError::invalid(
+                        "setup.start.segments",
+                        "must be at least 4",
+                    ));
+                }
+                non_negative("setup.start.perturbation", st.perturbation)?;
+            }
+            _ => {}
         }
-        non_negative("setup.start.perturbation", self.setup.start.perturbation)?;
-        let n = &self.numerics;
-        positive("numerics.h", n.h)?;
-        positive("numerics.emission_length", n.emission_length)?;
-        positive("numerics.top_fraction", n.top_fraction)?;
-        if n.top_fraction > 8.0 {
-            return Err(StitchError::invalid(
-                "numerics.top_fraction",
-                "must be at most 8",
-            ));
-        }
-        non_negative("numerics.l_far", n.l_far)?;
-        positive("numerics.l_near", n.l_near)?;
-        positive("numerics.decay", n.decay)?;
-        positive("numerics.contact_height", n.contact_height)?;
-        positive("numerics.max_speed", n.max_speed)?;
-        non_negative("numerics.jitter", n.jitter)?;
-        if n.max_captures == 0 {
-            return Err(StitchError::invalid(
-                "numerics.max_captures",
-                "must be at least 1",
-            ));
-        }
+        self.numerics.validate()?;
         if self.output.sample_every == 0 {
             return Err(StitchError::invalid(
                 "output.sample_every",
@@ -312,45 +266,12 @@ impl Scenario {
         Ok(())
     }
 
-    /// The simulation's numerical parameters.
-    pub fn sim_numerics(&self) -> Numerics {
-        let n = &self.numerics;
-        Numerics {
-            h: n.h,
-            landing: n.landing,
-            capture: n.capture,
-            max_captures: n.max_captures,
-            max_halvings: n.max_halvings,
-            refine: RefineProfile {
-                l_far: if n.l_far > 0.0 {
-                    n.l_far
-                } else {
-                    2.0 * n.emission_length
-                },
-                l_near: n.l_near,
-                decay: n.decay,
-                min_volume: 0.0,
-            },
-            contact_height: n.contact_height,
-            max_speed: n.max_speed,
-            jitter: n.jitter,
-            seed: n.seed,
-        }
-    }
-
-    /// The model (material constants from the fluid are set by the start).
+    /// The model: material constants from the fluid are set by the start; twist and
+    /// capillary treatment from `[numerics]`.
     pub fn model(&self) -> Model {
-        let base = match self.numerics.twist {
-            Twist::Physical => Model::default(),
-            Twist::Compliant => Model {
-                twist_factor: 1e-3,
-                ..Model::default()
-            },
-        };
-        Model {
-            capillary: self.numerics.capillary,
-            ..base
-        }
+        let mut m = Model::default();
+        self.numerics.configure(&mut m);
+        m
     }
 
     /// Start without surface tension and switch the fluid's on from `start` at `rate`
@@ -369,23 +290,74 @@ impl Scenario {
         Ok(gamma)
     }
 
-    /// Build the simulation: from the checkpoint if one is named, else vertical.
+    /// Build the simulation: from the checkpoint if one is named (see the module doc
+    /// for what the scenario then checks and applies), else vertical.
     pub fn build(&self) -> Result<Simulation> {
         self.validate()?;
-        if let Some(cp) = &self.setup.checkpoint {
-            return crate::sim::checkpoint::load(cp);
-        }
         let fluid = self.fluid.dimensionless()?;
+        if let Some(cp) = &self.setup.checkpoint {
+            let mut sim = crate::sim::checkpoint::load(cp)?;
+            self.check_restart(&sim, &fluid, cp)?;
+            let mut num = self.numerics.clone();
+            num.resolve(sim.nozzle.area());
+            num.configure(&mut sim.model);
+            sim.nozzle.emission_length = num.emission_length;
+            sim.nozzle.top_fraction = num.top_fraction;
+            sim.numerics = num;
+            return Ok(sim);
+        }
+        let start = self.setup.start.clone().unwrap_or_default();
         start::vertical(
             &fluid,
             self.setup.height,
             self.setup.belt_speed,
-            &self.setup.start,
-            Some(self.numerics.emission_length),
-            self.numerics.top_fraction,
-            self.sim_numerics(),
+            &start,
+            self.numerics.clone(),
             self.model(),
         )
+    }
+
+    /// A restart from the checkpoint `cp` holding `sim`: the fluid, the height and
+    /// the belt speed must be the checkpoint's.
+    fn check_restart(&self, sim: &Simulation, fluid: &Dimensionless, cp: &Path) -> Result<()> {
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
+        let nz = &sim.nozzle;
+        let same_nozzle = close(fluid.diameter, nz.diameter) && close(fluid.u0(), nz.u0);
+        let same_gamma = self.ramp.gamma_rate > 0.0 || close(fluid.gamma, sim.model.gamma);
+        if !(same_nozzle && same_gamma) {
+            return Err(StitchError::invalid(
+                "fluid",
+                format!(
+                    "differs from the fluid of the checkpoint {} (nozzle diameter {:.6e}, \
+                     ejection speed {:.6e}, surface tension {:.6e}; this [fluid] gives \
+                     {:.6e}, {:.6e}, {:.6e}): a restart continues the checkpoint's fluid \
+                     (change surface tension with [ramp] gamma_rate)",
+                    cp.display(),
+                    nz.diameter,
+                    nz.u0,
+                    sim.model.gamma,
+                    fluid.diameter,
+                    fluid.u0(),
+                    fluid.gamma
+                ),
+            ));
+        }
+        for (field, given, there) in [
+            ("setup.height", self.setup.height, sim.height()),
+            ("setup.belt_speed", self.setup.belt_speed, sim.belt.speed),
+        ] {
+            if !close(given, there) {
+                return Err(StitchError::invalid(
+                    field,
+                    format!(
+                        "is {given}, the checkpoint {} is at {there}: a restart continues \
+                         there (write {there}, and move it with [ramp])",
+                        cp.display()
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 

@@ -25,6 +25,7 @@ pub struct Belt {
 }
 
 impl Belt {
+    /// A belt at speed `speed` keeping 4 landed vertices (none deposited yet).
     pub fn new(speed: f64) -> Self {
         Belt {
             speed,

@@ -51,18 +51,25 @@ pub struct Row {
     pub case: String,
     /// Its time step, emission length and nominal edge lengths.
     pub h: f64,
+    /// Emission length.
     pub emission_length: f64,
+    /// Nominal edge length far from the belt.
     pub l_far: f64,
+    /// Nominal edge length at the belt.
     pub l_near: f64,
     /// Coiling frequency, coil radius and its relative scatter.
     pub omega: f64,
+    /// Coil radius.
     pub radius: f64,
+    /// Relative scatter of the coil radius.
     pub radius_scatter: f64,
     /// Relative changes from the default case.
     pub omega_change: f64,
+    /// Relative change of the radius from the default case.
     pub radius_change: f64,
     /// Mean vertex count and wall time of the run.
     pub mean_vertices: f64,
+    /// Wall time of the case (s).
     pub wall_seconds: f64,
 }
 
@@ -79,18 +86,18 @@ pub fn cases(base: &Scenario) -> Vec<(String, Scenario)> {
     s.numerics.h *= 0.5;
     cases.push(("h/2".into(), s));
     let mut s = base.clone();
-    let n = base.sim_numerics();
-    s.numerics.l_far = 0.5 * n.refine.l_far;
-    s.numerics.l_near = 0.5 * n.refine.l_near;
+    let (l_far, l_near) = (base.numerics.resolved_l_far(), base.numerics.l_near);
+    s.numerics.l_far = 0.5 * l_far;
+    s.numerics.l_near = 0.5 * l_near;
     cases.push(("edge lengths/2".into(), s));
     let mut s = base.clone();
     s.numerics.emission_length *= 0.5;
-    s.numerics.l_far = n.refine.l_far;
+    s.numerics.l_far = l_far;
     cases.push(("emission length/2".into(), s));
     let mut s = base.clone();
     s.numerics.emission_length *= 0.5;
-    s.numerics.l_far = 0.5 * n.refine.l_far;
-    s.numerics.l_near = 0.5 * n.refine.l_near;
+    s.numerics.l_far = 0.5 * l_far;
+    s.numerics.l_near = 0.5 * l_near;
     cases.push(("all lengths/2".into(), s));
     for (_, sc) in cases.iter_mut() {
         sc.output.snapshot_every = 0.0;
@@ -133,7 +140,7 @@ impl Convergence {
                 part: format!("case {name}"),
                 reason: "the contact point does not coil".into(),
             })?;
-            let num = sc.sim_numerics();
+            let num = &sc.numerics;
             let (w0, r0) = rows
                 .first()
                 .map_or((m.omega, m.radius), |b| (b.omega, b.radius));
@@ -141,8 +148,8 @@ impl Convergence {
                 case: name,
                 h: num.h,
                 emission_length: sc.numerics.emission_length,
-                l_far: num.refine.l_far,
-                l_near: num.refine.l_near,
+                l_far: num.resolved_l_far(),
+                l_near: num.l_near,
                 omega: m.omega,
                 radius: m.radius,
                 radius_scatter: m.radius_scatter,
@@ -200,11 +207,12 @@ fn write_table(path: &Path, rows: &[Row]) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::Numerics;
 
     #[test]
     fn the_cases_halve_one_thing_each_then_all_lengths() {
         let base = Convergence::default().base().unwrap();
-        let b = base.sim_numerics();
+        let b = &base.numerics;
         let cs = cases(&base);
         let names: Vec<&str> = cs.iter().map(|(n, _)| n.as_str()).collect();
         assert_eq!(
@@ -217,18 +225,15 @@ mod tests {
                 "all lengths/2"
             ]
         );
-        let num: Vec<_> = cs.iter().map(|(_, s)| s.sim_numerics()).collect();
-        let le: Vec<f64> = cs.iter().map(|(_, s)| s.numerics.emission_length).collect();
-        let e0 = base.numerics.emission_length;
-        assert_eq!(num[1].h, 0.5 * b.h);
-        assert_eq!((num[1].refine.clone(), le[1]), (b.refine.clone(), e0));
-        assert_eq!(num[2].refine.l_far, 0.5 * b.refine.l_far);
-        assert_eq!(num[2].refine.l_near, 0.5 * b.refine.l_near);
-        assert_eq!((num[2].h, le[2]), (b.h, e0));
-        assert_eq!((le[3], num[3].refine.clone()), (0.5 * e0, b.refine.clone()));
-        assert_eq!(le[4], 0.5 * e0);
-        assert_eq!(num[4].refine.l_far, 0.5 * b.refine.l_far);
-        assert_eq!(num[4].refine.l_near, 0.5 * b.refine.l_near);
+        // (h, l_e, l_far, l_near) of each case.
+        let key = |n: &Numerics| (n.h, n.emission_length, n.resolved_l_far(), n.l_near);
+        let k: Vec<_> = cs.iter().map(|(_, s)| key(&s.numerics)).collect();
+        let (h, le, lf, ln) = key(b);
+        assert_eq!(k[0], (h, le, lf, ln));
+        assert_eq!(k[1], (0.5 * h, le, lf, ln));
+        assert_eq!(k[2], (h, le, 0.5 * lf, 0.5 * ln));
+        assert_eq!(k[3], (h, 0.5 * le, lf, ln), "l_far kept at the base's");
+        assert_eq!(k[4], (h, 0.5 * le, 0.5 * lf, 0.5 * ln));
         assert!(cs.iter().all(|(_, s)| s.output.snapshot_every == 0.0));
         assert!(
             Convergence {

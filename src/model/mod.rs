@@ -31,6 +31,22 @@ pub enum CapillaryMode {
     FullImplicit,
 }
 
+/// The twisting model of the thread (`numerics.twist`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Twist {
+    /// The physical twisting modulus `2 mu I` (the default).
+    #[default]
+    Physical,
+    /// The physical modulus times `numerics.twist_factor` (default 1e-3): a weakly
+    /// twisting thread (what `compliant` meant before 0.3).
+    Reduced,
+    /// The paper's twist-compliant thread: no twisting modulus, neighbouring spins
+    /// tied only by the regulariser `numerics.spin_penalty` (default 1e-3), as
+    /// [`Model::twist_compliant`].
+    Compliant,
+}
+
 /// Material constants and switches of the model (dimensionless: rho = mu = g = 1
 /// unless changed for tests).
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -43,12 +59,12 @@ pub struct Model {
     pub gamma: f64,
     /// Gravity vector `g` (default `(0, 0, -1)`).
     pub gravity: Vec3,
-    /// Twisting modulus as a fraction of the physical `2 mu I` (1 = physical; the
-    /// twist-compliant model of the paper uses 0, regularised here by a small
-    /// positive factor, 1e-3 by default, see model.md §4).
+    /// Twisting modulus as a fraction of the physical `2 mu I` (default 1, physical;
+    /// [`Twist::Reduced`] makes it small, [`Twist::Compliant`] zero).
     pub twist_factor: f64,
-    /// Spin regulariser `eps` (see [`bend_twist`]): ties neighbouring spins without
-    /// touching the centre-line; used with `twist_factor = 0`.
+    /// Spin regulariser `eps` (see [`bend_twist`]; default 0): ties neighbouring spins
+    /// without touching the centre-line; used with `twist_factor = 0`
+    /// ([`Twist::Compliant`]).
     pub spin_penalty: f64,
     /// Treatment of the capillary force in the step.
     pub capillary: CapillaryMode,

@@ -26,9 +26,12 @@
 
 pub mod checkpoint;
 pub mod contact;
+pub mod numerics;
 pub mod start;
 
-use crate::adapt::{self, RefineProfile};
+pub use numerics::{Capture, Landing, Numerics};
+
+use crate::adapt;
 use crate::bc::{Belt, Nozzle};
 use crate::error::{Result, StitchError};
 pub use crate::error::{StepCause, StepError};
@@ -37,95 +40,6 @@ use crate::model::Model;
 use crate::stepper::{Constraints, Stepper, advance_positions};
 use crate::thread::Thread;
 use serde::{Deserialize, Serialize};
-
-/// How vertices are captured by the belt.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Landing {
-    /// Roll-back with unilateral contact: the first solve already captures the
-    /// lowest vertex whose velocity at the start of the step takes it below the belt;
-    /// a capture whose constraint force pulls the vertex down (it would not have
-    /// reached the belt) is released, and a free vertex that ends below the belt is
-    /// captured, the step being discarded and redone until both hold: the captured
-    /// vertices are those the belt must push up, the complementarity solution of
-    /// the linearised step up to one rule: a vertex is released at most once per
-    /// (sub-)step and kept if captured again, so that the loop ends (allowing any
-    /// number of releases changes Omega at H^ = 0.86 by 1e-5). With `capture = "stop"` no capture is predicted or released
-    /// ([`Landing::RollBackGreedy`]). Written `active_set` before 0.2.
-    #[default]
-    #[serde(alias = "active_set")]
-    RollBack,
-    /// Greedy roll-back (the default before 0.2): every vertex the trial solve sends
-    /// below the belt is captured and kept, including those that the capture of a
-    /// lower vertex would have held above it; they land in bursts.
-    RollBackGreedy,
-    /// Naive: project penetrating vertices onto the belt after the step.
-    Project,
-}
-
-/// How a vertex caught by roll-back is constrained in the redone step.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Capture {
-    /// Vertical velocity `-z/h`: the vertex arrives exactly on the belt at the end of
-    /// the step (its horizontal velocity free), and moves with the belt afterwards.
-    #[default]
-    Exact,
-    /// Full belt velocity during the step (the impact acts within the step); the
-    /// vertex is put on the belt at the end of it (a height correction below the
-    /// rejected trial's `h |u_z|`).
-    Stop,
-}
-
-/// Numerical parameters of a run.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Numerics {
-    /// Time step `h` (dimensionless).
-    pub h: f64,
-    /// Capture method.
-    pub landing: Landing,
-    /// How roll-back constrains a captured vertex.
-    pub capture: Capture,
-    /// Most vertices captured in one (sub)step before the step is halved.
-    pub max_captures: usize,
-    /// Most successive halvings of one step.
-    pub max_halvings: u32,
-    /// Nominal edge lengths against height (a scenario's default `l_far` is twice
-    /// its emission length).
-    pub refine: RefineProfile,
-    /// Height `z_c` defining the contact point (see [`contact`]).
-    pub contact_height: f64,
-    /// A free vertex faster than this stops the run (runaway).
-    pub max_speed: f64,
-    /// Amplitude of the seeded lateral jitter of the nozzle vertices, per step
-    /// (0: none).
-    pub jitter: f64,
-    /// Seed of the jitter.
-    pub seed: u64,
-}
-
-impl Default for Numerics {
-    fn default() -> Self {
-        Numerics {
-            h: 0.1,
-            landing: Landing::RollBack,
-            capture: Capture::Exact,
-            max_captures: 3,
-            max_halvings: 5,
-            refine: RefineProfile {
-                l_far: 0.01,
-                l_near: 0.005,
-                decay: 0.1,
-                min_volume: 0.0,
-            },
-            contact_height: 0.005,
-            max_speed: 1e3,
-            jitter: 0.0,
-            seed: 1,
-        }
-    }
-}
 
 /// What one call to [`Simulation::step`] did.
 #[derive(Clone, Debug, Default, Serialize)]
@@ -140,7 +54,9 @@ pub struct StepReport {
     pub captures: u32,
     /// Edges split by refinement, vertices emitted, vertices dropped.
     pub splits: u32,
+    /// Vertices emitted.
     pub emissions: u32,
+    /// Vertices dropped by truncation.
     pub dropped: u32,
     /// Vertices at the end of the step.
     pub vertices: usize,
@@ -158,13 +74,19 @@ const LOW_VERTICES: usize = 5;
 /// The full state of a run: everything needed to continue it bit for bit.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Simulation {
+    /// Material constants and switches.
     pub model: Model,
+    /// The nozzle (emission, jitter).
     pub nozzle: Nozzle,
+    /// The belt (capture, truncation).
     pub belt: Belt,
+    /// The thread.
     pub thread: Thread,
+    /// Numerical parameters.
     pub numerics: Numerics,
     /// Whether inertia is on (off only for tests).
     pub inertia: bool,
+    /// Simulated time.
     pub time: f64,
     /// Sub-steps taken so far (stamps edge births).
     pub substep: u64,
@@ -494,7 +416,7 @@ impl Simulation {
             .unwrap_or(ne);
         rep.splits += adapt::refine(
             th,
-            &self.numerics.refine,
+            &self.numerics.refine_profile(),
             0.0,
             Nozzle::FIRST_FREE..first_landed_edge,
             self.substep,
@@ -519,7 +441,8 @@ mod tests {
     use super::*;
     use crate::error::{LinalgError, SolveError, chain};
 
-    fn sim() -> Simulation {
+    /// Steady coiling's start at H^ = 0.5 with the default numerics.
+    pub(crate) fn sim() -> Simulation {
         let fluid = crate::units::Dimensionless::from_groups(crate::units::Groups {
             pi1: 610.0,
             pi2: 0.37,
@@ -531,8 +454,6 @@ mod tests {
             0.5,
             0.0,
             &start::VerticalStart::default(),
-            Some(0.0025),
-            3.0,
             Numerics::default(),
             Model::default(),
         )

@@ -36,17 +36,16 @@ impl Default for VerticalStart {
 }
 
 /// Build the simulation of a nozzle at height `height` over a belt moving at
-/// `belt_speed`, for the fluid `fluid`, starting vertical. The emission length is the
-/// initial segment length `height / segments` unless `emission_length` is given.
+/// `belt_speed`, for the fluid `fluid`, starting vertical, with `numerics` (their
+/// derived defaults resolved, [`Numerics::resolve`]) and `model` (twist and capillary
+/// set from `numerics`, surface tension from `fluid`).
 pub fn vertical(
     fluid: &Dimensionless,
     height: f64,
     belt_speed: f64,
     start: &VerticalStart,
-    emission_length: Option<f64>,
-    top_fraction: f64,
     mut numerics: Numerics,
-    model: Model,
+    mut model: Model,
 ) -> Result<Simulation> {
     if !(height.is_finite() && height > 0.0) {
         return Err(StitchError::invalid(
@@ -60,18 +59,11 @@ pub fn vertical(
     if start.segments < 4 {
         return Err(StitchError::invalid("segments", "must be at least 4"));
     }
-    let seg = height / start.segments as f64;
-    let l_e = emission_length.unwrap_or(seg);
-    if !(l_e.is_finite() && l_e > 0.0) {
-        return Err(StitchError::invalid("emission_length", "must be positive"));
-    }
-    if numerics.refine.l_far <= 0.0 {
-        numerics.refine.l_far = 2.0 * l_e;
-    }
+    numerics.validate()?;
+    let l_e = numerics.emission_length;
     let a0 = std::f64::consts::PI * fluid.diameter * fluid.diameter / 4.0;
-    if numerics.refine.min_volume <= 0.0 {
-        numerics.refine.min_volume = 1e-5 * a0 * l_e;
-    }
+    numerics.resolve(a0);
+    numerics.configure(&mut model);
     let nozzle = Nozzle {
         exit: Vec3::new(0.0, 0.0, height),
         velocity: Vec3::ZERO,
@@ -80,7 +72,7 @@ pub fn vertical(
         emission_length: l_e,
         emitted: 0.0,
         emissions: 0,
-        top_fraction,
+        top_fraction: numerics.top_fraction,
     };
     let mut th = nozzle.vertical_thread(height, start.segments, nozzle.area());
     let mut rng = ChaCha8Rng::seed_from_u64(start.seed);

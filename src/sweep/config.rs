@@ -6,7 +6,7 @@
 //! settle = 1500.0            # time at the start point before the ramp
 //! coiling = "coiling.csv"    # optional Omega_c(H^) curve, relative to this file
 //!
-//! [base]                     # a scenario (setup.height/belt_speed/duration unused)
+//! [base]                     # a scenario without setup.height/belt_speed/duration or [ramp]
 //! fluid = { pi1 = 610.0, pi2 = 0.37, pi3 = 0.0 }
 //! numerics = { jitter = 1e-6 }
 //!
@@ -46,11 +46,13 @@ pub enum Vary {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RampBlock {
+    /// The control the ramps vary.
     pub vary: Vary,
     /// Fixed values of the other control.
     pub at: Vec<f64>,
     /// Start and end of the varied control.
     pub from: f64,
+    /// End of the varied control.
     pub to: f64,
     /// `|d(control)/dt|`.
     pub rate: f64,
@@ -60,10 +62,15 @@ pub struct RampBlock {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AnalysisSpec {
+    /// Samples per window (default 2000).
     pub window: usize,
+    /// Samples between window starts (default 500).
     pub hop: usize,
+    /// Peak threshold relative to the window's largest bin (default 0.04).
     pub peak_threshold: f64,
+    /// Catenary when the standard deviations of x and y are below this.
     pub rest_amplitude: f64,
+    /// ... or when that of y is and that of x is below this.
     pub planar_rest_amplitude: f64,
 }
 
@@ -115,9 +122,12 @@ pub struct SweepConfig {
     /// to the sweep file.
     #[serde(default)]
     pub coiling: Option<PathBuf>,
+    /// The scenario every job starts from (its height, belt speed and duration are the job's).
     pub base: Scenario,
     #[serde(default)]
+    /// Analysis settings (default: those of `stitch analyze`).
     pub analysis: AnalysisSpec,
+    /// The ramp blocks, in order.
     pub ramps: Vec<RampBlock>,
 }
 
@@ -126,11 +136,15 @@ pub struct SweepConfig {
 pub struct Job {
     /// Position in the sweep (fixes the directory and the shard).
     pub index: usize,
+    /// The control the ramp varies.
     pub vary: Vary,
     /// The fixed control's value.
     pub at: f64,
+    /// Start of the varied control.
     pub from: f64,
+    /// End of the varied control.
     pub to: f64,
+    /// `|d(control)/dt|`.
     pub rate: f64,
 }
 
@@ -180,8 +194,40 @@ impl SweepConfig {
         Ok(c)
     }
 
-    /// Parse and validate TOML text (`name` is used in error messages).
+    /// Parse and validate TOML text (`name` is used in error messages). The base
+    /// scenario's `setup.height`, `setup.belt_speed`, `setup.duration` and `[ramp]`
+    /// are each job's (its start point, `settle` and its ramp): giving them is an error
+    /// naming the field.
     pub fn from_toml(text: &str, name: &str) -> Result<Self> {
+        if let Ok(raw) = text.parse::<toml::Table>()
+            && let Some(base) = raw.get("base").and_then(|b| b.as_table())
+        {
+            let setup = base.get("setup").and_then(|s| s.as_table());
+            for (key, what) in [
+                ("height", "each job starts at its ramp's start point"),
+                ("belt_speed", "each job starts at its ramp's start point"),
+                (
+                    "duration",
+                    "each job settles for `settle`, then ramps for its ramp",
+                ),
+            ] {
+                if setup.is_some_and(|s| s.contains_key(key)) {
+                    return Err(StitchError::invalid(
+                        format!("base.setup.{key}"),
+                        format!("is set by the sweep ({what}): remove it"),
+                    ));
+                }
+            }
+            if let Some(r) = base.get("ramp").and_then(|r| r.as_table())
+                && let Some(key) = r.keys().next()
+            {
+                return Err(StitchError::invalid(
+                    format!("base.ramp.{key}"),
+                    "the ramps are the sweep's [[ramps]] (surface tension: \
+                     settle_gamma_rate): remove [base.ramp]",
+                ));
+            }
+        }
         let c: SweepConfig = toml::from_str(text).map_err(|e| {
             StitchError::parse(
                 name.to_string(),
@@ -318,6 +364,7 @@ impl SweepConfig {
 pub struct Shard {
     /// 1-based.
     pub k: usize,
+    /// Number of shards.
     pub n: usize,
 }
 

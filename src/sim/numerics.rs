@@ -1,0 +1,335 @@
+//! The numerical parameters of a run: one struct, [`Numerics`], read from a
+//! scenario's `[numerics]` table as it is and stored in the [`super::Simulation`]
+//! (and its checkpoints) with its derived defaults resolved
+//! ([`Numerics::resolve`]). Each field's default is written in its doc.
+
+use crate::adapt::RefineProfile;
+use crate::error::{Result, StitchError, require_non_negative, require_positive};
+use crate::model::{CapillaryMode, Model, Twist};
+use serde::{Deserialize, Serialize};
+
+/// How vertices are captured by the belt.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Landing {
+    /// Roll-back with unilateral contact: the first solve already captures the
+    /// lowest vertex whose velocity at the start of the step takes it below the belt;
+    /// a capture whose constraint force pulls the vertex down (it would not have
+    /// reached the belt) is released, and a free vertex that ends below the belt is
+    /// captured, the step being discarded and redone until both hold: the captured
+    /// vertices are those the belt must push up, the complementarity solution of
+    /// the linearised step up to one rule: a vertex is released at most once per
+    /// (sub-)step and kept if captured again, so that the loop ends (allowing any
+    /// number of releases changes Omega at H^ = 0.86 by 1e-5). With `capture = "stop"` no capture is predicted or released
+    /// ([`Landing::RollBackGreedy`]). Written `active_set` before 0.2.
+    #[default]
+    #[serde(alias = "active_set")]
+    RollBack,
+    /// Greedy roll-back (the default before 0.2): every vertex the trial solve sends
+    /// below the belt is captured and kept, including those that the capture of a
+    /// lower vertex would have held above it; they land in bursts.
+    RollBackGreedy,
+    /// Naive: project penetrating vertices onto the belt after the step.
+    Project,
+}
+
+/// How a vertex caught by roll-back is constrained in the redone step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Capture {
+    /// Vertical velocity `-z/h`: the vertex arrives exactly on the belt at the end of
+    /// the step (its horizontal velocity free), and moves with the belt afterwards.
+    #[default]
+    Exact,
+    /// Full belt velocity during the step (the impact acts within the step); the
+    /// vertex is put on the belt at the end of it (a height correction below the
+    /// rejected trial's `h |u_z|`).
+    Stop,
+}
+
+/// Most successive halvings of one step [`Numerics::max_halvings`] accepts
+/// (2^20 sub-steps).
+pub const MAX_HALVINGS: u32 = 20;
+
+/// Default twisting modulus factor of [`Twist::Reduced`].
+pub const DEFAULT_TWIST_FACTOR: f64 = 1e-3;
+
+/// Default spin regulariser of [`Twist::Compliant`].
+pub const DEFAULT_SPIN_PENALTY: f64 = 1e-3;
+
+/// Numerical parameters of a run: the `[numerics]` table of a scenario.
+///
+/// On a restart from a checkpoint (`setup.checkpoint`) the scenario's `[numerics]`
+/// replace the checkpoint's, defaults included: a run can be continued with another
+/// time step, landing method or mesh (copy the first run's table to continue it
+/// unchanged).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Numerics {
+    /// Time step `h` (default 0.1).
+    pub h: f64,
+    /// Emission length `l_e`: each emitted edge starts this long (default 0.0025,
+    /// half the paper's 0.86/172: the converged value).
+    pub emission_length: f64,
+    /// Inflow edge length after an emission, in units of `l_e` (default 3, at most
+    /// 8; see [`crate::bc::Nozzle`]). 3 makes the inflow edge vary between 3 and 4
+    /// `l_e` (not 1 and 2), which removes a slow modulation of the lower coiling branch
+    /// at H^ = 1.3 and shrinks the emission-frequency ripple of a dragged thread.
+    pub top_fraction: f64,
+    /// Capture method (default `roll_back`).
+    pub landing: Landing,
+    /// How roll-back constrains a captured vertex (default `exact`; roll-back only).
+    pub capture: Capture,
+    /// Most vertices captured in one (sub)step before the step is halved (default 3;
+    /// roll-back only).
+    pub max_captures: usize,
+    /// Most successive halvings of one step (default 5, at most [`MAX_HALVINGS`];
+    /// roll-back only).
+    pub max_halvings: u32,
+    /// Nominal edge length far from the belt (default 0: twice the emission length,
+    /// 0.005 with the default `l_e`); see [`RefineProfile`].
+    pub l_far: f64,
+    /// Nominal edge length at the belt (default 0.005).
+    pub l_near: f64,
+    /// Decay height of the nominal length near the belt (default 0.1).
+    pub decay: f64,
+    /// Edges holding less volume than this are never split (default 0: 1e-5 of an
+    /// emitted edge's volume, `A0 l_e`).
+    pub min_volume: f64,
+    /// Height `z_c` defining the contact point (default 0.005; see
+    /// [`super::contact`]).
+    pub contact_height: f64,
+    /// A free vertex faster than this stops the run as a runaway (default 1e3).
+    pub max_speed: f64,
+    /// Amplitude of the seeded lateral jitter of the nozzle vertices, per step
+    /// (default 0: none; see [`crate::bc::Nozzle::jitter`]).
+    pub jitter: f64,
+    /// Seed of the jitter (default 1).
+    pub seed: u64,
+    /// The twisting model (default `physical`; see [`Twist`]).
+    pub twist: Twist,
+    /// Twisting modulus as a fraction of the physical one, with `twist = "reduced"`
+    /// only (default [`DEFAULT_TWIST_FACTOR`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub twist_factor: Option<f64>,
+    /// Spin regulariser `eps` of `twist = "compliant"` only (default
+    /// [`DEFAULT_SPIN_PENALTY`]; see [`crate::model::bend_twist`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spin_penalty: Option<f64>,
+    /// Treatment of the capillary force in the step (default `transverse_implicit`).
+    pub capillary: CapillaryMode,
+    /// The nominal edge lengths as checkpoints before 0.3 stored them (read, then
+    /// moved into `l_far, l_near, decay, min_volume` by [`Numerics::upgrade`]);
+    /// refused in scenarios.
+    #[serde(default, skip_serializing)]
+    pub refine: Option<RefineProfile>,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            h: 0.1,
+            emission_length: 0.0025,
+            top_fraction: 3.0,
+            landing: Landing::RollBack,
+            capture: Capture::Exact,
+            max_captures: 3,
+            max_halvings: 5,
+            l_far: 0.0,
+            l_near: 0.005,
+            decay: 0.1,
+            min_volume: 0.0,
+            contact_height: 0.005,
+            max_speed: 1e3,
+            jitter: 0.0,
+            seed: 1,
+            twist: Twist::Physical,
+            twist_factor: None,
+            spin_penalty: None,
+            capillary: CapillaryMode::default(),
+            refine: None,
+        }
+    }
+}
+
+impl Numerics {
+    /// Check every value; errors name the field as `numerics.FIELD`. Options that
+    /// would do nothing are refused: `capture`, `max_captures` and `max_halvings`
+    /// other than their defaults with `landing = "project"`, `twist_factor` without
+    /// `twist = "reduced"`, `spin_penalty` without `twist = "compliant"`.
+    pub fn validate(&self) -> Result<()> {
+        let f = |s: &str| format!("numerics.{s}");
+        require_positive(&f("h"), self.h)?;
+        require_positive(&f("emission_length"), self.emission_length)?;
+        require_positive(&f("top_fraction"), self.top_fraction)?;
+        if self.top_fraction > 8.0 {
+            return Err(StitchError::invalid(f("top_fraction"), "must be at most 8"));
+        }
+        require_non_negative(&f("l_far"), self.l_far)?;
+        require_positive(&f("l_near"), self.l_near)?;
+        require_positive(&f("decay"), self.decay)?;
+        require_non_negative(&f("min_volume"), self.min_volume)?;
+        require_positive(&f("contact_height"), self.contact_height)?;
+        require_positive(&f("max_speed"), self.max_speed)?;
+        require_non_negative(&f("jitter"), self.jitter)?;
+        if self.max_captures == 0 {
+            return Err(StitchError::invalid(
+                f("max_captures"),
+                "must be at least 1",
+            ));
+        }
+        if self.max_halvings > MAX_HALVINGS {
+            return Err(StitchError::invalid(
+                f("max_halvings"),
+                format!(
+                    "must be at most {MAX_HALVINGS} (2^{MAX_HALVINGS} sub-steps), got {}",
+                    self.max_halvings
+                ),
+            ));
+        }
+        if self.landing == Landing::Project {
+            let d = Numerics::default();
+            for (field, set) in [
+                ("capture", self.capture != d.capture),
+                ("max_captures", self.max_captures != d.max_captures),
+                ("max_halvings", self.max_halvings != d.max_halvings),
+            ] {
+                if set {
+                    return Err(StitchError::invalid(
+                        f(field),
+                        "has no effect with landing = \"project\" (no roll-back): remove it",
+                    ));
+                }
+            }
+        }
+        match (self.twist, self.twist_factor) {
+            (Twist::Reduced, Some(c)) => require_positive(&f("twist_factor"), c)?,
+            (_, Some(_)) => {
+                return Err(StitchError::invalid(
+                    f("twist_factor"),
+                    "is used with twist = \"reduced\" only",
+                ));
+            }
+            _ => {}
+        }
+        match (self.twist, self.spin_penalty) {
+            (Twist::Compliant, Some(e)) => require_positive(&f("spin_penalty"), e)?,
+            (_, Some(_)) => {
+                return Err(StitchError::invalid(
+                    f("spin_penalty"),
+                    "is used with twist = \"compliant\" only",
+                ));
+            }
+            _ => {}
+        }
+        if self.refine.is_some() {
+            return Err(StitchError::invalid(
+                f("refine"),
+                "is the checkpoint form before 0.3: write l_far, l_near, decay and \
+                 min_volume in [numerics]",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The derived defaults made explicit for a nozzle of area `a0`: `l_far = 0`
+    /// becomes `2 l_e`, `min_volume = 0` becomes `1e-5 a0 l_e`.
+    pub fn resolve(&mut self, a0: f64) {
+        if self.l_far <= 0.0 {
+            self.l_far = 2.0 * self.emission_length;
+        }
+        if self.min_volume <= 0.0 {
+            self.min_volume = 1e-5 * a0 * self.emission_length;
+        }
+    }
+
+    /// `l_far` as [`resolve`](Self::resolve) makes it.
+    pub fn resolved_l_far(&self) -> f64 {
+        if self.l_far > 0.0 {
+            self.l_far
+        } else {
+            2.0 * self.emission_length
+        }
+    }
+
+    /// Move the nominal lengths of a checkpoint written before 0.3 into their fields.
+    pub fn upgrade(&mut self) {
+        if let Some(r) = self.refine.take() {
+            self.l_far = r.l_far;
+            self.l_near = r.l_near;
+            self.decay = r.decay;
+            self.min_volume = r.min_volume;
+        }
+    }
+
+    /// The refinement profile of these numerics (resolved ones: `l_far > 0`).
+    pub fn refine_profile(&self) -> RefineProfile {
+        RefineProfile {
+            l_far: self.l_far,
+            l_near: self.l_near,
+            decay: self.decay,
+            min_volume: self.min_volume,
+        }
+    }
+
+    /// Set the model's twisting modulus, spin regulariser and capillary treatment
+    /// from `twist`, `twist_factor`, `spin_penalty` and `capillary`.
+    pub fn configure(&self, model: &mut Model) {
+        let (factor, penalty) = match self.twist {
+            Twist::Physical => (1.0, 0.0),
+            Twist::Reduced => (self.twist_factor.unwrap_or(DEFAULT_TWIST_FACTOR), 0.0),
+            Twist::Compliant => (0.0, self.spin_penalty.unwrap_or(DEFAULT_SPIN_PENALTY)),
+        };
+        model.twist_factor = factor;
+        model.spin_penalty = penalty;
+        model.capillary = self.capillary;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_defaults_are_those_written_in_the_docs_and_resolve_from_the_emission_length() {
+        let mut n = Numerics::default();
+        n.validate().unwrap();
+        assert_eq!((n.h, n.emission_length, n.top_fraction), (0.1, 0.0025, 3.0));
+        assert_eq!((n.max_captures, n.max_halvings), (3, 5));
+        assert_eq!(
+            (n.l_far, n.l_near, n.decay, n.min_volume),
+            (0.0, 0.005, 0.1, 0.0)
+        );
+        assert_eq!(n.resolved_l_far(), 0.005);
+        n.resolve(2.0);
+        assert_eq!(n.l_far, 0.005);
+        assert_eq!(n.min_volume, 1e-5 * 2.0 * 0.0025);
+        let mut m = Model::default();
+        Numerics::default().configure(&mut m);
+        assert_eq!((m.twist_factor, m.spin_penalty), (1.0, 0.0));
+    }
+
+    #[test]
+    fn the_twisting_models_are_distinct_and_settable() {
+        let mut m = Model::default();
+        let reduced = Numerics {
+            twist: Twist::Reduced,
+            ..Numerics::default()
+        };
+        reduced.configure(&mut m);
+        assert_eq!(
+            (m.twist_factor, m.spin_penalty),
+            (DEFAULT_TWIST_FACTOR, 0.0)
+        );
+        let compliant = Numerics {
+            twist: Twist::Compliant,
+            spin_penalty: Some(2e-3),
+            ..Numerics::default()
+        };
+        compliant.validate().unwrap();
+        compliant.configure(&mut m);
+        assert_eq!((m.twist_factor, m.spin_penalty), (0.0, 2e-3));
+        let paper = Model::twist_compliant(2e-3);
+        assert_eq!((paper.twist_factor, paper.spin_penalty), (0.0, 2e-3));
+    }
+}

@@ -1,0 +1,200 @@
+//! No option is silently ignored: every option that would do nothing is refused
+//! through the binary with exit code 2 and one line naming the field, and the options
+//! a restart honours act.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+fn tmp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("stitch-options-{tag}-{}", std::process::id()));
+    std::fs::remove_dir_all(&d).ok();
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `stitch run` on `toml` (written to `dir/NAME.toml`) into `dir/NAME`.
+fn run_scenario(dir: &Path, name: &str, toml: &str) -> (i32, String) {
+    let cfg = dir.join(format!("{name}.toml"));
+    std::fs::write(&cfg, toml).unwrap();
+    let out = dir.join(name);
+    common::run_stitch([
+        "run",
+        cfg.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ])
+}
+
+/// Exit code 2 and a single line naming `field`.
+fn assert_refused(what: &str, (code, err): (i32, String), field: &str) {
+    assert_eq!(code, 2, "{what}: exit code {code}, stderr {err}");
+    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{what}: not one line: {err}");
+    assert!(
+        lines[0].starts_with("error: ") && lines[0].contains(&format!("`{field}`")),
+        "{what}: the message does not name `{field}`: {err}"
+    );
+}
+
+const SWEEP: &str = "name = \"t\"\nsettle = 10.0\n[base.output]\nsnapshot_every = 0.0\n\
+    [[ramps]]\nvary = \"h\"\nat = [0.02]\nfrom = 0.5\nto = 0.51\nrate = 1e-3\n";
+
+#[test]
+fn a_sweep_refuses_the_base_options_its_jobs_set() {
+    let dir = tmp("sweep");
+    for (extra, field) in [
+        ("[base.setup]\nheight = 0.7\n", "base.setup.height"),
+        ("[base.setup]\nbelt_speed = 0.01\n", "base.setup.belt_speed"),
+        ("[base.setup]\nduration = 50.0\n", "base.setup.duration"),
+        ("[base.ramp]\nheight_rate = 1e-4\n", "base.ramp.height_rate"),
+        ("[base.ramp]\nbelt_rate = 1e-4\n", "base.ramp.belt_rate"),
+        ("[base.ramp]\ngamma_rate = 1e-6\n", "base.ramp.gamma_rate"),
+        ("[base.ramp]\ngamma_max = 1e-3\n", "base.ramp.gamma_max"),
+        ("[base.ramp]\ngamma_start = 5.0\n", "base.ramp.gamma_start"),
+    ] {
+        let cfg = dir.join("s.toml");
+        // The [base.*] tables go before the [[ramps]] array.
+        let text = SWEEP.replacen("[base.output]", &format!("{extra}[base.output]"), 1);
+        std::fs::write(&cfg, &text).unwrap();
+        let out = dir.join("out");
+        let r = common::run_stitch([
+            "sweep",
+            cfg.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert_refused(extra, r, field);
+        assert!(!out.join("jobs").exists(), "{extra}: nothing run");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn options_without_effect_are_refused() {
+    let dir = tmp("numerics");
+    for (numerics, field) in [
+        (
+            "landing = \"project\"\ncapture = \"stop\"",
+            "numerics.capture",
+        ),
+        (
+            "landing = \"project\"\nmax_captures = 2",
+            "numerics.max_captures",
+        ),
+        (
+            "landing = \"project\"\nmax_halvings = 3",
+            "numerics.max_halvings",
+        ),
+        ("max_halvings = 21", "numerics.max_halvings"),
+        ("twist_factor = 1e-2", "numerics.twist_factor"),
+        (
+            "twist = \"compliant\"\ntwist_factor = 1e-2",
+            "numerics.twist_factor",
+        ),
+        ("spin_penalty = 1e-3", "numerics.spin_penalty"),
+        (
+            "twist = \"reduced\"\nspin_penalty = 1e-3",
+            "numerics.spin_penalty",
+        ),
+        (
+            "twist = \"reduced\"\ntwist_factor = -1.0",
+            "numerics.twist_factor",
+        ),
+        (
+            "[numerics.refine]\nl_far = 0.01\nl_near = 0.005\ndecay = 0.1",
+            "numerics.refine",
+        ),
+    ] {
+        let toml = format!("[setup]\nheight = 0.5\nduration = 1.0\n[numerics]\n{numerics}\n");
+        assert_refused(numerics, run_scenario(&dir, "bad", &toml), field);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The twisting models are distinct and reach the simulation: `reduced` with its
+/// factor, `compliant` (the paper's) with no modulus and its spin regulariser.
+#[test]
+fn the_twisting_models_reach_the_simulation() {
+    let dir = tmp("twist");
+    for (numerics, factor, penalty) in [
+        ("", 1.0, 0.0),
+        ("twist = \"reduced\"", 1e-3, 0.0),
+        ("twist = \"reduced\"\ntwist_factor = 1e-2", 1e-2, 0.0),
+        ("twist = \"compliant\"", 0.0, 1e-3),
+        ("twist = \"compliant\"\nspin_penalty = 5e-3", 0.0, 5e-3),
+    ] {
+        let toml = format!(
+            "[setup]\nheight = 0.5\nduration = 2.0\n[numerics]\n{numerics}\n\
+             [output]\nsnapshot_every = 0.0\n"
+        );
+        let (code, err) = run_scenario(&dir, "twist", &toml);
+        assert_eq!(code, 0, "{numerics}: {err}");
+        let cp = stitch::sim::checkpoint::load(&dir.join("twist/checkpoint.json")).unwrap();
+        assert_eq!(
+            (cp.model.twist_factor, cp.model.spin_penalty),
+            (factor, penalty),
+            "{numerics}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// From a checkpoint: `[fluid]` must be the checkpoint's, so must the height and the
+/// belt speed; `[setup.start]` is refused; `[numerics]` is honoured.
+#[test]
+fn a_restart_checks_the_fluid_refuses_a_start_and_honours_the_numerics() {
+    let dir = tmp("restart");
+    let first = "[fluid]\npi1 = 610.0\n[setup]\nheight = 0.5\nbelt_speed = 0.01\nduration = 5.0\n\
+                 [output]\nsnapshot_every = 0.0\n";
+    let (code, err) = run_scenario(&dir, "first", first);
+    assert_eq!(code, 0, "{err}");
+    let cp = dir.join("first/checkpoint.json");
+    let restart = |extra: &str, setup: &str| {
+        format!(
+            "{extra}\n[setup]\ncheckpoint = \"{}\"\nduration = 2.0\n{setup}\n\
+             [output]\nsnapshot_every = 0.0\n",
+            cp.display()
+        )
+    };
+    let at = "height = 0.5\nbelt_speed = 0.01";
+    for (extra, setup, field) in [
+        ("[fluid]\npi1 = 500.0", at, "fluid"),
+        ("[fluid]\npi3 = 1.84", at, "fluid"),
+        ("", "height = 0.6\nbelt_speed = 0.01", "setup.height"),
+        ("", "height = 0.5", "setup.belt_speed"),
+        (
+            "",
+            "height = 0.5\nbelt_speed = 0.01\n[setup.start]\nsegments = 100",
+            "setup.start",
+        ),
+    ] {
+        let r = run_scenario(&dir, "restart", &restart(extra, setup));
+        assert_refused(&format!("{extra} {setup}"), r, field);
+    }
+    // Surface tension may change on a restart through a ramp.
+    let ramped = restart(
+        "[fluid]\npi3 = 1.84\n[ramp]\ngamma_rate = 1e-5\ngamma_max = 1.2e-3",
+        at,
+    );
+    let (code, err) = run_scenario(&dir, "ramped", &ramped);
+    assert_eq!(code, 0, "{err}");
+    // [numerics] applies: another time step and landing method.
+    let (code, err) = run_scenario(
+        &dir,
+        "finer",
+        &restart("[numerics]\nh = 0.05\nlanding = \"project\"", at),
+    );
+    assert_eq!(code, 0, "{err}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("finer/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(s["stats"]["steps"], 40, "2.0 time units of h = 0.05");
+    let end = stitch::sim::checkpoint::load(&dir.join("finer/checkpoint.json")).unwrap();
+    assert_eq!(end.numerics.h, 0.05);
+    assert_eq!(end.numerics.landing, stitch::sim::Landing::Project);
+    assert!((end.time - 7.0).abs() < 1e-9, "{}", end.time);
+    std::fs::remove_dir_all(&dir).ok();
+}
