@@ -10,8 +10,6 @@
 //! [`stepper`] advances, with the boundary conditions of [`bc`] and the splits of
 //! [`adapt`]. [`experiments`] holds the exactly solvable set-ups used to validate it.
 
-#![warn(missing_docs)]
-
 pub mod adapt;
 pub mod analysis;
 pub mod bc;

@@ -8,54 +8,42 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 pub struct Vec3(pub [f64; 3]);
 
 impl Vec3 {
-    /// The zero vector.
     pub const ZERO: Vec3 = Vec3([0.0; 3]);
-    /// Unit vector along `x` (the belt's motion).
     pub const EX: Vec3 = Vec3([1.0, 0.0, 0.0]);
-    /// Unit vector along `y`.
     pub const EY: Vec3 = Vec3([0.0, 1.0, 0.0]);
-    /// Unit vector along `z` (up).
     pub const EZ: Vec3 = Vec3([0.0, 0.0, 1.0]);
 
     #[inline]
-    /// The vector `(x, y, z)`.
     pub fn new(x: f64, y: f64, z: f64) -> Self {
         Vec3([x, y, z])
     }
     #[inline]
-    /// First component.
     pub fn x(self) -> f64 {
         self.0[0]
     }
     #[inline]
-    /// Second component.
     pub fn y(self) -> f64 {
         self.0[1]
     }
     #[inline]
-    /// Third component.
     pub fn z(self) -> f64 {
         self.0[2]
     }
     #[inline]
-    /// Scalar product.
     pub fn dot(self, o: Vec3) -> f64 {
         self.0[0] * o.0[0] + self.0[1] * o.0[1] + self.0[2] * o.0[2]
     }
     #[inline]
-    /// Vector product `self x o`.
     pub fn cross(self, o: Vec3) -> Vec3 {
         let [a, b, c] = self.0;
         let [d, e, f] = o.0;
         Vec3([b * f - c * e, c * d - a * f, a * e - b * d])
     }
     #[inline]
-    /// Squared norm.
     pub fn norm2(self) -> f64 {
         self.dot(self)
     }
     #[inline]
-    /// Euclidean norm.
     pub fn norm(self) -> f64 {
         self.norm2().sqrt()
     }
@@ -66,7 +54,6 @@ impl Vec3 {
         if n > 0.0 { self * (1.0 / n) } else { self }
     }
     #[inline]
-    /// Whether every component is finite.
     pub fn is_finite(self) -> bool {
         self.0.iter().all(|v| v.is_finite())
     }

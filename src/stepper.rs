@@ -21,12 +21,10 @@ use crate::thread::{DofMap, Geometry, Thread};
 /// Prescribed values of some unknowns for one step (indices from [`DofMap`]).
 #[derive(Clone, Debug, Default)]
 pub struct Constraints {
-    /// `(unknown, value)` pairs, indices from [`DofMap`].
     pub fixed: Vec<(usize, f64)>,
 }
 
 impl Constraints {
-    /// Remove every prescription.
     pub fn clear(&mut self) {
         self.fixed.clear();
     }
@@ -56,7 +54,6 @@ pub struct SolveReport {
     pub external_power: f64,
     /// Kinetic energy before and after (free vertices).
     pub kinetic_before: f64,
-    /// Kinetic energy after the step (free vertices).
     pub kinetic_after: f64,
     /// `(1/2) |u^{n+1} - u^n|_M^2`, the numerical damping of implicit Euler.
     pub numerical_damping: f64,
@@ -83,7 +80,6 @@ pub struct Stepper {
     /// (sorted) unknowns it prescribed.
     factor_valid: bool,
     factor_ps: Vec<usize>,
-    /// The geometry of the last assembly.
     pub geom: Geometry,
 }
 
@@ -109,7 +105,6 @@ impl Default for Stepper {
 }
 
 impl Stepper {
-    /// Empty buffers, sized on the first assembly.
     pub fn new() -> Self {
         Self::default()
     }

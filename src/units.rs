@@ -30,11 +30,8 @@ pub struct Physical {
 /// Length, time and velocity scales.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Scales {
-    /// `L* = (nu^2/g)^(1/3)` (m).
     pub length: f64,
-    /// `T* = (nu/g^2)^(1/3)` (s).
     pub time: f64,
-    /// `U* = (nu g)^(1/3)` (m/s).
     pub velocity: f64,
 }
 
@@ -52,11 +49,8 @@ pub struct Dimensionless {
 /// The three groups.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Groups {
-    /// `Pi1 = (nu^5 / (g Q^3))^(1/5)`.
     pub pi1: f64,
-    /// `Pi2 = (nu Q / (g d^4))^(1/4)`.
     pub pi2: f64,
-    /// `Pi3 = gamma d^2 / (rho nu Q)`.
     pub pi3: f64,
 }
 

@@ -18,25 +18,15 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Label {
-    /// Coils translated by the belt: the steady coil dragged along.
     TranslatedCoiling,
-    /// Meanders: the contact point swings across the belt.
     Meanders,
-    /// Alternating loops.
     AlternatingLoops,
-    /// Double coiling.
     DoubleCoiling,
-    /// Double meanders.
     DoubleMeanders,
-    /// Stretched coiling.
     StretchedCoiling,
-    /// The W pattern.
     WPattern,
-    /// The catenary: the contact point at rest (dragged thread).
     Catenary,
-    /// No steady pattern (a broad spectrum).
     Disorder,
-    /// A spectrum that matches no signature.
     Unclassified,
 }
 

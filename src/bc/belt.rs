@@ -25,7 +25,6 @@ pub struct Belt {
 }
 
 impl Belt {
-    /// A belt at speed `speed` keeping 4 landed vertices (none deposited yet).
     pub fn new(speed: f64) -> Self {
         Belt {
             speed,

@@ -27,7 +27,6 @@ pub struct TakeUp {
 }
 
 impl TakeUp {
-    /// A plane at height `z` drawing the thread down at `speed` (merge fraction 0.3).
     pub fn new(z: f64, speed: f64) -> Self {
         TakeUp {
             z,

@@ -17,9 +17,7 @@ use std::f64::consts::PI;
 /// Parameters of a ramp.
 #[derive(Clone, Debug, Serialize)]
 pub struct CoilRamp {
-    /// Lowest height (the ramp starts and ends there).
     pub from: f64,
-    /// Highest height.
     pub to: f64,
     /// `|dH^/dt|`.
     pub rate: f64,
@@ -35,7 +33,6 @@ pub struct CoilRamp {
 }
 
 impl CoilRamp {
-    /// Check every value; errors name the field.
     pub fn validate(&self) -> Result<()> {
         for (f, v) in [
             ("from", self.from),
@@ -65,36 +62,25 @@ impl CoilRamp {
 /// One measurement along the ramp.
 #[derive(Clone, Debug, Serialize)]
 pub struct CoilPoint {
-    /// Height `H^` of the measurement.
     pub h: f64,
-    /// Coiling frequency `Omega^_c`.
     pub omega: f64,
-    /// Coil radius.
     pub radius: f64,
-    /// Mean thread radius at the contact point over the window.
     pub a1: f64,
-    /// Relative scatter of the coil radius (see [`coil::CoilMeasure`]).
     pub radius_scatter: f64,
-    /// `"up"` or `"down"`.
     pub direction: &'static str,
-    /// Simulated time of the measurement.
     pub time: f64,
 }
 
 /// The whole ramp's record.
 #[derive(Debug, Default)]
 pub struct RampResult {
-    /// The measurements, in order.
     pub points: Vec<CoilPoint>,
-    /// The contact record of the whole run (settling included).
     pub record: ContactRecord,
     /// Thread radius at the contact point, per record sample.
     pub a1: Vec<f64>,
-    /// Steps run.
     pub steps: u64,
     /// Whether the coil was steady (1% over 5 turns) when the ramp started.
     pub settled_steady: bool,
-    /// A failed step's message (the run stopped there).
     pub failure: Option<String>,
 }
 

@@ -18,27 +18,16 @@ use std::path::{Path, PathBuf};
 /// Counters of a run.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct RunStats {
-    /// Steps taken.
     pub steps: u64,
-    /// Sub-steps (more than steps when steps were halved).
     pub substeps: u64,
-    /// Solves discarded by roll-back.
     pub rollbacks: u64,
-    /// Vertices captured by the belt.
     pub captures: u64,
-    /// Edges split by refinement.
     pub splits: u64,
-    /// Vertices emitted by the nozzle.
     pub emissions: u64,
-    /// Vertices dropped by truncation.
     pub dropped: u64,
-    /// Mean vertex count over the steps.
     pub mean_vertices: f64,
-    /// Largest vertex count.
     pub max_vertices: usize,
-    /// Wall time of the run (s).
     pub wall_seconds: f64,
-    /// Wall time per step (µs).
     pub us_per_step: f64,
     /// Fluid emitted minus fluid in the thread and on the belt (relative to emitted).
     pub mass_defect: f64,
@@ -48,11 +37,8 @@ pub struct RunStats {
 
 /// The result of [`run`].
 pub struct RunResult {
-    /// The simulation at the end (or at the failed step).
     pub sim: Simulation,
-    /// The contact record (nozzle frame).
     pub record: ContactRecord,
-    /// The counters.
     pub stats: RunStats,
 }
 
@@ -241,9 +227,7 @@ pub struct RunSummary<'a> {
     pub groups: Groups,
     /// Time, height and belt speed at the end.
     pub final_time: f64,
-    /// Height at the end.
     pub final_height: f64,
-    /// Belt speed at the end.
     pub final_belt_speed: f64,
     /// Vertices at the end.
     pub vertices: usize,

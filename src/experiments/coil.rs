@@ -86,7 +86,6 @@ pub struct Summary<'a> {
     pub settled_steady: bool,
     /// Wall time and its rate.
     pub wall_seconds: f64,
-    /// Wall time per step (µs).
     pub us_per_step: f64,
     /// A failed step's message.
     pub failure: Option<String>,

@@ -47,19 +47,12 @@ impl Default for DrawnConfig {
 /// Result of the drawn-thread run: the final profile and its error.
 #[derive(Clone, Debug, Serialize)]
 pub struct DrawnResult {
-    /// Ejection speed `U0`.
     pub u0: f64,
-    /// The length `L = sqrt(6 nu U0 / g)` of the exact profile.
     pub length_l: f64,
-    /// Depth `H` of the take-up plane.
     pub height: f64,
-    /// Emission length `l_e`.
     pub emission_length: f64,
-    /// Time step.
     pub h: f64,
-    /// Vertices at the end.
     pub vertices: usize,
-    /// Steps run.
     pub steps: u64,
     /// Largest relative error of the vertex speeds over the last transit time.
     pub max_rel_error: f64,
@@ -71,14 +64,11 @@ pub struct DrawnResult {
     pub mass_defect: f64,
     /// Depth below the nozzle of each free vertex, with simulated and exact speed.
     pub z: Vec<f64>,
-    /// Simulated axial speed at each of them.
     pub u_sim: Vec<f64>,
-    /// Exact axial speed `U0 (1 + z/L)^2` there.
     pub u_exact: Vec<f64>,
 }
 
 impl DrawnConfig {
-    /// Check every value; errors name the field.
     pub fn validate(&self) -> Result<()> {
         let pos = crate::error::require_positive;
         pos("u0", self.u0)?;
@@ -233,27 +223,18 @@ pub struct Summary<'a> {
     pub provenance: crate::io::Provenance<'a, DrawnConfig>,
     /// `U0`, `L`, the plane's depth, the emission length and the time step.
     pub u0: f64,
-    /// The length `L` of the exact profile.
     pub length_l: f64,
-    /// Depth of the take-up plane.
     pub height: f64,
-    /// Emission length.
     pub emission_length: f64,
-    /// Time step.
     pub h: f64,
     /// Errors of the speed profile (see [`DrawnResult`]) and the mass balance.
     pub max_rel_error: f64,
-    /// Time mean of the largest relative error over the last transit.
     pub mean_max_rel_error: f64,
-    /// RMS relative error of the final profile.
     pub rms_rel_error: f64,
-    /// Relative mass defect.
     pub mass_defect: f64,
     /// Vertices, steps and the wall time of the run.
     pub vertices: usize,
-    /// Steps run.
     pub steps: u64,
-    /// Wall time (s).
     pub wall_seconds: f64,
 }
 

@@ -13,15 +13,10 @@ use crate::units::{Dimensionless, Physical};
 /// The benchmark scene.
 #[derive(Debug)]
 pub struct FallingThread {
-    /// Material constants (Morris 2008, surface tension on).
     pub model: Model,
-    /// The emitting nozzle.
     pub nozzle: Nozzle,
-    /// The thread.
     pub thread: Thread,
-    /// The step's solver and its buffers.
     pub stepper: Stepper,
-    /// Time step.
     pub h: f64,
     step: u64,
     cons: Constraints,
@@ -100,11 +95,9 @@ pub struct BenchReport {
     pub vertices: usize,
     /// Timed steps and their length.
     pub steps: usize,
-    /// Time step.
     pub h: f64,
     /// Wall time per step, and per step and vertex.
     pub us_per_step: f64,
-    /// Wall time per step and vertex (ns).
     pub ns_per_vertex_step: f64,
 }
 

@@ -55,7 +55,6 @@ pub struct Provenance<'a, C: Serialize> {
 }
 
 impl<'a, C: Serialize> Provenance<'a, C> {
-    /// The provenance of `config` written by `command` with this version.
     pub fn new(command: &'a str, config: &'a C) -> Self {
         Provenance {
             stitch_version: env!("CARGO_PKG_VERSION"),

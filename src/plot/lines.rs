@@ -7,13 +7,9 @@ use std::path::Path;
 
 /// One series of an x-y plot.
 pub struct Series<'a> {
-    /// Legend text.
     pub label: &'a str,
-    /// Abscissae.
     pub x: &'a [f64],
-    /// Ordinates (as many as abscissae).
     pub y: &'a [f64],
-    /// Line and marker colour.
     pub color: RGBColor,
     /// Draw points instead of a line.
     pub points: bool,

@@ -13,19 +13,14 @@ use std::path::Path;
 /// A run of consecutive windows of one job with the same label.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Region {
-    /// Job number.
     pub job: usize,
-    /// The control the job varies.
     pub vary: Vary,
     /// The fixed control's value.
     pub at: f64,
-    /// The windows' label.
     pub label: Label,
     /// The varied control at the first and last window (window means).
     pub from: f64,
-    /// The varied control at the last window.
     pub to: f64,
-    /// Windows in the region.
     pub windows: usize,
 }
 
@@ -85,15 +80,10 @@ pub fn write_regions(path: &Path, regions: &[Region]) -> Result<()> {
 /// One example window of a pattern.
 #[derive(Clone, Debug, Serialize)]
 pub struct Example {
-    /// The pattern.
     pub label: Label,
-    /// The window's mean `H^`.
     pub h: f64,
-    /// The window's mean `V^`.
     pub v: f64,
-    /// Its job.
     pub job: usize,
-    /// The window's first time.
     pub t_start: f64,
     /// Windows in the region it was taken from.
     pub region_windows: usize,
@@ -139,11 +129,8 @@ pub fn examples(rows: &[PatternRow], regions: &[Region]) -> Vec<Example> {
 /// to 1e-3).
 #[derive(Clone, Debug, Serialize)]
 pub struct Agreement {
-    /// Windows found in both sweeps.
     pub compared: usize,
-    /// Windows labelled alike.
     pub same: usize,
-    /// `same / compared`.
     pub fraction: f64,
     /// Windows of each label in the first sweep and how many the second labels alike.
     pub per_label: BTreeMap<String, (usize, usize)>,

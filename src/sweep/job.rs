@@ -42,29 +42,21 @@ pub enum Status {
 /// `result.json` of a job.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct JobResult {
-    /// The job.
     pub job: Job,
-    /// How it ended.
     pub status: Status,
     /// The failing step's message (status `failed`).
     pub failure: Option<String>,
     /// Steps, wall time and mean vertex count of the ramp phase (this invocation).
     pub ramp_steps: u64,
-    /// Wall time of the ramp phase (s).
     pub ramp_wall_seconds: f64,
-    /// Wall time of the settling phase (s).
     pub settle_wall_seconds: f64,
-    /// Mean vertex count of the last phase run.
     pub mean_vertices: f64,
     /// Whether a phase was resumed from a checkpoint.
     pub resumed: bool,
     /// `(H^, V^)` reached.
     pub end_h: f64,
-    /// Belt speed reached.
     pub end_v: f64,
-    /// Analysis windows of the ramp.
     pub windows: usize,
-    /// Windows per label.
     pub label_counts: BTreeMap<String, usize>,
 }
 

@@ -40,20 +40,15 @@ pub struct JobEntry {
     /// `merge` for a merged one).
     pub dir: PathBuf,
     #[serde(flatten)]
-    /// Its result.
     pub result: JobResult,
 }
 
 /// `summary.json` of a sweep, a shard or a merge.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SweepSummary {
-    /// `stitch` version that wrote it.
     pub stitch_version: String,
-    /// `sweep` or `merge`.
     pub command: String,
-    /// The sweep file.
     pub config: SweepConfig,
-    /// The shard run here (none: all jobs).
     pub shard: Option<Shard>,
     /// Number of jobs in the whole sweep.
     pub total_jobs: usize,
@@ -61,11 +56,8 @@ pub struct SweepSummary {
     pub jobs: Vec<JobEntry>,
     /// Jobs of the sweep (or shard) not finished here.
     pub missing: Vec<usize>,
-    /// Wall time (s; the sum over shards for a merge).
     pub wall_seconds: f64,
-    /// Ramp steps of the jobs present.
     pub steps: u64,
-    /// Windows per label over the jobs present.
     pub label_counts: BTreeMap<String, usize>,
 }
 
@@ -171,7 +163,6 @@ fn check_same_sweep(out: &Path, cfg: &SweepConfig) -> Result<()> {
 pub struct DirLock(PathBuf);
 
 impl DirLock {
-    /// Take the lock of `out`, or fail naming the process that holds it.
     pub fn acquire(out: &Path) -> Result<DirLock> {
         let path = out.join("sweep.lock");
         let host = std::fs::read_to_string("/proc/sys/kernel/hostname")

@@ -20,23 +20,16 @@ pub const HEADER: &str = "h,v,label,omega_x1,omega_y1,omega_c,job,t_start,score"
 /// One analysis window.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PatternRow {
-    /// The window's mean `H^`.
     pub h: f64,
-    /// The window's mean `V^`.
     pub v: f64,
-    /// Its label.
     pub label: Label,
     /// Frequency of the largest x peak.
     pub omega_x1: Option<f64>,
     /// Frequency of the largest y peak.
     pub omega_y1: Option<f64>,
-    /// The `Omega^_c` the label was matched with (unknown: none).
     pub omega_c: Option<f64>,
-    /// Job number.
     pub job: usize,
-    /// The window's first time.
     pub t_start: f64,
-    /// The signature score (none for labels without one).
     pub score: Option<f64>,
 }
 

@@ -20,7 +20,6 @@ pub struct Failure {
     pub job: usize,
     /// `(H^, V^)` reached.
     pub h: f64,
-    /// Belt speed reached.
     pub v: f64,
     /// The failing step's message.
     pub failure: String,
@@ -35,9 +34,7 @@ pub struct DiagramSummary {
     pub sweep: String,
     /// Windows, jobs present and jobs missing.
     pub windows: usize,
-    /// Jobs present.
     pub jobs: usize,
-    /// Jobs of the sweep not finished.
     pub missing_jobs: Vec<usize>,
     /// One example per pattern.
     pub examples: Vec<Example>,
@@ -49,7 +46,6 @@ pub struct DiagramSummary {
     pub agreement: Option<Agreement>,
     /// Wall time of the sweep (sum over shards for a merge) and ramp steps per second.
     pub wall_seconds: f64,
-    /// Ramp steps per second of wall time.
     pub steps_per_second: f64,
 }
 

@@ -12,13 +12,9 @@ use std::f64::consts::PI;
 /// Geometric quantities of a configuration, recomputed once per step.
 #[derive(Clone, Debug, Default)]
 pub struct Geometry {
-    /// Edge lengths `l^j`.
     pub len: Vec<f64>,
-    /// Edge tangents `t^j`.
     pub tan: Vec<Vec3>,
-    /// Edge cross-section areas `A^j = V^j / l^j`.
     pub area: Vec<f64>,
-    /// Edge area moments `I^j = (A^j)^2 / (4 pi)`.
     pub inertia: Vec<f64>,
     /// Voronoi length of each vertex (ends get half an edge).
     pub vor: Vec<f64>,

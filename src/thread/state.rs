@@ -44,7 +44,6 @@ impl DofMap {
         Self::BLOCK * a + 3
     }
 
-    /// The ordering of a thread of `n_vertices` vertices.
     pub fn new(n_vertices: usize) -> Self {
         DofMap { n_vertices }
     }
