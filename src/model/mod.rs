@@ -39,11 +39,16 @@ pub enum Twist {
     #[default]
     Physical,
     /// The physical modulus times `numerics.twist_factor` (default 1e-3): a weakly
-    /// twisting thread (what `compliant` meant before 0.3).
+    /// twisting thread, what `compliant` meant in 0.2 (docs/model.md, Dissipation and
+    /// twist variants).
     Reduced,
-    /// The paper's twist-compliant thread: no twisting modulus, neighbouring spins
-    /// tied only by the regulariser `numerics.spin_penalty` (default 1e-3), as
-    /// [`Model::twist_compliant`].
+    /// Free to twist: no twisting modulus, neighbouring spins tied only by the
+    /// regulariser `numerics.spin_penalty` (default 1e-3), as [`Model::twist_free`]:
+    /// the seed paper's twist-compliant thread.
+    Free,
+    /// The 0.2 name `compliant`, refused by [`crate::sim::Numerics::validate`]: it meant
+    /// [`Twist::Reduced`], and the paper's twist-compliant thread is [`Twist::Free`].
+    #[doc(hidden)]
     Compliant,
 }
 
@@ -60,11 +65,11 @@ pub struct Model {
     /// Gravity vector `g` (default `(0, 0, -1)`).
     pub gravity: Vec3,
     /// Twisting modulus as a fraction of the physical `2 mu I` (default 1, physical;
-    /// [`Twist::Reduced`] makes it small, [`Twist::Compliant`] zero).
+    /// [`Twist::Reduced`] makes it small, [`Twist::Free`] zero).
     pub twist_factor: f64,
     /// Spin regulariser `eps` (see [`bend_twist`]; default 0): ties neighbouring spins
     /// without touching the centre-line; used with `twist_factor = 0`
-    /// ([`Twist::Compliant`]).
+    /// ([`Twist::Free`]).
     pub spin_penalty: f64,
     /// Treatment of the capillary force in the step.
     pub capillary: CapillaryMode,
@@ -88,9 +93,10 @@ impl Default for Model {
 pub type ModeSplit = [f64; 3];
 
 impl Model {
-    /// The twist-compliant model of the paper: no twisting modulus, spins tied by the
-    /// regulariser `eps` (see [`bend_twist`]).
-    pub fn twist_compliant(eps: f64) -> Self {
+    /// Free to twist (the seed paper's twist-compliant thread): no twisting modulus,
+    /// spins tied by the regulariser `eps` (see [`bend_twist`]); `twist = "free"` in a
+    /// scenario.
+    pub fn twist_free(eps: f64) -> Self {
         Model {
             twist_factor: 0.0,
             spin_penalty: eps,

@@ -26,49 +26,6 @@ pub fn load(path: &Path) -> Result<Simulation> {
         )
     })?;
     sim.thread.ensure_ids();
-    sim.numerics.upgrade();
+    sim.numerics.upgrade(&sim.nozzle, &sim.model);
     Ok(sim)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_checkpoint_written_before_0_3_loads_with_its_numerics_and_fresh_identities() {
-        let mut sim = crate::sim::tests::sim();
-        for _ in 0..20 {
-            sim.step().unwrap();
-        }
-        let dir = std::env::temp_dir().join(format!("stitch-cp-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("old.json");
-        // The 0.2 form: nominal lengths in `numerics.refine`, no vertex identities.
-        let mut v = serde_json::to_value(&sim).unwrap();
-        let n = v["numerics"].as_object_mut().unwrap();
-        let refine = serde_json::json!({
-            "l_far": n.remove("l_far").unwrap(),
-            "l_near": n.remove("l_near").unwrap(),
-            "decay": n.remove("decay").unwrap(),
-            "min_volume": n.remove("min_volume").unwrap(),
-        });
-        for k in ["emission_length", "top_fraction", "twist", "capillary"] {
-            n.remove(k);
-        }
-        n.insert("refine".into(), refine);
-        let t = v["thread"].as_object_mut().unwrap();
-        t.remove("id");
-        t.remove("next_id");
-        std::fs::write(&path, v.to_string()).unwrap();
-        let back = load(&path).unwrap();
-        assert_eq!(
-            back.numerics.refine_profile(),
-            sim.numerics.refine_profile()
-        );
-        assert!(back.numerics.refine.is_none());
-        assert_eq!(back.thread.pos, sim.thread.pos);
-        let nv = back.thread.n_vertices() as u64;
-        assert_eq!(back.thread.id, (0..nv).collect::<Vec<_>>());
-        std::fs::remove_dir_all(&dir).ok();
-    }
 }

@@ -441,8 +441,7 @@ mod tests {
     use super::*;
     use crate::error::{LinalgError, SolveError, chain};
 
-    /// Steady coiling's start at H^ = 0.5 with the default numerics.
-    pub(crate) fn sim() -> Simulation {
+    fn sim() -> Simulation {
         let fluid = crate::units::Dimensionless::from_groups(crate::units::Groups {
             pi1: 610.0,
             pi2: 0.37,

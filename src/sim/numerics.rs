@@ -1,9 +1,11 @@
 //! The numerical parameters of a run: one struct, [`Numerics`], read from a
 //! scenario's `[numerics]` table as it is and stored in the [`super::Simulation`]
 //! (and its checkpoints) with its derived defaults resolved
-//! ([`Numerics::resolve`]). Each field's default is written in its doc.
+//! ([`Numerics::resolve`]). Each field's default is written in its doc; the library
+//! and the scenario files share them ([`Numerics::default`]).
 
 use crate::adapt::RefineProfile;
+use crate::bc::Nozzle;
 use crate::error::{Result, StitchError, require_non_negative, require_positive};
 use crate::model::{CapillaryMode, Model, Twist};
 use serde::{Deserialize, Serialize};
@@ -54,7 +56,7 @@ pub const MAX_HALVINGS: u32 = 20;
 /// Default twisting modulus factor of [`Twist::Reduced`].
 pub const DEFAULT_TWIST_FACTOR: f64 = 1e-3;
 
-/// Default spin regulariser of [`Twist::Compliant`].
+/// Default spin regulariser of [`Twist::Free`].
 pub const DEFAULT_SPIN_PENALTY: f64 = 1e-3;
 
 /// Numerical parameters of a run: the `[numerics]` table of a scenario.
@@ -62,7 +64,8 @@ pub const DEFAULT_SPIN_PENALTY: f64 = 1e-3;
 /// On a restart from a checkpoint (`setup.checkpoint`) the scenario's `[numerics]`
 /// replace the checkpoint's, defaults included: a run can be continued with another
 /// time step, landing method or mesh (copy the first run's table to continue it
-/// unchanged).
+/// unchanged). Only `emission_length`, the nozzle's geometry, must stay the
+/// checkpoint's (docs/model.md, Checkpoints).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Numerics {
@@ -89,9 +92,11 @@ pub struct Numerics {
     /// Nominal edge length far from the belt (default 0: twice the emission length,
     /// 0.005 with the default `l_e`); see [`RefineProfile`].
     pub l_far: f64,
-    /// Nominal edge length at the belt (default 0.005).
+    /// Nominal edge length at the belt (default 0.005). With the defaults it equals
+    /// `l_far`: the nominal length is uniform.
     pub l_near: f64,
-    /// Decay height of the nominal length near the belt (default 0.1).
+    /// E-folding height of the change from `l_near` to `l_far` (default 0.1); refused
+    /// when `l_far` (resolved) equals `l_near`, where it has no effect.
     pub decay: f64,
     /// Edges holding less volume than this are never split (default 0: 1e-5 of an
     /// emitted edge's volume, `A0 l_e`).
@@ -109,11 +114,11 @@ pub struct Numerics {
     /// The twisting model (default `physical`; see [`Twist`]).
     pub twist: Twist,
     /// Twisting modulus as a fraction of the physical one, with `twist = "reduced"`
-    /// only (default [`DEFAULT_TWIST_FACTOR`]).
+    /// only (default [`DEFAULT_TWIST_FACTOR`], 1e-3).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub twist_factor: Option<f64>,
-    /// Spin regulariser `eps` of `twist = "compliant"` only (default
-    /// [`DEFAULT_SPIN_PENALTY`]; see [`crate::model::bend_twist`]).
+    /// Spin regulariser `eps`, with `twist = "free"` only (default
+    /// [`DEFAULT_SPIN_PENALTY`], 1e-3; see [`crate::model::bend_twist`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub spin_penalty: Option<f64>,
     /// Treatment of the capillary force in the step (default `transverse_implicit`).
@@ -155,8 +160,10 @@ impl Default for Numerics {
 impl Numerics {
     /// Check every value; errors name the field as `numerics.FIELD`. Options that
     /// would do nothing are refused: `capture`, `max_captures` and `max_halvings`
-    /// other than their defaults with `landing = "project"`, `twist_factor` without
-    /// `twist = "reduced"`, `spin_penalty` without `twist = "compliant"`.
+    /// other than their defaults with `landing = "project"`, `decay` other than its
+    /// default when the nominal length is uniform, `twist_factor` without
+    /// `twist = "reduced"`, `spin_penalty` without `twist = "free"`; so is the 0.2
+    /// name `twist = "compliant"`, which meant what is now `reduced`.
     pub fn validate(&self) -> Result<()> {
         let f = |s: &str| format!("numerics.{s}");
         require_positive(&f("h"), self.h)?;
@@ -202,6 +209,25 @@ impl Numerics {
                 }
             }
         }
+        if self.l_near == self.resolved_l_far() && self.decay != Numerics::default().decay {
+            return Err(StitchError::invalid(
+                f("decay"),
+                format!(
+                    "has no effect: l_far = l_near = {} (a uniform nominal length); set \
+                     l_far to vary the nominal length with height",
+                    self.l_near
+                ),
+            ));
+        }
+        if self.twist == Twist::Compliant {
+            return Err(StitchError::invalid(
+                f("twist"),
+                "\"compliant\" is ambiguous and no longer read: write \"reduced\" \
+                 (twisting modulus x twist_factor, 1e-3: what \"compliant\" meant in 0.2) \
+                 or \"free\" (no twisting modulus, spins tied by spin_penalty: the \
+                 paper's twist-compliant thread)",
+            ));
+        }
         match (self.twist, self.twist_factor) {
             (Twist::Reduced, Some(c)) => require_positive(&f("twist_factor"), c)?,
             (_, Some(_)) => {
@@ -213,11 +239,11 @@ impl Numerics {
             _ => {}
         }
         match (self.twist, self.spin_penalty) {
-            (Twist::Compliant, Some(e)) => require_positive(&f("spin_penalty"), e)?,
+            (Twist::Free, Some(e)) => require_positive(&f("spin_penalty"), e)?,
             (_, Some(_)) => {
                 return Err(StitchError::invalid(
                     f("spin_penalty"),
-                    "is used with twist = \"compliant\" only",
+                    "is used with twist = \"free\" only",
                 ));
             }
             _ => {}
@@ -233,8 +259,19 @@ impl Numerics {
     }
 
     /// The derived defaults made explicit for a nozzle of area `a0`: `l_far = 0`
-    /// becomes `2 l_e`, `min_volume = 0` becomes `1e-5 a0 l_e`.
+    /// becomes `2 l_e`, `min_volume = 0` becomes `1e-5 a0 l_e`, and the twisting
+    /// model's parameter (`twist_factor` of `reduced`, `spin_penalty` of `free`) its
+    /// default if absent.
     pub fn resolve(&mut self, a0: f64) {
+        match self.twist {
+            Twist::Reduced => {
+                self.twist_factor.get_or_insert(DEFAULT_TWIST_FACTOR);
+            }
+            Twist::Free => {
+                self.spin_penalty.get_or_insert(DEFAULT_SPIN_PENALTY);
+            }
+            _ => {}
+        }
         if self.l_far <= 0.0 {
             self.l_far = 2.0 * self.emission_length;
         }
@@ -252,13 +289,34 @@ impl Numerics {
         }
     }
 
-    /// Move the nominal lengths of a checkpoint written before 0.3 into their fields.
-    pub fn upgrade(&mut self) {
+    /// Make the numerics of a loaded checkpoint describe its state: the nominal
+    /// lengths of a checkpoint written before 0.3 move into their fields, and the
+    /// fields checkpoints before 0.3 did not hold are read from what the state uses
+    /// (emission length and `top_fraction` from `nozzle`; twist and capillary
+    /// treatment from `model`). On checkpoints written since, it only makes the
+    /// twisting model's defaults explicit.
+    pub fn upgrade(&mut self, nozzle: &Nozzle, model: &Model) {
         if let Some(r) = self.refine.take() {
             self.l_far = r.l_far;
             self.l_near = r.l_near;
             self.decay = r.decay;
             self.min_volume = r.min_volume;
+        }
+        self.emission_length = nozzle.emission_length;
+        self.top_fraction = nozzle.top_fraction;
+        self.capillary = model.capillary;
+        match (model.twist_factor, model.spin_penalty) {
+            (f, 0.0) if f == 1.0 => (self.twist, self.twist_factor) = (Twist::Physical, None),
+            (f, 0.0) => (self.twist, self.twist_factor) = (Twist::Reduced, Some(f)),
+            (0.0, e) => (self.twist, self.spin_penalty) = (Twist::Free, Some(e)),
+            // A model built by hand with both terms: no scenario's twist; kept as read.
+            _ => return,
+        }
+        if self.twist != Twist::Reduced {
+            self.twist_factor = None;
+        }
+        if self.twist != Twist::Free {
+            self.spin_penalty = None;
         }
     }
 
@@ -278,7 +336,9 @@ impl Numerics {
         let (factor, penalty) = match self.twist {
             Twist::Physical => (1.0, 0.0),
             Twist::Reduced => (self.twist_factor.unwrap_or(DEFAULT_TWIST_FACTOR), 0.0),
-            Twist::Compliant => (0.0, self.spin_penalty.unwrap_or(DEFAULT_SPIN_PENALTY)),
+            Twist::Free => (0.0, self.spin_penalty.unwrap_or(DEFAULT_SPIN_PENALTY)),
+            // Refused by `validate`; read as what it meant in 0.2.
+            Twist::Compliant => (DEFAULT_TWIST_FACTOR, 0.0),
         };
         model.twist_factor = factor;
         model.spin_penalty = penalty;
@@ -322,14 +382,14 @@ mod tests {
             (DEFAULT_TWIST_FACTOR, 0.0)
         );
         let compliant = Numerics {
-            twist: Twist::Compliant,
+            twist: Twist::Free,
             spin_penalty: Some(2e-3),
             ..Numerics::default()
         };
         compliant.validate().unwrap();
         compliant.configure(&mut m);
         assert_eq!((m.twist_factor, m.spin_penalty), (0.0, 2e-3));
-        let paper = Model::twist_compliant(2e-3);
+        let paper = Model::twist_free(2e-3);
         assert_eq!((paper.twist_factor, paper.spin_penalty), (0.0, 2e-3));
     }
 }
