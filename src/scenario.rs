@@ -11,7 +11,9 @@
 //!   (move the nozzle or the belt with `[ramp]`);
 //! * `[setup.start]`: refused (there is no vertical start);
 //! * `[numerics]`: applied, defaults included ([`Numerics`]): a run can be
-//!   continued with another time step, landing method or mesh;
+//!   continued with another time step, landing method, mesh, jitter or twisting
+//!   model; only `emission_length` (the nozzle's geometry) is checked against the
+//!   checkpoint's;
 //! * `setup.duration`, `[output]`, `[ramp]`: applied as for a fresh run.
 
 use crate::error::{
@@ -87,10 +89,8 @@ pub struct Setup {
     pub duration: f64,
     /// The vertical start (default: [`VerticalStart::default`]); refused with a
     /// checkpoint.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub start: Option<VerticalStart>,
     /// Continue from this checkpoint instead of starting vertical (default: none).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub checkpoint: Option<PathBuf>,
 }
 
@@ -301,7 +301,6 @@ impl Scenario {
             let mut num = self.numerics.clone();
             num.resolve(sim.nozzle.area());
             num.configure(&mut sim.model);
-            sim.nozzle.emission_length = num.emission_length;
             sim.nozzle.top_fraction = num.top_fraction;
             sim.numerics = num;
             return Ok(sim);
@@ -317,8 +316,8 @@ impl Scenario {
         )
     }
 
-    /// A restart from the checkpoint `cp` holding `sim`: the fluid, the height and
-    /// the belt speed must be the checkpoint's.
+    /// A restart from the checkpoint `cp` holding `sim`: the fluid, the height, the
+    /// belt speed and the emission length must be the checkpoint's.
     fn check_restart(&self, sim: &Simulation, fluid: &Dimensionless, cp: &Path) -> Result<()> {
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
         let nz = &sim.nozzle;
@@ -342,16 +341,32 @@ impl Scenario {
                 ),
             ));
         }
-        for (field, given, there) in [
-            ("setup.height", self.setup.height, sim.height()),
-            ("setup.belt_speed", self.setup.belt_speed, sim.belt.speed),
+        for (field, given, there, how) in [
+            (
+                "setup.height",
+                self.setup.height,
+                sim.height(),
+                "move the nozzle with [ramp]",
+            ),
+            (
+                "setup.belt_speed",
+                self.setup.belt_speed,
+                sim.belt.speed,
+                "change it with [ramp]",
+            ),
+            (
+                "numerics.emission_length",
+                self.numerics.emission_length,
+                sim.nozzle.emission_length,
+                "the nozzle's vertices are placed with it",
+            ),
         ] {
             if !close(given, there) {
                 return Err(StitchError::invalid(
                     field,
                     format!(
-                        "is {given}, the checkpoint {} is at {there}: a restart continues \
-                         there (write {there}, and move it with [ramp])",
+                        "is {given}, the checkpoint {} has {there}: a restart continues \
+                         it (write {there}; {how})",
                         cp.display()
                     ),
                 ));
