@@ -91,10 +91,21 @@ fn options_without_effect_are_refused() {
         ("max_halvings = 21", "numerics.max_halvings"),
         ("twist_factor = 1e-2", "numerics.twist_factor"),
         (
-            "twist = \"compliant\"\ntwist_factor = 1e-2",
+            "twist = \"free\"\ntwist_factor = 1e-2",
             "numerics.twist_factor",
         ),
         ("spin_penalty = 1e-3", "numerics.spin_penalty"),
+        ("twist = \"compliant\"", "numerics.twist"),
+        (
+            "twist = \"free\"\nspin_penalty = 0.0",
+            "numerics.spin_penalty",
+        ),
+        // With the default lengths the nominal length is uniform: decay does nothing.
+        ("decay = 0.2", "numerics.decay"),
+        (
+            "l_far = 0.004\nl_near = 0.004\ndecay = 0.2",
+            "numerics.decay",
+        ),
         (
             "twist = \"reduced\"\nspin_penalty = 1e-3",
             "numerics.spin_penalty",
@@ -115,7 +126,8 @@ fn options_without_effect_are_refused() {
 }
 
 /// The twisting models are distinct and reach the simulation: `reduced` with its
-/// factor, `compliant` (the paper's) with no modulus and its spin regulariser.
+/// factor, `free` (the paper's twist-compliant thread) with no modulus and its spin
+/// regulariser; and a non-uniform nominal length takes its `decay`.
 #[test]
 fn the_twisting_models_reach_the_simulation() {
     let dir = tmp("twist");
@@ -123,8 +135,8 @@ fn the_twisting_models_reach_the_simulation() {
         ("", 1.0, 0.0),
         ("twist = \"reduced\"", 1e-3, 0.0),
         ("twist = \"reduced\"\ntwist_factor = 1e-2", 1e-2, 0.0),
-        ("twist = \"compliant\"", 0.0, 1e-3),
-        ("twist = \"compliant\"\nspin_penalty = 5e-3", 0.0, 5e-3),
+        ("twist = \"free\"", 0.0, 1e-3),
+        ("twist = \"free\"\nspin_penalty = 5e-3", 0.0, 5e-3),
     ] {
         let toml = format!(
             "[setup]\nheight = 0.5\nduration = 2.0\n[numerics]\n{numerics}\n\
@@ -138,7 +150,19 @@ fn the_twisting_models_reach_the_simulation() {
             (factor, penalty),
             "{numerics}"
         );
+        assert_eq!(cp.numerics, {
+            let mut n: stitch::sim::Numerics = toml::from_str(numerics).expect("the table parses");
+            n.resolve(cp.nozzle.area());
+            n
+        });
     }
+    let toml = "[setup]\nheight = 0.5\nduration = 1.0\n[numerics]\nl_far = 0.01\ndecay = 0.05\n\
+                [output]\nsnapshot_every = 0.0\n";
+    let (code, err) = run_scenario(&dir, "decay", toml);
+    assert_eq!(code, 0, "{err}");
+    let cp = stitch::sim::checkpoint::load(&dir.join("decay/checkpoint.json")).unwrap();
+    let p = cp.numerics.refine_profile();
+    assert_eq!((p.l_far, p.l_near, p.decay), (0.01, 0.005, 0.05));
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -170,6 +194,11 @@ fn a_restart_checks_the_fluid_refuses_a_start_and_honours_the_numerics() {
             "height = 0.5\nbelt_speed = 0.01\n[setup.start]\nsegments = 100",
             "setup.start",
         ),
+        (
+            "[numerics]\nemission_length = 0.005",
+            at,
+            "numerics.emission_length",
+        ),
     ] {
         let r = run_scenario(&dir, "restart", &restart(extra, setup));
         assert_refused(&format!("{extra} {setup}"), r, field);
@@ -196,5 +225,91 @@ fn a_restart_checks_the_fluid_refuses_a_start_and_honours_the_numerics() {
     assert_eq!(end.numerics.h, 0.05);
     assert_eq!(end.numerics.landing, stitch::sim::Landing::Project);
     assert!((end.time - 7.0).abs() < 1e-9, "{}", end.time);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A restart with the first run's `[numerics]` continues it bit for bit: 5 + 2 time
+/// units from the checkpoint end on the state of 7 time units in one run.
+#[test]
+fn a_restart_with_the_same_numerics_continues_bit_for_bit() {
+    let dir = tmp("continue");
+    let scenario = |duration: f64, setup: &str| {
+        format!(
+            "[setup]\nheight = 0.5\nbelt_speed = 0.01\nduration = {duration:.1}\n{setup}\n\
+             [numerics]\njitter = 1e-6\nseed = 7\nmax_captures = 2\n\
+             [output]\nsnapshot_every = 0.0\n"
+        )
+    };
+    let (code, err) = run_scenario(&dir, "whole", &scenario(7.0, ""));
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = run_scenario(&dir, "first", &scenario(5.0, ""));
+    assert_eq!(code, 0, "{err}");
+    let cp = dir.join("first/checkpoint.json");
+    let (code, err) = run_scenario(
+        &dir,
+        "second",
+        &scenario(2.0, &format!("checkpoint = \"{}\"", cp.display())),
+    );
+    assert_eq!(code, 0, "{err}");
+    let load = |name: &str| {
+        stitch::sim::checkpoint::load(&dir.join(format!("{name}/checkpoint.json"))).unwrap()
+    };
+    let (whole, second) = (load("whole"), load("second"));
+    assert_eq!(whole.time, second.time);
+    assert_eq!(whole.thread.pos, second.thread.pos);
+    assert_eq!(whole.thread.vel, second.thread.vel);
+    assert_eq!(whole.numerics, second.numerics);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A checkpoint written before 0.3 (nominal lengths in `numerics.refine`; no
+/// emission length, `top_fraction`, twist or capillary fields in its numerics; no
+/// vertex identities) loads with numerics that describe its state.
+#[test]
+fn a_checkpoint_written_before_0_3_loads_with_the_numerics_of_its_state() {
+    let dir = tmp("old-checkpoint");
+    let toml = "[setup]\nheight = 0.5\nduration = 1.0\n\
+                [numerics]\nemission_length = 0.003\ntop_fraction = 2.0\n\
+                twist = \"reduced\"\ntwist_factor = 0.01\ncapillary = \"explicit\"\n\
+                [output]\nsnapshot_every = 0.0\n";
+    let (code, err) = run_scenario(&dir, "new", toml);
+    assert_eq!(code, 0, "{err}");
+    let path = dir.join("new/checkpoint.json");
+    let sim = stitch::sim::checkpoint::load(&path).unwrap();
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let n = v["numerics"].as_object_mut().unwrap();
+    let refine = serde_json::json!({
+        "l_far": n.remove("l_far").unwrap(),
+        "l_near": n.remove("l_near").unwrap(),
+        "decay": n.remove("decay").unwrap(),
+        "min_volume": n.remove("min_volume").unwrap(),
+    });
+    for k in [
+        "emission_length",
+        "top_fraction",
+        "twist",
+        "twist_factor",
+        "capillary",
+    ] {
+        n.remove(k);
+    }
+    n.insert("refine".into(), refine);
+    let t = v["thread"].as_object_mut().unwrap();
+    t.remove("id");
+    t.remove("next_id");
+    let old = dir.join("old.json");
+    std::fs::write(&old, v.to_string()).unwrap();
+    let back = stitch::sim::checkpoint::load(&old).unwrap();
+    assert_eq!(back.numerics, sim.numerics);
+    assert_eq!(
+        (back.numerics.emission_length, back.numerics.top_fraction),
+        (0.003, 2.0)
+    );
+    assert_eq!(back.numerics.twist, stitch::model::Twist::Reduced);
+    assert_eq!(back.numerics.twist_factor, Some(0.01));
+    assert_eq!(back.thread.pos, sim.thread.pos);
+    let nv = back.thread.n_vertices() as u64;
+    assert_eq!(back.thread.id, (0..nv).collect::<Vec<_>>());
     std::fs::remove_dir_all(&dir).ok();
 }
