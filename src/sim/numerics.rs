@@ -306,7 +306,7 @@ impl Numerics {
         self.top_fraction = nozzle.top_fraction;
         self.capillary = model.capillary;
         match (model.twist_factor, model.spin_penalty) {
-            (f, 0.0) if f == 1.0 => (self.twist, self.twist_factor) = (Twist::Physical, None),
+            (1.0, 0.0) => (self.twist, self.twist_factor) = (Twist::Physical, None),
             (f, 0.0) => (self.twist, self.twist_factor) = (Twist::Reduced, Some(f)),
             (0.0, e) => (self.twist, self.spin_penalty) = (Twist::Free, Some(e)),
             // A model built by hand with both terms: no scenario's twist; kept as read.
