@@ -27,7 +27,7 @@ use crate::units::{Dimensionless, Groups, Physical};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The fluid: dimensionless groups, or physical values (which then take precedence).
+/// The fluid: dimensionless groups, or physical values (not both).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FluidSpec {
@@ -37,7 +37,8 @@ pub struct FluidSpec {
     pub pi2: f64,
     /// Surface-tension group `Pi3` (default 0).
     pub pi3: f64,
-    /// Physical values in SI units (`nu, rho, gamma, diameter, flow_rate, g`).
+    /// Physical values in SI units (`nu, rho, gamma, diameter, flow_rate, g`; default
+    /// none). When given they define the groups, and `pi1, pi2, pi3` are refused.
     pub physical: Option<Physical>,
 }
 
@@ -110,11 +111,11 @@ impl Default for Setup {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct OutputSpec {
-    /// Record the contact point every this many steps.
+    /// Record the contact point every this many steps (default 1).
     pub sample_every: usize,
-    /// Write a VTK snapshot every this much time (0: none).
+    /// Write a VTK snapshot every this much time (default 10; 0: none).
     pub snapshot_every: f64,
-    /// Write a checkpoint every this much time (0: only at the end).
+    /// Write a checkpoint every this much time (default 100; 0: only at the end).
     pub checkpoint_every: f64,
 }
 
@@ -132,17 +133,19 @@ impl Default for OutputSpec {
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Ramp {
-    /// `dH^/dt` (the nozzle moves vertically).
+    /// `dH^/dt` (the nozzle moves vertically; default 0).
     pub height_rate: f64,
-    /// `dV^/dt`.
+    /// `dV^/dt` (default 0).
     pub belt_rate: f64,
-    /// `d gamma^/dt`: surface tension switched on gradually (model.md §5), e.g. from
-    /// a checkpointed Pi3 = 0 coil; stops at `gamma_max`.
+    /// `d gamma^/dt` (default 0: none): surface tension switched on gradually
+    /// (docs/model.md, Start and ramps), e.g. from a checkpointed Pi3 = 0 coil; stops
+    /// at `gamma_max`.
     pub gamma_rate: f64,
-    /// Largest surface tension `gamma^` the ramp reaches.
+    /// Largest surface tension `gamma^` the ramp reaches (default 0; required, and
+    /// only allowed, with `gamma_rate > 0`).
     pub gamma_max: f64,
-    /// Time at which the surface-tension ramp starts (e.g. once the start-up
-    /// transient has drained).
+    /// Time at which the surface-tension ramp starts, e.g. once the start-up
+    /// transient has drained (default 0; only with `gamma_rate > 0`).
     pub gamma_start: f64,
 }
 
@@ -262,6 +265,41 @@ impl Scenario {
         non_negative("ramp.gamma_max", self.ramp.gamma_max)?;
         if !self.ramp.gamma_start.is_finite() {
             return Err(StitchError::invalid("ramp.gamma_start", "must be finite"));
+        }
+        if self.ramp.gamma_rate > 0.0 && self.ramp.gamma_max == 0.0 {
+            return Err(StitchError::invalid(
+                "ramp.gamma_max",
+                "must be positive with ramp.gamma_rate > 0 (the ramp stops there)",
+            ));
+        }
+        if self.ramp.gamma_rate == 0.0 {
+            for (field, v) in [
+                ("ramp.gamma_max", self.ramp.gamma_max),
+                ("ramp.gamma_start", self.ramp.gamma_start),
+            ] {
+                if v != 0.0 {
+                    return Err(StitchError::invalid(
+                        field,
+                        "has no effect without ramp.gamma_rate > 0",
+                    ));
+                }
+            }
+        }
+        if self.fluid.physical.is_some() {
+            let d = FluidSpec::default();
+            for (field, v, default) in [
+                ("fluid.pi1", self.fluid.pi1, d.pi1),
+                ("fluid.pi2", self.fluid.pi2, d.pi2),
+                ("fluid.pi3", self.fluid.pi3, d.pi3),
+            ] {
+                if v != default {
+                    return Err(StitchError::invalid(
+                        field,
+                        "has no effect with fluid.physical (which gives the groups): \
+                         remove one of them",
+                    ));
+                }
+            }
         }
         Ok(())
     }

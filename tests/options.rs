@@ -73,6 +73,47 @@ fn a_sweep_refuses_the_base_options_its_jobs_set() {
 }
 
 #[test]
+fn fluid_and_ramp_options_without_effect_are_refused() {
+    let dir = tmp("fluid-ramp");
+    let physical = "physical = { nu = 0.0277, rho = 1000.0, gamma = 0.0215, \
+                    diameter = 0.008, flow_rate = 2.7e-8, g = 9.81 }";
+    for (tables, field) in [
+        (format!("[fluid]\npi1 = 500.0\n{physical}"), "fluid.pi1"),
+        (format!("[fluid]\npi3 = 1.84\n{physical}"), "fluid.pi3"),
+        ("[ramp]\ngamma_max = 1e-3".into(), "ramp.gamma_max"),
+        ("[ramp]\ngamma_start = 5.0".into(), "ramp.gamma_start"),
+        ("[ramp]\ngamma_rate = 1e-5".into(), "ramp.gamma_max"),
+    ] {
+        let toml = format!("[setup]\nheight = 0.5\nduration = 1.0\n{tables}\n");
+        assert_refused(&tables, run_scenario(&dir, "bad", &toml), field);
+    }
+    // The physical fluid alone is read.
+    let toml = format!("[setup]\nheight = 0.5\nduration = 0.5\n[fluid]\n{physical}\n");
+    let (code, err) = run_scenario(&dir, "physical", &toml);
+    assert_eq!(code, 0, "{err}");
+    // A sweep's settle_gamma_start needs its rate.
+    let cfg = dir.join("s.toml");
+    std::fs::write(
+        &cfg,
+        SWEEP.replacen(
+            "settle = 10.0",
+            "settle = 10.0\nsettle_gamma_start = 5.0",
+            1,
+        ),
+    )
+    .unwrap();
+    let r = common::run_stitch([
+        "sweep",
+        cfg.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_refused("settle_gamma_start", r, "settle_gamma_start");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn options_without_effect_are_refused() {
     let dir = tmp("numerics");
     for (numerics, field) in [

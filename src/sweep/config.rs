@@ -249,6 +249,12 @@ impl SweepConfig {
                 "a sweep starts every job from its own settled state; remove it",
             ));
         }
+        if self.settle_gamma_rate == 0.0 && self.settle_gamma_start != 0.0 {
+            return Err(StitchError::invalid(
+                "settle_gamma_start",
+                "has no effect without settle_gamma_rate > 0",
+            ));
+        }
         if self.settle_gamma_rate > 0.0 {
             let g = self.base.fluid.dimensionless()?.gamma;
             require_non_negative("settle_gamma_start", self.settle_gamma_start)?;
