@@ -110,6 +110,24 @@ fn fluid_and_ramp_options_without_effect_are_refused() {
         "--quiet",
     ]);
     assert_refused("settle_gamma_start", r, "settle_gamma_start");
+    // ... and its rate a fluid with surface tension.
+    std::fs::write(
+        &cfg,
+        SWEEP.replacen(
+            "settle = 10.0",
+            "settle = 10.0\nsettle_gamma_rate = 1e-4",
+            1,
+        ),
+    )
+    .unwrap();
+    let r = common::run_stitch([
+        "sweep",
+        cfg.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_refused("settle_gamma_rate", r, "settle_gamma_rate");
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -257,6 +257,12 @@ impl SweepConfig {
         }
         if self.settle_gamma_rate > 0.0 {
             let g = self.base.fluid.dimensionless()?.gamma;
+            if g == 0.0 {
+                return Err(StitchError::invalid(
+                    "settle_gamma_rate",
+                    "has no effect: the base fluid has no surface tension (pi3 = 0)",
+                ));
+            }
             require_non_negative("settle_gamma_start", self.settle_gamma_start)?;
             if self.settle_gamma_start + g / self.settle_gamma_rate > self.settle {
                 return Err(StitchError::invalid(
