@@ -3,6 +3,7 @@
 
 mod common;
 use common::*;
+use rand::Rng;
 
 // Tolerances: MEASURED worst values over the cases below, margin in brackets. The
 // finite differences (central, step 1e-6) are limited by rounding, ~1e-16 / 1e-6.
@@ -11,20 +12,20 @@ const FORCE_TOL: f64 = 2e-8;
 /// Assembled matrix against the dense Hessian of D, relative to its largest
 /// diagonal entry: 5.3e-16, rounding (x19).
 const MATRIX_TOL: f64 = 1e-14;
-/// Capillary force against -dE/dr: 1.5e-9 (x13).
+/// Capillary force against -dE/dr, both areas, lumpy threads included: 3.0e-9 (x7).
 const CAPILLARY_FORCE_TOL: f64 = 2e-8;
 /// Capillary stiffness against -dF/dr, relative to its largest diagonal entry:
-/// 2.2e-10 (x23).
+/// 3.4e-10 (x15).
 const CAPILLARY_STIFFNESS_TOL: f64 = 5e-9;
 /// Smallest eigenvalue of the transverse capillary stiffness, relative to its
-/// largest: -3.2e-16, rounding (x31).
+/// largest: -3.6e-16, rounding (x28).
 const PSD_TOL: f64 = 1e-14;
 /// Gravity force against -dE/dr: 1.1e-9 (x17).
 const GRAVITY_FORCE_TOL: f64 = 2e-8;
 /// Total weight against rho g V: 1.1e-16 (x90).
 const WEIGHT_TOL: f64 = 1e-14;
 use stitch::linalg::SymBanded;
-use stitch::model::{bend_twist, gravity, stretch, surface_tension};
+use stitch::model::{CapillaryArea, bend_twist, gravity, stretch, surface_tension};
 use stitch::thread::{DofMap, Geometry, Thread};
 
 type Dfn<'a> = dyn Fn(&Thread, &Geometry, &[f64]) -> f64 + 'a;
@@ -153,84 +154,150 @@ fn positions(th: &Thread) -> Vec<f64> {
     x
 }
 
+/// A random thread whose radii jump by up to a factor 3 between neighbours (the
+/// frustum area's gradient terms matter) and vary over `[0.3, 3]` times the mean.
+fn lumpy_thread(n: usize, seed: u64) -> Thread {
+    let mut th = random_thread(n, seed);
+    let mut r = rng(seed + 1);
+    for v in th.vol.iter_mut() {
+        *v *= r.random_range(0.3f64..3.0).powi(2);
+    }
+    th
+}
+
 #[test]
 fn surface_tension_force_is_minus_energy_gradient_and_stiffness_its_jacobian() {
     let gamma = 0.8;
-    for (case, n) in [3usize, 5, 20, 50].into_iter().enumerate() {
-        let th = random_thread(n, 300 + case as u64);
-        let d = th.dofs();
-        let nd = d.len();
-        let x0 = positions(&th);
-        let energy = |x: &[f64]| {
-            let t = with_positions(&th, x);
-            surface_tension::energy(gamma, &t, &Geometry::new(&t))
-        };
-        let force = |x: &[f64]| {
-            let t = with_positions(&th, x);
-            let mut f = vec![0.0; nd];
-            surface_tension::add_force(gamma, &t, &Geometry::new(&t), &mut f);
-            f
-        };
-        let f0 = force(&x0);
-        let eps = 1e-6;
-        let mut fd = vec![0.0; nd];
-        let mut x = x0.clone();
-        for i in 0..th.n_vertices() {
-            for k in 0..3 {
-                let a = d.u(i, k);
-                x[a] = x0[a] + eps;
-                let ep = energy(&x);
-                x[a] = x0[a] - eps;
-                let em = energy(&x);
-                x[a] = x0[a];
-                fd[a] = -(ep - em) / (2.0 * eps);
+    for area in [CapillaryArea::Cylinders, CapillaryArea::Frustums] {
+        let mut worst = [0.0f64; 3];
+        for (case, n) in [2usize, 3, 5, 20, 50].into_iter().enumerate() {
+            let th = if case % 2 == 0 {
+                random_thread(n, 300 + case as u64)
+            } else {
+                lumpy_thread(n, 300 + case as u64)
+            };
+            let e = check_surface_tension(gamma, area, &th);
+            for (w, e) in worst.iter_mut().zip(e) {
+                *w = w.max(e);
             }
         }
-        let e = rel_err(&f0, &fd);
         within(
-            &format!("surface tension N = {n}: force vs -dE/dr"),
-            e,
+            &format!("surface tension {area:?}: force vs -dE/dr"),
+            worst[0],
             CAPILLARY_FORCE_TOL,
         );
-        // Full stiffness (h = 1) equals -dF/dr.
-        let mut band = SymBanded::new(nd, DofMap::BANDWIDTH);
-        surface_tension::add_stiffness(gamma, &th, &Geometry::new(&th), 1.0, true, &mut band);
-        let scale = (0..nd).map(|a| band.get(a, a).abs()).fold(0.0, f64::max);
-        let mut worst = 0.0f64;
-        for i in 0..th.n_vertices() {
-            for k in 0..3 {
-                let b = d.u(i, k);
-                x[b] = x0[b] + eps;
-                let fp = force(&x);
-                x[b] = x0[b] - eps;
-                let fm = force(&x);
-                x[b] = x0[b];
-                for a in 0..nd {
-                    let kab = -(fp[a] - fm[a]) / (2.0 * eps);
-                    let m = band.get(a, b);
-                    worst = worst.max((kab - m).abs() / scale);
-                }
-            }
-        }
         within(
-            &format!("surface tension N = {n}: stiffness vs -dF/dr / max diagonal"),
-            worst,
+            &format!("surface tension {area:?}: stiffness vs -dF/dr / max diagonal"),
+            worst[1],
             CAPILLARY_STIFFNESS_TOL,
         );
-        // The transverse part alone is positive semi-definite: its smallest
-        // eigenvalue (dense, nalgebra) is zero to rounding.
-        let mut tb = SymBanded::new(nd, DofMap::BANDWIDTH);
-        surface_tension::add_stiffness(gamma, &th, &Geometry::new(&th), 1.0, false, &mut tb);
-        let dense = nalgebra::DMatrix::from_fn(nd, nd, |a, b| tb.get(a, b));
-        let eig = dense.symmetric_eigen().eigenvalues;
-        let (lo, hi) = (eig.min(), eig.max());
-        eprintln!("  transverse capillary stiffness N = {n}: eigenvalues in [{lo:.3e}, {hi:.3e}]");
         within(
-            &format!("surface tension N = {n}: -(smallest eigenvalue) / largest of K_t"),
-            (-lo / hi).max(0.0),
+            &format!("surface tension {area:?}: -(smallest eigenvalue) / largest of K_t"),
+            worst[2],
             PSD_TOL,
         );
     }
+}
+
+/// Surface-tension force against -dE/dr, full stiffness against -dF/dr (relative
+/// to its largest diagonal entry) and -(smallest eigenvalue)/largest of the
+/// transverse part, which must be positive semi-definite (dense, nalgebra).
+fn check_surface_tension(gamma: f64, area: CapillaryArea, th: &Thread) -> [f64; 3] {
+    let n = th.n_vertices();
+    let d = th.dofs();
+    let nd = d.len();
+    let x0 = positions(th);
+    let energy = |x: &[f64]| {
+        let t = with_positions(th, x);
+        surface_tension::energy(gamma, area, &t, &Geometry::new(&t))
+    };
+    let force = |x: &[f64]| {
+        let t = with_positions(th, x);
+        let mut f = vec![0.0; nd];
+        surface_tension::add_force(gamma, area, &t, &Geometry::new(&t), &mut f);
+        f
+    };
+    let f0 = force(&x0);
+    let eps = 1e-6;
+    let mut fd = vec![0.0; nd];
+    let mut x = x0.clone();
+    for i in 0..n {
+        for k in 0..3 {
+            let a = d.u(i, k);
+            x[a] = x0[a] + eps;
+            let ep = energy(&x);
+            x[a] = x0[a] - eps;
+            let em = energy(&x);
+            x[a] = x0[a];
+            fd[a] = -(ep - em) / (2.0 * eps);
+        }
+    }
+    let force_err = rel_err(&f0, &fd);
+    // Full stiffness (h = 1) equals -dF/dr.
+    let g0 = Geometry::new(th);
+    let mut band = SymBanded::new(nd, DofMap::BANDWIDTH);
+    surface_tension::add_stiffness(gamma, area, th, &g0, 1.0, true, &mut band);
+    let scale = (0..nd).map(|a| band.get(a, a).abs()).fold(0.0, f64::max);
+    let mut stiff_err = 0.0f64;
+    for i in 0..n {
+        for k in 0..3 {
+            let b = d.u(i, k);
+            x[b] = x0[b] + eps;
+            let fp = force(&x);
+            x[b] = x0[b] - eps;
+            let fm = force(&x);
+            x[b] = x0[b];
+            for a in 0..nd {
+                let kab = -(fp[a] - fm[a]) / (2.0 * eps);
+                stiff_err = stiff_err.max((kab - band.get(a, b)).abs() / scale);
+            }
+        }
+    }
+    let mut tb = SymBanded::new(nd, DofMap::BANDWIDTH);
+    surface_tension::add_stiffness(gamma, area, th, &g0, 1.0, false, &mut tb);
+    let dense = nalgebra::DMatrix::from_fn(nd, nd, |a, b| tb.get(a, b));
+    let eig = dense.symmetric_eigen().eigenvalues;
+    let (lo, hi) = (eig.min(), eig.max());
+    eprintln!(
+        "  {area:?} N = {n}: force {force_err:.2e}, stiffness {stiff_err:.2e}, K_t eigenvalues in [{lo:.3e}, {hi:.3e}]"
+    );
+    [force_err, stiff_err, (-lo / hi).max(0.0)]
+}
+
+#[test]
+fn the_two_capillary_areas_agree_on_a_uniform_thread_and_frustums_resist_beading() {
+    use stitch::math::Vec3;
+    let gamma = 1.0;
+    let straight = |vols: &dyn Fn(usize) -> f64| {
+        let pos = (0..21)
+            .map(|i| Vec3::new(0.0, 0.0, -0.01 * i as f64))
+            .collect();
+        let mut th = Thread::from_polyline(pos, 1e-3);
+        for (j, v) in th.vol.iter_mut().enumerate() {
+            *v = vols(j);
+        }
+        th
+    };
+    // Edges of length 0.01 and radius 0.0178: l < 2a, where the frustums' odd-even
+    // mode is stable (the continuum's is for l < pi a).
+    let uniform = straight(&|_| 1e-5);
+    let g = Geometry::new(&uniform);
+    let ec = surface_tension::energy(gamma, CapillaryArea::Cylinders, &uniform, &g);
+    let ef = surface_tension::energy(gamma, CapillaryArea::Frustums, &uniform, &g);
+    assert!((ec - ef).abs() < 1e-15 * ec, "{ec} vs {ef}");
+    let tc = surface_tension::tensions(gamma, CapillaryArea::Cylinders, &uniform, &g);
+    let tf = surface_tension::tensions(gamma, CapillaryArea::Frustums, &uniform, &g);
+    assert!(rel_err(&tf, &tc) < 1e-14, "tensions {tf:?} vs {tc:?}");
+    // Odd-even beading at fixed volume: the cylinders' area falls (capillary
+    // instability at the mesh scale), the frustums' rises.
+    let beads = straight(&|j| 1e-5 * if j % 2 == 0 { 1.2 } else { 0.8 });
+    let gb = Geometry::new(&beads);
+    let ec_b = surface_tension::energy(gamma, CapillaryArea::Cylinders, &beads, &gb);
+    let ef_b = surface_tension::energy(gamma, CapillaryArea::Frustums, &beads, &gb);
+    assert!(
+        ec_b < ec && ef_b > ef,
+        "cylinders {ec} -> {ec_b}, frustums {ef} -> {ef_b}"
+    );
 }
 
 #[test]
