@@ -58,6 +58,7 @@ fn main() {
         let th = &sim.thread;
         if sim.time > 0.5 * t {
             let g = Geometry::new(th);
+            let profile = sim.numerics.refine_profile();
             samples += 1;
             nsum += th.n_vertices();
             for j in 2..th.n_edges() {
@@ -65,7 +66,7 @@ fn main() {
                     continue;
                 }
                 let z = 0.5 * (th.pos[j].z() + th.pos[j + 1].z());
-                let q = g.len[j] / sim.numerics.refine.nominal(z);
+                let q = g.len[j] / profile.nominal(z);
                 worst = worst.min(q);
                 hist[((q * 10.0) as usize).min(11)] += 1;
             }

@@ -1,6 +1,5 @@
 //! Diagnostic: time order of the step on a smooth problem (a helical thread
 //! falling from a nozzle, no landing, emission or refinement).
-use stitch::adapt::RefineProfile;
 use stitch::bc::{Belt, Nozzle};
 use stitch::math::Vec3;
 use stitch::model::Model;
@@ -38,7 +37,8 @@ fn run(scheme: Scheme, h: f64, t_end: f64) -> Vec<Vec3> {
     let numerics = Numerics {
         h,
         scheme,
-        refine: RefineProfile::uniform(100.0),
+        l_far: 100.0,
+        l_near: 100.0,
         ..Numerics::default()
     };
     let model = Model {

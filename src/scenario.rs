@@ -1,25 +1,44 @@
 //! Scenario files (TOML): fluid, set-up, numerics, outputs, ramps — validated with
-//! errors that name the offending field. See `examples/*.toml` and the README.
+//! errors that name the offending field. See `scenarios/*.toml` and the guide.
+//!
+//! **Restarting from a checkpoint** (`setup.checkpoint`): the run continues the
+//! checkpoint's state (thread, nozzle, belt, time). The scenario's other tables are
+//! then
+//! * `[fluid]`: checked, never applied — it must be the checkpoint's fluid (same
+//!   nozzle diameter and flow rate; same surface tension unless `[ramp]` changes it),
+//!   else an error naming `fluid`;
+//! * `setup.height`, `setup.belt_speed`: checked — they must be the checkpoint's
+//!   (move the nozzle or the belt with `[ramp]`);
+//! * `[setup.start]`: refused (there is no vertical start);
+//! * `[numerics]`: applied, defaults included ([`Numerics`]): a run can be
+//!   continued with another time step, landing method, mesh, jitter or twisting
+//!   model; only `emission_length` (the nozzle's geometry) is checked against the
+//!   checkpoint's;
+//! * `setup.duration`, `[output]`, `[ramp]`: applied as for a fresh run.
 
-use crate::adapt::RefineProfile;
 use crate::error::{
     Result, StitchError, require_non_negative as non_negative, require_positive as positive,
 };
-use crate::model::{CapillaryArea, CapillaryMode, Model};
+use crate::model::Model;
+pub use crate::model::Twist;
 use crate::sim::start::{self, VerticalStart};
-use crate::sim::{Capture, Landing, Numerics, Scheme, Simulation};
+use crate::sim::{Numerics, Simulation};
 use crate::units::{Dimensionless, Groups, Physical};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The fluid: dimensionless groups, or physical values (which then take precedence).
+/// The fluid: dimensionless groups, or physical values (not both).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FluidSpec {
+    /// Viscous-gravity group `Pi1` (default 610, Morris 2008).
     pub pi1: f64,
+    /// Nozzle group `Pi2` (default 0.37).
     pub pi2: f64,
+    /// Surface-tension group `Pi3` (default 0).
     pub pi3: f64,
-    /// Physical values in SI units (`nu, rho, gamma, diameter, flow_rate, g`).
+    /// Physical values in SI units (`nu, rho, gamma, diameter, flow_rate, g`; default
+    /// none). When given they define the groups, and `pi1, pi2, pi3` are refused.
     pub physical: Option<Physical>,
 }
 
@@ -62,15 +81,17 @@ impl FluidSpec {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Setup {
-    /// Fall height `H^` (nozzle exit above the belt).
+    /// Fall height `H^`, nozzle exit above the belt (default 0.86). From a checkpoint:
+    /// the checkpoint's height (checked).
     pub height: f64,
-    /// Belt speed `V^`.
+    /// Belt speed `V^` (default 0). From a checkpoint: the checkpoint's (checked).
     pub belt_speed: f64,
-    /// Duration of the run (dimensionless time).
+    /// Duration of the run, dimensionless time (default 100).
     pub duration: f64,
-    /// The vertical start (ignored when starting from a checkpoint).
-    pub start: VerticalStart,
-    /// Continue from this checkpoint instead of starting vertical.
+    /// The vertical start (default: [`VerticalStart::default`]); refused with a
+    /// checkpoint.
+    pub start: Option<VerticalStart>,
+    /// Continue from this checkpoint instead of starting vertical (default: none).
     pub checkpoint: Option<PathBuf>,
 }
 
@@ -80,94 +101,8 @@ impl Default for Setup {
             height: 0.86,
             belt_speed: 0.0,
             duration: 100.0,
-            start: VerticalStart::default(),
+            start: None,
             checkpoint: None,
-        }
-    }
-}
-
-/// How the twisting modulus is modelled.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Twist {
-    /// Physical twisting modulus `2 mu I`.
-    #[default]
-    Physical,
-    /// Twist-compliant (modulus 1e-3 of the physical one; see README limitations).
-    Compliant,
-}
-
-/// Numerical parameters.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct NumericsSpec {
-    pub h: f64,
-    /// Time-stepping scheme (`euler` or `bdf2`).
-    pub scheme: Scheme,
-    /// Emission length `l_e` (converged default 0.0025: half the paper's 0.86/172).
-    pub emission_length: f64,
-    /// Inflow edge length after an emission, in units of `l_e` (see `Nozzle`).
-    /// Default 3: the inflow edge then varies between 3 and 4 `l_e` (not 1 and 2),
-    /// which removes a slow modulation of the lower coiling branch at H^ = 1.3
-    /// (radius scatter 5.5% -> 2.1% with 0.1.0's roll-back; 1.24% now) and shrinks the emission-frequency ripple of a
-    /// dragged thread's contact point by ~0.7x (`tests/coiling.rs`, README).
-    pub top_fraction: f64,
-    pub landing: Landing,
-    pub capture: Capture,
-    pub max_captures: usize,
-    pub max_halvings: u32,
-    /// Sub-steps per step from the landing rate (`sim::Numerics`); 0: none.
-    pub landings_per_substep: f64,
-    pub max_substeps: u32,
-    /// Nominal edge length far from the belt (0: twice the emission length).
-    pub l_far: f64,
-    /// Nominal edge length at the belt.
-    pub l_near: f64,
-    /// Decay height of the nominal length near the belt.
-    pub decay: f64,
-    /// Edges shorter than this fraction of their nominal length are merged with a
-    /// neighbour (default 0.25; 0 disables coarsening; must be below 1/2, the
-    /// shortest child of a split).
-    pub merge_fraction: f64,
-    pub contact_height: f64,
-    pub max_speed: f64,
-    /// Seeded lateral nozzle jitter per step (keeps planar states from sticking).
-    pub jitter: f64,
-    pub seed: u64,
-    pub twist: Twist,
-    pub capillary: CapillaryMode,
-    /// Lateral area in the surface energy: `"frustums"` (default: the edges'
-    /// cylinders joined by conical transitions, which adds the axial curvature) or
-    /// `"cylinders"` (the paper's slender limit; from a vertical start it sheds
-    /// bulges from the nozzle region).
-    pub capillary_area: CapillaryArea,
-}
-
-impl Default for NumericsSpec {
-    fn default() -> Self {
-        let n = Numerics::default();
-        NumericsSpec {
-            h: n.h,
-            scheme: n.scheme,
-            emission_length: 0.0025,
-            top_fraction: 3.0,
-            landing: n.landing,
-            capture: n.capture,
-            max_captures: n.max_captures,
-            max_halvings: n.max_halvings,
-            landings_per_substep: n.landings_per_substep,
-            max_substeps: n.max_substeps,
-            l_far: 0.0,
-            l_near: n.refine.l_near,
-            decay: n.refine.decay,
-            merge_fraction: n.refine.merge_fraction,
-            contact_height: n.contact_height,
-            max_speed: n.max_speed,
-            jitter: n.jitter,
-            seed: n.seed,
-            twist: Twist::Physical,
-            capillary: CapillaryMode::default(),
-            capillary_area: CapillaryArea::default(),
         }
     }
 }
@@ -176,11 +111,11 @@ impl Default for NumericsSpec {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct OutputSpec {
-    /// Record the contact point every this many steps.
+    /// Record the contact point every this many steps (default 1).
     pub sample_every: usize,
-    /// Write a VTK snapshot every this much time (0: none).
+    /// Write a VTK snapshot every this much time (default 10; 0: none).
     pub snapshot_every: f64,
-    /// Write a checkpoint every this much time (0: only at the end).
+    /// Write a checkpoint every this much time (default 100; 0: only at the end).
     pub checkpoint_every: f64,
 }
 
@@ -198,17 +133,19 @@ impl Default for OutputSpec {
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Ramp {
-    /// `dH^/dt` (the nozzle moves vertically).
+    /// `dH^/dt` (the nozzle moves vertically; default 0).
     pub height_rate: f64,
-    /// `dV^/dt`.
+    /// `dV^/dt` (default 0).
     pub belt_rate: f64,
-    /// `d gamma^/dt`: surface tension switched on gradually (model.md §5), e.g. from
-    /// a checkpointed Pi3 = 0 coil; stops at `gamma_max`.
+    /// `d gamma^/dt` (default 0: none): surface tension switched on gradually
+    /// (docs/model.md, Start and ramps), e.g. from a checkpointed Pi3 = 0 coil; stops
+    /// at `gamma_max`.
     pub gamma_rate: f64,
-    /// Largest surface tension `gamma^` the ramp reaches.
+    /// Largest surface tension `gamma^` the ramp reaches (default 0; required, and
+    /// only allowed, with `gamma_rate > 0`).
     pub gamma_max: f64,
-    /// Time at which the surface-tension ramp starts (e.g. once the start-up
-    /// transient has drained).
+    /// Time at which the surface-tension ramp starts, e.g. once the start-up
+    /// transient has drained (default 0; only with `gamma_rate > 0`).
     pub gamma_start: f64,
 }
 
@@ -246,10 +183,15 @@ pub const DEFERRED_GAMMA_SPAN: f64 = 300.0;
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scenario {
+    /// The fluid (default: Morris 2008 without surface tension).
     pub fluid: FluidSpec,
+    /// Geometry, duration and start.
     pub setup: Setup,
-    pub numerics: NumericsSpec,
+    /// Numerical parameters.
+    pub numerics: Numerics,
+    /// What is written, and how often.
     pub output: OutputSpec,
+    /// Slow changes during the run (none by default).
     pub ramp: Ramp,
 }
 
@@ -260,19 +202,21 @@ impl Scenario {
         Self::from_toml(&text, &path.display().to_string())
     }
 
-    /// Parse and validate TOML text (`name` is used in error messages).
+    /// Parse and validate TOML text (`name` is used in error messages). Without a
+    /// checkpoint, an absent `[setup.start]` becomes the default start, so that the
+    /// scenario written back records it.
     pub fn from_toml(text: &str, name: &str) -> Result<Self> {
-        let sc: Scenario = toml::from_str(text).map_err(|e| {
-            StitchError::parse(
-                name.to_string(),
-                e.to_string().replace('\n', " ").trim().to_string(),
-            )
+        let mut sc: Scenario = toml::from_str(text).map_err(|e| {
+            StitchError::parse(name, e.to_string().replace('\n', " ").trim().to_string())
         })?;
+        if sc.setup.checkpoint.is_none() && sc.setup.start.is_none() {
+            sc.setup.start = Some(VerticalStart::default());
+        }
         sc.validate()?;
         Ok(sc)
     }
 
-    /// Check every value.
+    /// Check every value (and, with a checkpoint, that no `[setup.start]` is given).
     pub fn validate(&self) -> Result<()> {
         self.fluid.dimensionless()?;
         positive("setup.height", self.setup.height)?;
@@ -280,52 +224,29 @@ impl Scenario {
             return Err(StitchError::invalid("setup.belt_speed", "must be finite"));
         }
         positive("setup.duration", self.setup.duration)?;
-        if self.setup.start.segments < 4 {
-            return Err(StitchError::invalid(
-                "setup.start.segments",
-                "must be at least 4",
-            ));
+        match (&self.setup.start, &self.setup.checkpoint) {
+            (Some(_), Some(cp)) => {
+                return Err(StitchError::invalid(
+                    "setup.start",
+                    format!(
+                        "a run from the checkpoint {} has no vertical start: remove \
+                         [setup.start]",
+                        cp.display()
+                    ),
+                ));
+            }
+            (Some(st), None) => {
+                if st.segments < 4 {
+                    return Err(StitchError::invalid(
+                        "setup.start.segments",
+                        "must be at least 4",
+                    ));
+                }
+                non_negative("setup.start.perturbation", st.perturbation)?;
+            }
+            _ => {}
         }
-        non_negative("setup.start.perturbation", self.setup.start.perturbation)?;
-        let n = &self.numerics;
-        positive("numerics.h", n.h)?;
-        positive("numerics.emission_length", n.emission_length)?;
-        positive("numerics.top_fraction", n.top_fraction)?;
-        if n.top_fraction > 8.0 {
-            return Err(StitchError::invalid(
-                "numerics.top_fraction",
-                "must be at most 8",
-            ));
-        }
-        non_negative("numerics.l_far", n.l_far)?;
-        positive("numerics.l_near", n.l_near)?;
-        positive("numerics.decay", n.decay)?;
-        non_negative("numerics.merge_fraction", n.merge_fraction)?;
-        if n.merge_fraction >= 0.5 {
-            return Err(StitchError::invalid(
-                "numerics.merge_fraction",
-                format!(
-                    "must be below 0.5 (a split's children are half their parent), got {}",
-                    n.merge_fraction
-                ),
-            ));
-        }
-        positive("numerics.contact_height", n.contact_height)?;
-        positive("numerics.max_speed", n.max_speed)?;
-        non_negative("numerics.jitter", n.jitter)?;
-        non_negative("numerics.landings_per_substep", n.landings_per_substep)?;
-        if n.max_substeps == 0 {
-            return Err(StitchError::invalid(
-                "numerics.max_substeps",
-                "must be at least 1",
-            ));
-        }
-        if n.max_captures == 0 {
-            return Err(StitchError::invalid(
-                "numerics.max_captures",
-                "must be at least 1",
-            ));
-        }
+        self.numerics.validate()?;
         if self.output.sample_every == 0 {
             return Err(StitchError::invalid(
                 "output.sample_every",
@@ -345,53 +266,50 @@ impl Scenario {
         if !self.ramp.gamma_start.is_finite() {
             return Err(StitchError::invalid("ramp.gamma_start", "must be finite"));
         }
+        if self.ramp.gamma_rate > 0.0 && self.ramp.gamma_max == 0.0 {
+            return Err(StitchError::invalid(
+                "ramp.gamma_max",
+                "must be positive with ramp.gamma_rate > 0 (the ramp stops there)",
+            ));
+        }
+        if self.ramp.gamma_rate == 0.0 {
+            for (field, v) in [
+                ("ramp.gamma_max", self.ramp.gamma_max),
+                ("ramp.gamma_start", self.ramp.gamma_start),
+            ] {
+                if v != 0.0 {
+                    return Err(StitchError::invalid(
+                        field,
+                        "has no effect without ramp.gamma_rate > 0",
+                    ));
+                }
+            }
+        }
+        if self.fluid.physical.is_some() {
+            let d = FluidSpec::default();
+            for (field, v, default) in [
+                ("fluid.pi1", self.fluid.pi1, d.pi1),
+                ("fluid.pi2", self.fluid.pi2, d.pi2),
+                ("fluid.pi3", self.fluid.pi3, d.pi3),
+            ] {
+                if v != default {
+                    return Err(StitchError::invalid(
+                        field,
+                        "has no effect with fluid.physical (which gives the groups): \
+                         remove one of them",
+                    ));
+                }
+            }
+        }
         Ok(())
     }
 
-    /// The simulation's numerical parameters.
-    pub fn sim_numerics(&self) -> Numerics {
-        let n = &self.numerics;
-        Numerics {
-            h: n.h,
-            scheme: n.scheme,
-            landing: n.landing,
-            capture: n.capture,
-            max_captures: n.max_captures,
-            max_halvings: n.max_halvings,
-            landings_per_substep: n.landings_per_substep,
-            max_substeps: n.max_substeps,
-            refine: RefineProfile {
-                l_far: if n.l_far > 0.0 {
-                    n.l_far
-                } else {
-                    2.0 * n.emission_length
-                },
-                l_near: n.l_near,
-                decay: n.decay,
-                min_volume: 0.0,
-                merge_fraction: n.merge_fraction,
-            },
-            contact_height: n.contact_height,
-            max_speed: n.max_speed,
-            jitter: n.jitter,
-            seed: n.seed,
-        }
-    }
-
-    /// The model (material constants from the fluid are set by the start).
+    /// The model: material constants from the fluid are set by the start; twist and
+    /// capillary treatment from `[numerics]`.
     pub fn model(&self) -> Model {
-        let base = match self.numerics.twist {
-            Twist::Physical => Model::default(),
-            Twist::Compliant => Model {
-                twist_factor: 1e-3,
-                ..Model::default()
-            },
-        };
-        Model {
-            capillary: self.numerics.capillary,
-            capillary_area: self.numerics.capillary_area,
-            ..base
-        }
+        let mut m = Model::default();
+        self.numerics.configure(&mut m);
+        m
     }
 
     /// Start without surface tension and switch the fluid's on from `start` at `rate`
@@ -410,23 +328,89 @@ impl Scenario {
         Ok(gamma)
     }
 
-    /// Build the simulation: from the checkpoint if one is named, else vertical.
+    /// Build the simulation: from the checkpoint if one is named (see the module doc
+    /// for what the scenario then checks and applies), else vertical.
     pub fn build(&self) -> Result<Simulation> {
         self.validate()?;
-        if let Some(cp) = &self.setup.checkpoint {
-            return crate::sim::checkpoint::load(cp);
-        }
         let fluid = self.fluid.dimensionless()?;
+        if let Some(cp) = &self.setup.checkpoint {
+            let mut sim = crate::sim::checkpoint::load(cp)?;
+            self.check_restart(&sim, &fluid, cp)?;
+            let mut num = self.numerics.clone();
+            num.resolve(sim.nozzle.area());
+            num.configure(&mut sim.model);
+            sim.nozzle.top_fraction = num.top_fraction;
+            sim.numerics = num;
+            return Ok(sim);
+        }
+        let start = self.setup.start.clone().unwrap_or_default();
         start::vertical(
             &fluid,
             self.setup.height,
             self.setup.belt_speed,
-            &self.setup.start,
-            Some(self.numerics.emission_length),
-            self.numerics.top_fraction,
-            self.sim_numerics(),
+            &start,
+            self.numerics.clone(),
             self.model(),
         )
+    }
+
+    /// A restart from the checkpoint `cp` holding `sim`: the fluid, the height, the
+    /// belt speed and the emission length must be the checkpoint's.
+    fn check_restart(&self, sim: &Simulation, fluid: &Dimensionless, cp: &Path) -> Result<()> {
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
+        let nz = &sim.nozzle;
+        let same_nozzle = close(fluid.diameter, nz.diameter) && close(fluid.u0(), nz.u0);
+        let same_gamma = self.ramp.gamma_rate > 0.0 || close(fluid.gamma, sim.model.gamma);
+        if !(same_nozzle && same_gamma) {
+            return Err(StitchError::invalid(
+                "fluid",
+                format!(
+                    "differs from the fluid of the checkpoint {} (nozzle diameter {:.6e}, \
+                     ejection speed {:.6e}, surface tension {:.6e}; this [fluid] gives \
+                     {:.6e}, {:.6e}, {:.6e}): a restart continues the checkpoint's fluid \
+                     (change surface tension with [ramp] gamma_rate)",
+                    cp.display(),
+                    nz.diameter,
+                    nz.u0,
+                    sim.model.gamma,
+                    fluid.diameter,
+                    fluid.u0(),
+                    fluid.gamma
+                ),
+            ));
+        }
+        for (field, given, there, how) in [
+            (
+                "setup.height",
+                self.setup.height,
+                sim.height(),
+                "move the nozzle with [ramp]",
+            ),
+            (
+                "setup.belt_speed",
+                self.setup.belt_speed,
+                sim.belt.speed,
+                "change it with [ramp]",
+            ),
+            (
+                "numerics.emission_length",
+                self.numerics.emission_length,
+                sim.nozzle.emission_length,
+                "the nozzle's vertices are placed with it",
+            ),
+        ] {
+            if !close(given, there) {
+                return Err(StitchError::invalid(
+                    field,
+                    format!(
+                        "is {given}, the checkpoint {} has {there}: a restart continues \
+                         it (write {there}; {how})",
+                        cp.display()
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 

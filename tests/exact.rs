@@ -526,7 +526,6 @@ const FREE_FALL_TOL: f64 = 5e-12;
 /// `c = 6 mu / rho`: `v = a + c / l`, `a = v0 - c / l0`, and
 /// `t(l) = [l / a - (c / a^2) ln(a l + c)]` from `l0` to `l`.
 fn stretched_edge(scheme: stitch::sim::Scheme, steps: usize, t_end: f64) -> (f64, f64) {
-    use stitch::adapt::RefineProfile;
     use stitch::bc::Belt;
     use stitch::sim::{Landing, Numerics, Simulation};
     let nozzle = Nozzle {
@@ -549,7 +548,8 @@ fn stretched_edge(scheme: stitch::sim::Scheme, steps: usize, t_end: f64) -> (f64
         scheme,
         landing: Landing::Project,
         landings_per_substep: 0.0,
-        refine: RefineProfile::uniform(1e9),
+        l_far: 1e9,
+        l_near: 1e9,
         ..Numerics::default()
     };
     let mut sim = Simulation::new(model, nozzle, Belt::new(0.0), th, numerics);

@@ -17,13 +17,18 @@ fn tmp(tag: &str) -> PathBuf {
 }
 
 /// Two cases, with the labels they are classified as at these durations (a thread
-/// that has not settled is `unclassified`; a fast belt drags a catenary).
+/// that has not settled is `unclassified`; a fast belt drags a catenary). The
+/// numerics are pinned to implicit Euler with roll-back, where these short runs were
+/// measured: the test is of the gallery's mechanics, not of the labels' physics.
 fn tiny(expect_first: &str) -> String {
     format!(
         r#"name = "tiny"
 frame_every = 0.5
 [base.numerics]
 jitter = 1e-6
+scheme = "euler"
+landing = "roll_back"
+landings_per_substep = 0.0
 [base.output]
 snapshot_every = 0.0
 checkpoint_every = 20.0

@@ -188,7 +188,7 @@ impl Accuracy {
         if !(halves(r[0].h, r[1].h) && halves(r[1].h, r[2].h)) {
             return None;
         }
-        let p0 = match self.base.sim_numerics().scheme {
+        let p0 = match self.base.numerics.scheme {
             crate::sim::Scheme::Euler => 1.0,
             crate::sim::Scheme::Bdf2 => 2.0,
         };

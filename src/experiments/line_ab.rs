@@ -32,7 +32,7 @@ pub struct LineAb {
     /// Seeded nozzle jitter (default 1e-6: keeps the planar catenary from sticking).
     pub jitter: f64,
     /// The `[numerics]` of both phases (default: the defaults), but for the jitter.
-    pub numerics: Option<crate::scenario::NumericsSpec>,
+    pub numerics: Option<crate::sim::Numerics>,
     /// With `pi3 > 0`: the deferred start instead of a vertical start with surface
     /// tension (default false).
     pub defer_gamma: bool,

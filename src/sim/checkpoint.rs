@@ -26,5 +26,6 @@ pub fn load(path: &Path) -> Result<Simulation> {
         )
     })?;
     sim.thread.ensure_ids();
+    sim.numerics.upgrade(&sim.nozzle, &sim.model);
     Ok(sim)
 }
