@@ -3,6 +3,8 @@
 //! checkpoint continues bit for bit. Files are written to a temporary name and
 //! renamed, so an interrupted write never leaves a broken checkpoint.
 
+pub mod validate;
+
 use super::Simulation;
 use crate::error::{Result, StitchError};
 use std::path::Path;
@@ -16,7 +18,8 @@ pub fn save(sim: &Simulation, path: &Path) -> Result<()> {
     std::fs::rename(&tmp, path).map_err(|e| StitchError::io(path, e))
 }
 
-/// Read a checkpoint written by [`save`].
+/// Read a checkpoint written by [`save`], checked as a scenario is
+/// ([`validate::check`]): a problem is an error naming the file and the field.
 pub fn load(path: &Path) -> Result<Simulation> {
     let text = std::fs::read_to_string(path).map_err(|e| StitchError::io(path, e))?;
     let mut sim: Simulation = serde_json::from_str(&text).map_err(|e| {
@@ -25,6 +28,7 @@ pub fn load(path: &Path) -> Result<Simulation> {
             format!("not a stitch checkpoint: {e}"),
         )
     })?;
+    validate::check(&mut sim).map_err(|e| StitchError::parse(path.display(), e))?;
     sim.thread.ensure_ids();
     Ok(sim)
 }
