@@ -4,7 +4,10 @@
 //! `radius`, `a1`, `direction` of the simulator's file are read if present; only
 //! `direction` is used). Rows are grouped into *branches* by the value of `direction`
 //! (e.g. `up` and `down` for H^ increasing and decreasing; a file without that column is
-//! one branch). Each branch is sorted by `h` and interpolated linearly.
+//! one branch). Each branch is sorted by `h` and interpolated linearly. Every parse
+//! error names the file and the line: a header without `h` or `omega`, a row with
+//! another number of fields, a value that is not a finite number, a non-positive `h`
+//! or `omega`, a height given twice in one branch.
 //!
 //! **Rule for several branches.** At a given `H^`, every branch whose `h` range covers
 //! it gives a candidate `Omega^_c` (in file order of first appearance); if no branch
@@ -107,8 +110,20 @@ impl CoilingCurve {
             if w <= 0.0 {
                 return Err(perr(lineno, format!("omega = {w} must be positive")));
             }
+            if h <= 0.0 {
+                return Err(perr(lineno, format!("h = {h} must be positive")));
+            }
             let dir = id.map_or("", |k| fields[k]).to_string();
             match branches.iter_mut().find(|b| b.direction == dir) {
+                Some(b) if b.points.iter().any(|p| p.0 == h) => {
+                    return Err(perr(
+                        lineno,
+                        format!(
+                            "h = {h} appears twice in branch `{dir}` (one omega per height \
+                             and branch)"
+                        ),
+                    ));
+                }
                 Some(b) => b.points.push((h, w)),
                 None => branches.push(Branch {
                     direction: dir,

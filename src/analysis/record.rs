@@ -10,7 +10,10 @@
 //! * `h` — current fall height `H^`, `v` — current belt speed `V^` (may be constant).
 //!
 //! Blank lines and lines starting with `#` are skipped. Every parse error names the
-//! file and the 1-based line number.
+//! file and the 1-based line number: a missing column in the header, a row with
+//! another number of fields than the header, a value that is not a finite number,
+//! a time that does not increase strictly. The analysis further needs uniform
+//! sampling ([`ContactRecord::uniform_dt`]).
 
 use crate::error::{Result, StitchError};
 use std::io::{BufRead, BufWriter, Write};
@@ -196,6 +199,18 @@ impl ContactRecord {
                     ));
                 }
                 vals[k] = v;
+            }
+            if let Some(&prev) = rec.t.last()
+                && vals[0] <= prev
+            {
+                return Err(perr(
+                    lineno,
+                    format!(
+                        "t = {} does not follow the previous sample's t = {prev} (time must \
+                         increase strictly)",
+                        vals[0]
+                    ),
+                ));
             }
             rec.push(vals[0], vals[1], vals[2], vals[3], vals[4]);
         }

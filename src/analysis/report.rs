@@ -337,8 +337,8 @@ pub fn analyze(
     rec.validate()?;
     let n = rec.len();
     if n < params.window {
-        return Err(StitchError::invalid(
-            "contact record",
+        return Err(StitchError::parse(
+            source,
             format!(
                 "{n} samples, fewer than one analysis window of {} samples (use a longer \
                  record or a smaller --window)",
@@ -346,7 +346,11 @@ pub fn analyze(
             ),
         ));
     }
-    let dt = rec.uniform_dt()?;
+    // The record's own errors name the record: name its file instead.
+    let dt = rec.uniform_dt().map_err(|e| match e {
+        StitchError::Config(c) => StitchError::parse(source, c.reason),
+        e => e,
+    })?;
     let mut an = SpectrumAnalyzer::new(params.window);
     let mut windows = Vec::new();
     let mut spectra = Spectra::default();

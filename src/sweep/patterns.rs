@@ -115,9 +115,14 @@ pub fn read_rows(path: &Path) -> Result<Vec<PatternRow>> {
             ));
         }
         let num = |s: &str, col: &str| -> Result<f64> {
-            s.trim()
-                .parse()
-                .map_err(|_| line_error(&name, n, format!("`{s}` in column {col} is not a number")))
+            match s.trim().parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(line_error(
+                    &name,
+                    n,
+                    format!("`{s}` in column {col} is not a finite number"),
+                )),
+            }
         };
         let onum = |s: &str, col: &str| -> Result<Option<f64>> {
             if s.trim().is_empty() {
