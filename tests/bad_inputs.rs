@@ -1,0 +1,765 @@
+//! Bad input never panics: a real checkpoint and real CSV inputs, mutated in every
+//! way a damaged, truncated or hand-edited file can be, are given to the command
+//! line. Each mutation either still makes a valid input, and then the command runs
+//! to exit code 0 (the mutations listed in `ACCEPTED_*`, exactly), or is refused
+//! with exit code 2 and one line on standard error naming the file (no panic, no
+//! backtrace).
+
+use serde_json::{Value, json};
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// A scratch directory, removed at the end of the test.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Self {
+        let d = std::env::temp_dir().join(format!("stitch-bad-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        Scratch(d)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Exit code and standard error of `stitch args...` run in `dir`.
+fn stitch(dir: &Path, args: &[&str]) -> (Option<i32>, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_stitch"))
+        .args(args)
+        .current_dir(dir)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .unwrap();
+    (o.status.code(), String::from_utf8_lossy(&o.stderr).into())
+}
+
+/// What one command made of one mutation.
+#[derive(Debug)]
+struct Outcome {
+    name: String,
+    code: Option<i32>,
+    stderr: String,
+}
+
+/// Run `job(k)` for `k in 0..n` on two threads (the tests run on two cores).
+fn parallel<F: Fn(usize) -> Outcome + Sync>(n: usize, job: F) -> Vec<Outcome> {
+    let next = AtomicUsize::new(0);
+    let out = Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| {
+                loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    if k >= n {
+                        break;
+                    }
+                    let o = job(k);
+                    out.lock().unwrap().push((k, o));
+                }
+            });
+        }
+    });
+    let mut v = out.into_inner().unwrap();
+    v.sort_by_key(|(k, _)| *k);
+    v.into_iter().map(|(_, o)| o).collect()
+}
+
+/// Check every outcome: exit 0 for the names in `accepted`, exit 2 with a single
+/// line naming `must_name(outcome)` for the others. Returns (accepted, refused).
+fn judge(
+    what: &str,
+    outcomes: &[Outcome],
+    accepted: &[&str],
+    must_name: impl Fn(&Outcome) -> String,
+) -> (usize, usize) {
+    let mut bad = Vec::new();
+    let mut ran = BTreeSet::new();
+    for o in outcomes {
+        let lines: Vec<&str> = o.stderr.lines().filter(|l| !l.trim().is_empty()).collect();
+        match o.code {
+            Some(0) => {
+                ran.insert(o.name.as_str());
+            }
+            Some(2)
+                if lines.len() == 1
+                    && !o.stderr.contains("panicked")
+                    && !o.stderr.contains("backtrace")
+                    && lines[0].contains(&must_name(o)) => {}
+            _ => bad.push(format!(
+                "{}: exit {:?}, stderr {:?}",
+                o.name, o.code, o.stderr
+            )),
+        }
+    }
+    let want: BTreeSet<&str> = accepted.iter().copied().collect();
+    let missing: Vec<_> = want.difference(&ran).collect();
+    let extra: Vec<_> = ran.difference(&want).collect();
+    assert!(
+        bad.is_empty() && missing.is_empty() && extra.is_empty(),
+        "{what}: {} bad outcomes:\n{}\naccepted but expected refused: {extra:?}\n\
+         refused but expected accepted: {missing:?}",
+        bad.len(),
+        bad.join("\n")
+    );
+    let refused = outcomes.len() - ran.len();
+    println!(
+        "{what}: {} mutations, {} run to exit 0, {refused} refused with exit 2",
+        outcomes.len(),
+        ran.len()
+    );
+    (ran.len(), refused)
+}
+
+// ---------------------------------------------------------------------------------
+// Checkpoints
+// ---------------------------------------------------------------------------------
+
+/// One step of a path into a JSON tree.
+#[derive(Clone, Debug)]
+enum Key {
+    Field(String),
+    Index(usize),
+}
+
+fn path_name(p: &[Key]) -> String {
+    let mut s = String::new();
+    for k in p {
+        match k {
+            Key::Field(f) if s.is_empty() => s.push_str(f),
+            Key::Field(f) => s.push_str(&format!(".{f}")),
+            Key::Index(i) => s.push_str(&format!("[{i}]")),
+        }
+    }
+    s
+}
+
+fn at<'a>(v: &'a mut Value, p: &[Key]) -> &'a mut Value {
+    p.iter().fold(v, |v, k| match k {
+        Key::Field(f) => &mut v[f.as_str()],
+        Key::Index(i) => &mut v[*i],
+    })
+}
+
+/// Every node of `v` worth mutating: each field of each object, every element of
+/// short arrays (vectors), one element (index 5) of long ones.
+fn nodes(v: &Value, here: Vec<Key>, out: &mut Vec<Vec<Key>>) {
+    let children: Vec<(Key, &Value)> = match v {
+        Value::Object(m) => m.iter().map(|(k, c)| (Key::Field(k.clone()), c)).collect(),
+        Value::Array(a) if a.len() <= 3 => a
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (Key::Index(i), c))
+            .collect(),
+        Value::Array(a) => vec![(Key::Index(5), &a[5])],
+        _ => vec![],
+    };
+    for (k, c) in children {
+        let mut p = here.clone();
+        p.push(k);
+        out.push(p.clone());
+        nodes(c, p, out);
+    }
+}
+
+/// A placeholder replaced by raw text after serialisation (JSON values cannot hold
+/// `1e999`).
+const RAW: &str = "@@raw@@";
+
+/// The mutations of the checkpoint `cp`: (name, file text).
+fn checkpoint_mutations(cp: &Value) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = Vec::new();
+    let mut paths = Vec::new();
+    nodes(cp, Vec::new(), &mut paths);
+    let mut raw = Vec::new();
+    for p in &paths {
+        let name = path_name(p);
+        let mut edits: Vec<(&str, Box<dyn Fn(&mut Value)>)> = Vec::new();
+        let mut edit = |what: &'static str, f: Box<dyn Fn(&mut Value)>| edits.push((what, f));
+        if let Some(Key::Field(f)) = p.last() {
+            let mut v = cp.clone();
+            at(&mut v, &p[..p.len() - 1])
+                .as_object_mut()
+                .unwrap()
+                .remove(f);
+            out.push((format!("drop {name}"), v.to_string()));
+        }
+        match at(&mut cp.clone(), p).clone() {
+            Value::Number(n) => {
+                let x = n.as_f64().unwrap();
+                edit("null", Box::new(|v| *v = Value::Null));
+                edit("nan-string", Box::new(|v| *v = json!("NaN")));
+                edit("text", Box::new(|v| *v = json!("fast")));
+                if x != 0.0 {
+                    edit("zero", Box::new(|v| *v = json!(0.0)));
+                }
+                if x >= 0.0 {
+                    edit(
+                        "negative",
+                        Box::new(move |v| *v = json!(if x == 0.0 { -1.0 } else { -x })),
+                    );
+                }
+                let mut v = cp.clone();
+                *at(&mut v, p) = json!(RAW);
+                raw.push((
+                    format!("1e999 {name}"),
+                    v.to_string().replace(&format!("\"{RAW}\""), "1e999"),
+                ));
+            }
+            Value::Bool(_) => edit("text", Box::new(|v| *v = json!("yes"))),
+            Value::String(_) => {
+                edit("number", Box::new(|v| *v = json!(7)));
+                edit("unknown", Box::new(|v| *v = json!("bogus")));
+            }
+            Value::Array(a) => {
+                edit("object", Box::new(|v| *v = json!({})));
+                edit(
+                    "shorten-1",
+                    Box::new(|v| {
+                        v.as_array_mut().unwrap().pop();
+                    }),
+                );
+                if a.len() > 3 {
+                    edit(
+                        "shorten-3",
+                        Box::new(|v| {
+                            let a = v.as_array_mut().unwrap();
+                            a.truncate(a.len() - 3);
+                        }),
+                    );
+                    edit("empty", Box::new(|v| *v = json!([])));
+                }
+            }
+            Value::Object(_) => edit("array", Box::new(|v| *v = json!([]))),
+            Value::Null => {}
+        }
+        for (what, f) in edits {
+            let mut v = cp.clone();
+            f(at(&mut v, p));
+            out.push((format!("{what} {name}"), v.to_string()));
+        }
+    }
+    out.extend(raw);
+    // Threads of n vertices, every array consistent.
+    for n in 0..=4usize {
+        let mut v = cp.clone();
+        let t = v["thread"].as_object_mut().unwrap();
+        for (k, a) in t.iter_mut() {
+            if let Some(a) = a.as_array_mut() {
+                let per_edge = ["vol", "spin", "born"].contains(&k.as_str());
+                a.truncate(if per_edge { n.saturating_sub(1) } else { n });
+            }
+        }
+        t.insert("next_id".into(), json!(n));
+        out.push((format!("{n}-vertex thread"), v.to_string()));
+    }
+    // Values no single-field edit above makes.
+    let special: [(&str, &dyn Fn(&mut Value)); 6] = [
+        ("coincident vertices", &|v| {
+            v["thread"]["pos"][6] = v["thread"]["pos"][5].clone()
+        }),
+        ("landed nozzle vertex", &|v| {
+            v["thread"]["landed"][1] = json!(true)
+        }),
+        ("repeated id", &|v| {
+            v["thread"]["id"][6] = v["thread"]["id"][5].clone()
+        }),
+        ("next_id too small", &|v| v["thread"]["next_id"] = json!(3)),
+        ("no twisting modulus nor spin regulariser", &|v| {
+            v["model"]["twist_factor"] = json!(0.0);
+            v["model"]["spin_penalty"] = json!(0.0);
+        }),
+        ("numerics.h = -0.1", &|v| v["numerics"]["h"] = json!(-0.1)),
+    ];
+    for (name, f) in special {
+        let mut v = cp.clone();
+        f(&mut v);
+        out.push((name.to_string(), v.to_string()));
+    }
+    // Truncated, empty and foreign files.
+    let text = cp.to_string();
+    for k in 0..10 {
+        let cut = text.len() * k / 10;
+        out.push((format!("truncated at {k}/10"), text[..cut].to_string()));
+    }
+    out.push((
+        "truncated by 1 byte".into(),
+        text[..text.len() - 1].to_string(),
+    ));
+    out.push(("a JSON array".into(), "[1, 2, 3]".into()));
+    out.push(("not JSON".into(), "t,x,y,h,v\n0,0,0,1,0\n".into()));
+    out
+}
+
+/// Mutations after which the checkpoint is still valid and `stitch run` continues it
+/// to exit code 0: fields with a default (`thread.landed` and `thread.id`, rebuilt;
+/// `nozzle.top_fraction`; every `numerics` field, and `numerics` given as an empty
+/// array, which serde reads as a table of defaults), signed quantities made negative
+/// or zero (positions, velocities, spins, the Lagrangian label, gravity, the belt
+/// speed; a free vertex at or below the belt is captured by the next step), counters
+/// and times set to zero, and the shortest threads that can run (3 and 4 vertices).
+const ACCEPTED_CHECKPOINTS: &[&str] = &[
+    "3-vertex thread",
+    "4-vertex thread",
+    "array numerics",
+    "drop nozzle.top_fraction",
+    "drop numerics.capture",
+    "drop numerics.contact_height",
+    "drop numerics.h",
+    "drop numerics.jitter",
+    "drop numerics.landing",
+    "drop numerics.max_captures",
+    "drop numerics.max_halvings",
+    "drop numerics.max_speed",
+    "drop numerics.refine",
+    "drop numerics.refine.min_volume",
+    "drop numerics.seed",
+    "drop thread.id",
+    "drop thread.landed",
+    "empty thread.id",
+    "empty thread.landed",
+    "negative belt.speed",
+    "negative model.gravity[0]",
+    "negative model.gravity[1]",
+    "negative nozzle.exit[0]",
+    "negative nozzle.exit[1]",
+    "negative nozzle.velocity[0]",
+    "negative nozzle.velocity[1]",
+    "negative nozzle.velocity[2]",
+    "negative thread.pos[5][2]",
+    "zero model.gravity[2]",
+    "zero nozzle.emitted",
+    "zero numerics.refine.min_volume",
+    "zero thread.lag[5]",
+    "zero thread.pos[5][0]",
+    "zero thread.pos[5][1]",
+    "zero thread.pos[5][2]",
+    "zero thread.spin[5]",
+    "zero thread.vel[5][0]",
+    "zero thread.vel[5][1]",
+    "zero thread.vel[5][2]",
+    "zero time",
+];
+
+/// A real checkpoint: 10 steps of a thread falling onto the belt from H^ = 0.5.
+fn make_checkpoint(dir: &Path) -> Value {
+    std::fs::write(
+        dir.join("first.toml"),
+        "[setup]\nheight = 0.5\nduration = 1.0\n\
+         [output]\nsnapshot_every = 0.0\ncheckpoint_every = 0.0\n",
+    )
+    .unwrap();
+    let (code, err) = stitch(dir, &["run", "first.toml", "--out", "first", "--quiet"]);
+    assert_eq!(code, Some(0), "{err}");
+    let text = std::fs::read_to_string(dir.join("first/checkpoint.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+#[test]
+fn every_mutation_of_a_checkpoint_is_refused_with_one_line_or_runs() {
+    let s = Scratch::new("checkpoint");
+    let cp = make_checkpoint(&s.0);
+    let muts = checkpoint_mutations(&cp);
+    // `stitch run` continuing the checkpoint for 3 steps.
+    let outcomes = parallel(muts.len(), |k| {
+        let (name, text) = &muts[k];
+        let cp = format!("m{k}.json");
+        std::fs::write(s.0.join(&cp), text).unwrap();
+        let sc = format!("m{k}.toml");
+        std::fs::write(
+            s.0.join(&sc),
+            format!(
+                "[setup]\nduration = 0.3\ncheckpoint = \"{cp}\"\n\
+                 [output]\nsnapshot_every = 0.0\ncheckpoint_every = 0.0\n"
+            ),
+        )
+        .unwrap();
+        let (code, stderr) = stitch(&s.0, &["run", &sc, "--out", &format!("o{k}"), "--quiet"]);
+        Outcome {
+            name: name.clone(),
+            code,
+            stderr,
+        }
+    });
+    let file = |o: &Outcome| {
+        let k = muts.iter().position(|m| m.0 == o.name).unwrap();
+        format!("m{k}.json")
+    };
+    judge("stitch run", &outcomes, ACCEPTED_CHECKPOINTS, file);
+
+    // `stitch view` of a directory holding the mutated checkpoint: refused with the
+    // same message where the run's load refused it, shown where the run accepted it.
+    let views = parallel(muts.len(), |k| {
+        let d = s.0.join(format!("v{k}"));
+        std::fs::create_dir_all(&d).unwrap();
+        std::fs::write(d.join("checkpoint.json"), &muts[k].1).unwrap();
+        let (code, stderr) = stitch(&s.0, &["view", &format!("v{k}")]);
+        Outcome {
+            name: muts[k].0.clone(),
+            code,
+            stderr,
+        }
+    });
+    let mut bad = Vec::new();
+    for (k, (run, view)) in outcomes.iter().zip(&views).enumerate() {
+        let load_error = format!("error: m{k}.json: ");
+        let same = run.stderr.strip_prefix(&load_error).map(|reason| {
+            view.stderr == format!("error: v{k}/checkpoint.json: {reason}") && view.code == Some(2)
+        });
+        let ok = match (run.code, same) {
+            (_, Some(same)) => same,
+            (Some(0), None) => view.code == Some(0),
+            // Refused by the restart's own checks, which a view does not make.
+            (_, None) => {
+                view.code == Some(0)
+                    || (view.code == Some(2) && view.stderr.trim().lines().count() == 1)
+            }
+        };
+        if !ok {
+            bad.push(format!(
+                "{}: run {:?} {:?}, view {:?} {:?}",
+                run.name, run.code, run.stderr, view.code, view.stderr
+            ));
+        }
+    }
+    assert!(bad.is_empty(), "stitch view:\n{}", bad.join("\n"));
+}
+
+/// A sweep resumed from a damaged checkpoint stops with one line naming it.
+#[test]
+fn a_sweep_resumed_from_a_damaged_checkpoint_names_it() {
+    let s = Scratch::new("sweep");
+    std::fs::write(s.0.join("micro.toml"), MICRO_SWEEP).unwrap();
+    let cp_of = |d: &str| {
+        s.0.join(d)
+            .join("jobs/job-000-h-at-0/settle/checkpoint.json")
+    };
+    let cases: [(&str, &dyn Fn(&mut Value)); 4] = [
+        ("shorten-3 thread.vol", &|v| {
+            let a = v["thread"]["vol"].as_array_mut().unwrap();
+            a.truncate(a.len() - 3)
+        }),
+        ("1-vertex thread", &|v| {
+            for k in ["pos", "vel", "lag", "landed", "id"] {
+                v["thread"][k].as_array_mut().unwrap().truncate(1);
+            }
+            for k in ["vol", "spin", "born"] {
+                v["thread"][k].as_array_mut().unwrap().clear();
+            }
+        }),
+        ("numerics.h = -0.1", &|v| v["numerics"]["h"] = json!(-0.1)),
+        ("drop thread.landed", &|v| {
+            v["thread"].as_object_mut().unwrap().remove("landed");
+        }),
+    ];
+    for (k, (name, f)) in cases.iter().enumerate() {
+        let d = format!("s{k}");
+        // Stopped in the ramp, which has no checkpoint yet: resuming starts it again
+        // from the settled phase's checkpoint.
+        let (code, err) = stitch(
+            &s.0,
+            &[
+                "sweep",
+                "micro.toml",
+                "--out",
+                &d,
+                "--quiet",
+                "--step-budget",
+                "30",
+            ],
+        );
+        assert_eq!(code, Some(0), "{err}");
+        let cp = cp_of(&d);
+        let mut v: Value = serde_json::from_str(&std::fs::read_to_string(&cp).unwrap()).unwrap();
+        f(&mut v);
+        std::fs::write(&cp, v.to_string()).unwrap();
+        let (code, err) = stitch(&s.0, &["sweep", "micro.toml", "--out", &d, "--quiet"]);
+        if *name == "drop thread.landed" {
+            assert_eq!(code, Some(0), "{name}: {err}");
+        } else {
+            assert!(
+                code == Some(2)
+                    && err.trim().lines().count() == 1
+                    && err.contains("settle/checkpoint.json: "),
+                "{name}: exit {code:?}, {err:?}"
+            );
+        }
+    }
+}
+
+/// A sweep of one short ramp (a fraction of a second).
+const MICRO_SWEEP: &str = "name = \"micro\"\nsettle = 2.0\n\
+    [base.output]\nsnapshot_every = 0.0\ncheckpoint_every = 0.0\n\
+    [analysis]\nwindow = 32\nhop = 4\n\
+    [[ramps]]\nvary = \"h\"\nat = [0.0]\nfrom = 0.5\nto = 0.51\nrate = 2e-3\n";
+
+// ---------------------------------------------------------------------------------
+// CSV inputs
+// ---------------------------------------------------------------------------------
+
+/// The mutations of a CSV text (header, then rows): (name, text, the line the
+/// message must name, if any). `numeric` are the columns holding numbers; `time`
+/// the column that must increase, if any.
+fn csv_mutations(
+    text: &str,
+    numeric: &[usize],
+    time: Option<usize>,
+) -> Vec<(String, String, Option<usize>)> {
+    let lines: Vec<&str> = text.lines().collect();
+    let with = |k: usize, row: String| {
+        let mut l: Vec<String> = lines.iter().map(|s| s.to_string()).collect();
+        l[k] = row;
+        l.join("\n") + "\n"
+    };
+    let field_set = |k: usize, c: usize, val: &str| {
+        let mut f: Vec<&str> = lines[k].split(',').collect();
+        f[c] = val;
+        with(k, f.join(","))
+    };
+    let (r, line) = (3, 4); // the fourth line: third data row
+    let mut out = vec![
+        ("empty file".to_string(), String::new(), None),
+        ("header only".into(), format!("{}\n", lines[0]), None),
+        ("no header".into(), lines[1..].join("\n") + "\n", Some(1)),
+        (
+            "truncated line".into(),
+            with(r, lines[r].rsplit_once(',').unwrap().0.to_string()),
+            Some(line),
+        ),
+        (
+            "extra field".into(),
+            with(r, format!("{},1.0", lines[r])),
+            Some(line),
+        ),
+        (
+            "truncated file".into(),
+            format!("{}\n{}", lines[..r].join("\n"), &lines[r][..1]),
+            Some(line),
+        ),
+        (
+            "not UTF-8".into(),
+            String::from_utf8_lossy(&[]).into_owned() + &lines[..r].join("\n") + "\n\u{0}\u{7f}",
+            None,
+        ),
+    ];
+    for &c in numeric {
+        let col = lines[0].split(',').nth(c).unwrap();
+        for (what, val) in [
+            ("text", "abc"),
+            ("NaN", "NaN"),
+            ("inf", "inf"),
+            ("empty", ""),
+        ] {
+            out.push((format!("{what} in {col}"), field_set(r, c, val), Some(line)));
+        }
+    }
+    if let Some(c) = time {
+        let mut l: Vec<&str> = lines.clone();
+        l.swap(r, r + 1);
+        out.push(("unsorted time".into(), l.join("\n") + "\n", Some(line + 1)));
+        let mut l: Vec<&str> = lines.clone();
+        l.insert(r + 1, lines[r]);
+        out.push(("repeated time".into(), l.join("\n") + "\n", Some(line + 1)));
+        let t: f64 = lines[r].split(',').nth(c).unwrap().parse().unwrap();
+        out.push((
+            "non-uniform time".into(),
+            field_set(r, c, &format!("{}", t + 0.03)),
+            // Found by the analysis, which counts samples: named as the data line
+            // of a file without comments.
+            None,
+        ));
+    }
+    out
+}
+
+/// Check `muts` run by `cmd(file)`: exit 2, one line naming `name` and the line.
+fn csv_outcomes(
+    what: &str,
+    dir: &Path,
+    name: &str,
+    muts: &[(String, String, Option<usize>)],
+    accepted: &[&str],
+    cmd: impl Fn(&Path) -> Vec<String> + Sync,
+) -> (usize, usize) {
+    let outcomes = parallel(muts.len(), |k| {
+        let d = dir.join(format!("{what}-{k}"));
+        std::fs::create_dir_all(&d).unwrap();
+        let mut bytes = muts[k].1.clone().into_bytes();
+        if muts[k].0 == "not UTF-8" {
+            bytes.push(0xff);
+        }
+        std::fs::write(d.join(name), bytes).unwrap();
+        let args = cmd(&d);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, stderr) = stitch(dir, &args);
+        Outcome {
+            name: muts[k].0.clone(),
+            code,
+            stderr,
+        }
+    });
+    judge(what, &outcomes, accepted, |o| {
+        let k = muts.iter().position(|m| m.0 == o.name).unwrap();
+        match muts[k].2 {
+            Some(l) => format!("{what}-{k}/{name}: line {l}:"),
+            None => format!("{what}-{k}/{name}: "),
+        }
+    })
+}
+
+/// Copy the directory tree `from` to `to`.
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let dest = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_dir(&e.path(), &dest);
+        } else {
+            std::fs::copy(e.path(), dest).unwrap();
+        }
+    }
+}
+
+/// A coiling contact record: 200 samples of a circle of radius 0.05.
+fn contact_csv() -> String {
+    let mut s = String::from("t,x,y,h,v\n");
+    for i in 0..200 {
+        let t = 0.1 * i as f64;
+        s.push_str(&format!(
+            "{t:?},{:?},{:?},0.5,0.0\n",
+            0.05 * t.cos(),
+            0.05 * t.sin()
+        ));
+    }
+    s
+}
+
+/// Mutations of CSV inputs that still make a valid file.
+const ACCEPTED_CONTACT: &[&str] = &[];
+/// A coiling curve's branches are sorted by `h` on reading.
+const ACCEPTED_COILING: &[&str] = &["unsorted h"];
+/// A job's table without rows: a job without analysis windows.
+const ACCEPTED_PATTERNS: &[&str] = &["header only"];
+
+#[test]
+fn every_mutation_of_a_csv_input_is_refused_with_one_line_naming_file_and_line() {
+    let s = Scratch::new("csv");
+    let analyze = |d: &Path, extra: &[&str]| -> Vec<String> {
+        let mut a: Vec<String> = [
+            "analyze",
+            d.to_str().unwrap(),
+            "--window",
+            "64",
+            "--hop",
+            "32",
+            "--no-plots",
+        ]
+        .iter()
+        .map(|x| x.to_string())
+        .collect();
+        a.extend(extra.iter().map(|x| x.to_string()));
+        a
+    };
+    // `stitch analyze DIR`: DIR/contact.csv.
+    let contact = contact_csv();
+    let base = s.0.join("base");
+    std::fs::create_dir_all(&base).unwrap();
+    std::fs::write(base.join("contact.csv"), &contact).unwrap();
+    let (code, err) = stitch(
+        &s.0,
+        &analyze(&base, &["--omega-c", "1.0"])
+            .iter()
+            .map(String::as_str)
+            .collect::<Vec<_>>(),
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let muts = csv_mutations(&contact, &[0, 1, 2, 3, 4], Some(0));
+    csv_outcomes(
+        "contact",
+        &s.0,
+        "contact.csv",
+        &muts,
+        ACCEPTED_CONTACT,
+        |d| analyze(d, &["--omega-c", "1.0"]),
+    );
+
+    // `--coiling FILE` of `stitch analyze`.
+    let coiling = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/coiling_pi3_0.csv"
+    ))
+    .unwrap();
+    let muts = csv_mutations(&coiling, &[0, 1], None);
+    let mut muts = muts;
+    let lines: Vec<&str> = coiling.lines().collect();
+    let mut l = lines.clone();
+    l.insert(4, lines[3]);
+    muts.push(("repeated h".into(), l.join("\n") + "\n", Some(5)));
+    let mut l = lines.clone();
+    l.swap(3, 4);
+    muts.push(("unsorted h".into(), l.join("\n") + "\n", None));
+    let mut f: Vec<String> = lines[3].split(',').map(String::from).collect();
+    f[1] = "-0.1".into();
+    let mut l: Vec<String> = lines.iter().map(|x| x.to_string()).collect();
+    l[3] = f.join(",");
+    muts.push(("negative omega".into(), l.join("\n") + "\n", Some(4)));
+    csv_outcomes(
+        "coiling",
+        &s.0,
+        "coiling.csv",
+        &muts,
+        ACCEPTED_COILING,
+        |d| {
+            analyze(
+                &base,
+                &["--coiling", d.join("coiling.csv").to_str().unwrap()],
+            )
+        },
+    );
+
+    // `stitch merge`: each job's patterns.csv.
+    std::fs::write(s.0.join("micro.toml"), MICRO_SWEEP).unwrap();
+    let (code, err) = stitch(&s.0, &["sweep", "micro.toml", "--out", "sw", "--quiet"]);
+    assert_eq!(code, Some(0), "{err}");
+    let job = "jobs/job-000-h-at-0/patterns.csv";
+    let patterns = std::fs::read_to_string(s.0.join("sw").join(job)).unwrap();
+    let muts = csv_mutations(&patterns, &[0, 1, 6, 7], None);
+    let outcomes = parallel(muts.len(), |k| {
+        let d = s.0.join(format!("patterns-{k}"));
+        copy_dir(&s.0.join("sw"), &d);
+        let mut bytes = muts[k].1.clone().into_bytes();
+        if muts[k].0 == "not UTF-8" {
+            bytes.push(0xff);
+        }
+        std::fs::write(d.join(job), bytes).unwrap();
+        let (code, stderr) = stitch(
+            &s.0,
+            &[
+                "merge",
+                d.to_str().unwrap(),
+                "--out",
+                &format!("merged-{k}"),
+            ],
+        );
+        Outcome {
+            name: muts[k].0.clone(),
+            code,
+            stderr,
+        }
+    });
+    judge("patterns", &outcomes, ACCEPTED_PATTERNS, |o| {
+        let k = muts.iter().position(|m| m.0 == o.name).unwrap();
+        match muts[k].2 {
+            Some(l) => format!("patterns-{k}/{job}: line {l}:"),
+            None => format!("patterns-{k}/{job}: "),
+        }
+    });
+}
