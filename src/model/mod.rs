@@ -31,6 +31,27 @@ pub enum CapillaryMode {
     FullImplicit,
 }
 
+/// The twisting model of the thread (`numerics.twist`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Twist {
+    /// The physical twisting modulus `2 mu I` (the default).
+    #[default]
+    Physical,
+    /// The physical modulus times `numerics.twist_factor` (default 1e-3): a weakly
+    /// twisting thread, what `compliant` meant in 0.2 (docs/model.md, Dissipation and
+    /// twist variants).
+    Reduced,
+    /// Free to twist: no twisting modulus, neighbouring spins tied only by the
+    /// regulariser `numerics.spin_penalty` (default 1e-3), as [`Model::twist_free`]:
+    /// the seed paper's twist-compliant thread.
+    Free,
+    /// The 0.2 name `compliant`, refused by [`crate::sim::Numerics::validate`]: it meant
+    /// [`Twist::Reduced`], and the paper's twist-compliant thread is [`Twist::Free`].
+    #[doc(hidden)]
+    Compliant,
+}
+
 /// Material constants and switches of the model (dimensionless: rho = mu = g = 1
 /// unless changed for tests).
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -43,12 +64,12 @@ pub struct Model {
     pub gamma: f64,
     /// Gravity vector `g` (default `(0, 0, -1)`).
     pub gravity: Vec3,
-    /// Twisting modulus as a fraction of the physical `2 mu I` (1 = physical; the
-    /// twist-compliant model of the paper uses 0, regularised here by a small
-    /// positive factor, 1e-3 by default, see model.md §4).
+    /// Twisting modulus as a fraction of the physical `2 mu I` (default 1, physical;
+    /// [`Twist::Reduced`] makes it small, [`Twist::Free`] zero).
     pub twist_factor: f64,
-    /// Spin regulariser `eps` (see [`bend_twist`]): ties neighbouring spins without
-    /// touching the centre-line; used with `twist_factor = 0`.
+    /// Spin regulariser `eps` (see [`bend_twist`]; default 0): ties neighbouring spins
+    /// without touching the centre-line; used with `twist_factor = 0`
+    /// ([`Twist::Free`]).
     pub spin_penalty: f64,
     /// Treatment of the capillary force in the step.
     pub capillary: CapillaryMode,
@@ -72,9 +93,10 @@ impl Default for Model {
 pub type ModeSplit = [f64; 3];
 
 impl Model {
-    /// The twist-compliant model of the paper: no twisting modulus, spins tied by the
-    /// regulariser `eps` (see [`bend_twist`]).
-    pub fn twist_compliant(eps: f64) -> Self {
+    /// Free to twist (the seed paper's twist-compliant thread): no twisting modulus,
+    /// spins tied by the regulariser `eps` (see [`bend_twist`]); `twist = "free"` in a
+    /// scenario.
+    pub fn twist_free(eps: f64) -> Self {
         Model {
             twist_factor: 0.0,
             spin_penalty: eps,

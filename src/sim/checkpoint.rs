@@ -30,5 +30,6 @@ pub fn load(path: &Path) -> Result<Simulation> {
     })?;
     validate::check(&mut sim).map_err(|e| StitchError::parse(path.display(), e))?;
     sim.thread.ensure_ids();
+    sim.numerics.upgrade(&sim.nozzle, &sim.model);
     Ok(sim)
 }
