@@ -300,32 +300,38 @@ fn checkpoint_mutations(cp: &Value) -> Vec<(String, String)> {
 
 /// Mutations after which the checkpoint is still valid and `stitch run` continues it
 /// to exit code 0: fields with a default (`thread.landed` and `thread.id`, rebuilt;
-/// `nozzle.top_fraction`; every `numerics` field, and `numerics` given as an empty
-/// array, which serde reads as a table of defaults), signed quantities made negative
-/// or zero (positions, velocities, spins, the Lagrangian label, gravity, the belt
-/// speed; a free vertex at or below the belt is captured by the next step), counters
-/// and times set to zero, and the shortest threads that can run (3 and 4 vertices).
+/// `nozzle.top_fraction`; every `numerics` field but `h`'s rules), the numerics the
+/// load takes from the nozzle and the model (`emission_length`, `top_fraction`,
+/// `twist`, `capillary`: any value), signed quantities made negative or zero
+/// (positions, velocities, spins, the Lagrangian label, lateral gravity, the nozzle's
+/// velocity; a free vertex at or below the belt is captured by the next step),
+/// counters, `min_volume` and the time set to zero, no gravity, and the shortest
+/// threads that can run (3 and 4 vertices). A restart applies the scenario's
+/// `[numerics]`, so the checkpoint's own are only checked.
 const ACCEPTED_CHECKPOINTS: &[&str] = &[
     "3-vertex thread",
     "4-vertex thread",
-    "array numerics",
     "drop nozzle.top_fraction",
+    "drop numerics.capillary",
     "drop numerics.capture",
     "drop numerics.contact_height",
+    "drop numerics.decay",
+    "drop numerics.emission_length",
     "drop numerics.h",
     "drop numerics.jitter",
+    "drop numerics.l_near",
     "drop numerics.landing",
     "drop numerics.max_captures",
     "drop numerics.max_halvings",
     "drop numerics.max_speed",
-    "drop numerics.refine",
-    "drop numerics.refine.min_volume",
+    "drop numerics.min_volume",
     "drop numerics.seed",
+    "drop numerics.top_fraction",
+    "drop numerics.twist",
     "drop thread.id",
     "drop thread.landed",
     "empty thread.id",
     "empty thread.landed",
-    "negative belt.speed",
     "negative model.gravity[0]",
     "negative model.gravity[1]",
     "negative nozzle.exit[0]",
@@ -333,10 +339,14 @@ const ACCEPTED_CHECKPOINTS: &[&str] = &[
     "negative nozzle.velocity[0]",
     "negative nozzle.velocity[1]",
     "negative nozzle.velocity[2]",
+    "negative numerics.emission_length",
+    "negative numerics.top_fraction",
     "negative thread.pos[5][2]",
     "zero model.gravity[2]",
     "zero nozzle.emitted",
-    "zero numerics.refine.min_volume",
+    "zero numerics.emission_length",
+    "zero numerics.min_volume",
+    "zero numerics.top_fraction",
     "zero thread.lag[5]",
     "zero thread.pos[5][0]",
     "zero thread.pos[5][1]",
@@ -376,7 +386,7 @@ fn every_mutation_of_a_checkpoint_is_refused_with_one_line_or_runs() {
         std::fs::write(
             s.0.join(&sc),
             format!(
-                "[setup]\nduration = 0.3\ncheckpoint = \"{cp}\"\n\
+                "[setup]\nheight = 0.5\nduration = 0.3\ncheckpoint = \"{cp}\"\n\
                  [output]\nsnapshot_every = 0.0\ncheckpoint_every = 0.0\n"
             ),
         )

@@ -28,8 +28,8 @@ pub fn load(path: &Path) -> Result<Simulation> {
             format!("not a stitch checkpoint: {e}"),
         )
     })?;
+    sim.numerics.upgrade(&sim.nozzle, &sim.model);
     validate::check(&mut sim).map_err(|e| StitchError::parse(path.display(), e))?;
     sim.thread.ensure_ids();
-    sim.numerics.upgrade(&sim.nozzle, &sim.model);
     Ok(sim)
 }

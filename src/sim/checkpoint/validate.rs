@@ -16,7 +16,9 @@
 //!    non-negative surface tension, twisting factor, spin regulariser (not both zero:
 //!    the spins would be undetermined) and emitted and deposited volumes, finite
 //!    gravity, velocities and belt speed, `top_fraction` in `(0, 8]`.
-//! 4. **Numerics**: the rules of a scenario's `[numerics]` table.
+//! 4. **Numerics**: the rules of a scenario's `[numerics]` table
+//!    ([`Numerics::validate`](crate::sim::Numerics::validate)), and a positive
+//!    `l_far` (a checkpoint holds the resolved value).
 //! 5. **Time**: finite and not negative.
 //!
 //! One repair is made rather than refused: a checkpoint without `thread.landed` (a
@@ -27,7 +29,6 @@
 use super::super::Simulation;
 use crate::bc::Nozzle;
 use crate::math::Vec3;
-use crate::scenario::{NumericsSpec, Scenario};
 
 /// Fewest vertices a checkpoint's thread may have: the nozzle's two and the lower
 /// end of the inflow edge.
@@ -231,35 +232,14 @@ fn nozzle_and_belt(sim: &Simulation) -> Result<(), String> {
     non_negative("belt.deposited", b.deposited)
 }
 
-/// Step 4 of the module doc: the checkpoint's numerics checked by the rules of a
-/// scenario's `[numerics]` table ([`Scenario::validate`]), the emission length and
-/// `top_fraction` being the nozzle's.
+/// Step 4 of the module doc: the rules of a scenario's `[numerics]` table
+/// ([`Numerics::validate`](crate::sim::Numerics::validate); the load has made the
+/// emission length and `top_fraction` the nozzle's), and a resolved `l_far`.
 fn numerics(sim: &Simulation) -> Result<(), String> {
-    let n = &sim.numerics;
-    let spec = NumericsSpec {
-        h: n.h,
-        emission_length: sim.nozzle.emission_length,
-        top_fraction: sim.nozzle.top_fraction,
-        landing: n.landing,
-        capture: n.capture,
-        max_captures: n.max_captures,
-        max_halvings: n.max_halvings,
-        l_far: n.refine.l_far,
-        l_near: n.refine.l_near,
-        decay: n.refine.decay,
-        contact_height: n.contact_height,
-        max_speed: n.max_speed,
-        jitter: n.jitter,
-        seed: n.seed,
-        ..NumericsSpec::default()
-    };
-    let sc = Scenario {
-        numerics: spec,
-        ..Scenario::default()
-    };
-    sc.validate().map_err(|e| crate::error::chain(&e))?;
-    positive("numerics.refine.l_far", n.refine.l_far)?;
-    non_negative("numerics.refine.min_volume", n.refine.min_volume)
+    sim.numerics
+        .validate()
+        .map_err(|e| crate::error::chain(&e))?;
+    positive("numerics.l_far", sim.numerics.l_far)
 }
 
 #[cfg(test)]
@@ -281,8 +261,6 @@ mod tests {
             0.5,
             0.1,
             &start::VerticalStart::default(),
-            Some(0.0025),
-            3.0,
             Numerics::default(),
             Model::default(),
         )
