@@ -440,6 +440,12 @@ fn every_mutation_of_a_checkpoint_is_refused_with_one_line_or_runs() {
         }
     }
     assert!(bad.is_empty(), "stitch view:\n{}", bad.join("\n"));
+    let shown = views.iter().filter(|v| v.code == Some(0)).count();
+    println!(
+        "stitch view: {} mutations, {shown} shown (exit 0), {} refused with exit 2",
+        views.len(),
+        views.len() - shown
+    );
 }
 
 /// A sweep resumed from a damaged checkpoint stops with one line naming it.
@@ -735,10 +741,57 @@ fn every_mutation_of_a_csv_input_is_refused_with_one_line_naming_file_and_line()
         },
     );
 
-    // `stitch merge`: each job's patterns.csv.
+    // `--coiling FILE` of `stitch phase-diagram`, on a sweep of one short ramp.
     std::fs::write(s.0.join("micro.toml"), MICRO_SWEEP).unwrap();
     let (code, err) = stitch(&s.0, &["sweep", "micro.toml", "--out", "sw", "--quiet"]);
     assert_eq!(code, Some(0), "{err}");
+    csv_outcomes(
+        "diagram",
+        &s.0,
+        "coiling.csv",
+        &muts,
+        ACCEPTED_COILING,
+        |d| {
+            copy_dir(&s.0.join("sw"), &d.join("sw"));
+            let c = d.join("coiling.csv");
+            [
+                "phase-diagram",
+                d.join("sw").to_str().unwrap(),
+                "--coiling",
+                c.to_str().unwrap(),
+            ]
+            .map(String::from)
+            .to_vec()
+        },
+    );
+
+    // `stitch merge`: each directory's summary.json ...
+    let summary = std::fs::read_to_string(s.0.join("sw/summary.json")).unwrap();
+    let mut no_jobs: Value = serde_json::from_str(&summary).unwrap();
+    no_jobs.as_object_mut().unwrap().remove("jobs");
+    for (k, text) in [
+        summary[..summary.len() / 2].to_string(),
+        String::new(),
+        no_jobs.to_string(),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let d = s.0.join(format!("summary-{k}"));
+        copy_dir(&s.0.join("sw"), &d);
+        std::fs::write(d.join("summary.json"), text).unwrap();
+        let (code, err) = stitch(
+            &s.0,
+            &["merge", d.to_str().unwrap(), "--out", &format!("msum-{k}")],
+        );
+        assert!(
+            code == Some(2)
+                && err.trim().lines().count() == 1
+                && err.contains(&format!("summary-{k}/summary.json: ")),
+            "summary.json mutation {k}: exit {code:?}, {err:?}"
+        );
+    }
+    // ... and each job's patterns.csv.
     let job = "jobs/job-000-h-at-0/patterns.csv";
     let patterns = std::fs::read_to_string(s.0.join("sw").join(job)).unwrap();
     let muts = csv_mutations(&patterns, &[0, 1, 6, 7], None);
