@@ -169,6 +169,9 @@ fn nodes(v: &Value, here: Vec<Key>, out: &mut Vec<Vec<Key>>) {
     }
 }
 
+/// A change made to a checkpoint's JSON tree.
+type Edit = dyn Fn(&mut Value);
+
 /// A placeholder replaced by raw text after serialisation (JSON values cannot hold
 /// `1e999`).
 const RAW: &str = "@@raw@@";
@@ -181,7 +184,7 @@ fn checkpoint_mutations(cp: &Value) -> Vec<(String, String)> {
     let mut raw = Vec::new();
     for p in &paths {
         let name = path_name(p);
-        let mut edits: Vec<(&str, Box<dyn Fn(&mut Value)>)> = Vec::new();
+        let mut edits: Vec<(&str, Box<Edit>)> = Vec::new();
         let mut edit = |what: &'static str, f: Box<dyn Fn(&mut Value)>| edits.push((what, f));
         if let Some(Key::Field(f)) = p.last() {
             let mut v = cp.clone();
@@ -261,7 +264,7 @@ fn checkpoint_mutations(cp: &Value) -> Vec<(String, String)> {
         out.push((format!("{n}-vertex thread"), v.to_string()));
     }
     // Values no single-field edit above makes.
-    let special: [(&str, &dyn Fn(&mut Value)); 6] = [
+    let special: [(&str, &Edit); 6] = [
         ("coincident vertices", &|v| {
             v["thread"]["pos"][6] = v["thread"]["pos"][5].clone()
         }),
@@ -457,7 +460,7 @@ fn a_sweep_resumed_from_a_damaged_checkpoint_names_it() {
         s.0.join(d)
             .join("jobs/job-000-h-at-0/settle/checkpoint.json")
     };
-    let cases: [(&str, &dyn Fn(&mut Value)); 4] = [
+    let cases: [(&str, &Edit); 4] = [
         ("shorten-3 thread.vol", &|v| {
             let a = v["thread"]["vol"].as_array_mut().unwrap();
             a.truncate(a.len() - 3)

@@ -248,6 +248,9 @@ mod tests {
     use crate::model::Model;
     use crate::sim::{Numerics, start};
 
+    /// A change made to a loaded simulation.
+    type Damage = dyn Fn(&mut Simulation);
+
     /// A thread fallen onto the belt from H^ = 0.5 (its lowest vertex landed).
     fn landed_sim() -> Simulation {
         let fluid = crate::units::Dimensionless::from_groups(crate::units::Groups {
@@ -286,7 +289,7 @@ mod tests {
     fn each_problem_names_its_field() {
         let base = landed_sim();
         let n = base.thread.n_vertices();
-        let cases: [(&str, &dyn Fn(&mut Simulation)); 6] = [
+        let cases: [(&str, &Damage); 6] = [
             (
                 &format!("thread.vol has {} entries, expected {}", n - 4, n - 1),
                 &|s| s.thread.vol.truncate(s.thread.vol.len() - 3),
