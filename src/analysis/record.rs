@@ -343,7 +343,20 @@ mod tests {
         assert!(e.contains("non-uniform") && e.contains("line 4"), "{e}");
         let r = parse("t,x,y,h,v\n0,0,0,1,0\n").unwrap();
         assert!(r.uniform_dt().is_err());
-        let r = parse("t,x,y,h,v\n1,0,0,1,0\n0,0,0,1,0\n").unwrap();
+        // A file whose time does not increase is refused at the line; a record
+        // built in memory, by the analysis.
+        for t in ["0", "1"] {
+            let e = parse(&format!("t,x,y,h,v\n1,0,0,1,0\n{t},0,0,1,0\n"))
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("line 3") && e.contains("increase strictly"),
+                "{e}"
+            );
+        }
+        let mut r = ContactRecord::default();
+        r.push(1.0, 0.0, 0.0, 1.0, 0.0);
+        r.push(0.0, 0.0, 0.0, 1.0, 0.0);
         assert!(
             r.uniform_dt()
                 .unwrap_err()
