@@ -7,7 +7,7 @@
 use crate::adapt::RefineProfile;
 use crate::bc::Nozzle;
 use crate::error::{Result, StitchError, require_non_negative, require_positive};
-use crate::model::{CapillaryMode, Model, Twist};
+use crate::model::{CapillaryArea, CapillaryMode, Model, Twist};
 use serde::{Deserialize, Serialize};
 
 /// How vertices are captured by the belt.
@@ -98,6 +98,10 @@ pub struct Numerics {
     /// E-folding height of the change from `l_near` to `l_far` (default 0.1); refused
     /// when `l_far` (resolved) equals `l_near`, where it has no effect.
     pub decay: f64,
+    /// Edges shorter than this fraction of their nominal length are merged with a
+    /// neighbour (default [`crate::adapt::MERGE_FRACTION`], 0.25; 0 disables
+    /// coarsening; must be below 1/2, the shortest child of a split).
+    pub merge_fraction: f64,
     /// Edges holding less volume than this are never split (default 0: 1e-5 of an
     /// emitted edge's volume, `A0 l_e`).
     pub min_volume: f64,
@@ -123,8 +127,14 @@ pub struct Numerics {
     pub spin_penalty: Option<f64>,
     /// Treatment of the capillary force in the step (default `transverse_implicit`).
     pub capillary: CapillaryMode,
+    /// Lateral area in the surface energy (default `frustums`: the edges' cylinders
+    /// joined by conical transitions, which adds the axial curvature; `cylinders`:
+    /// the paper's slender limit, which from a vertical start sheds bulges from the
+    /// nozzle region).
+    pub capillary_area: CapillaryArea,
     /// The nominal edge lengths as checkpoints before 0.3 stored them (read, then
-    /// moved into `l_far, l_near, decay, min_volume` by [`Numerics::upgrade`]);
+    /// moved into `l_far, l_near, decay, min_volume, merge_fraction` by
+    /// [`Numerics::upgrade`]);
     /// refused in scenarios.
     #[serde(default, skip_serializing)]
     pub refine: Option<RefineProfile>,
@@ -143,6 +153,7 @@ impl Default for Numerics {
             l_far: 0.0,
             l_near: 0.005,
             decay: 0.1,
+            merge_fraction: crate::adapt::MERGE_FRACTION,
             min_volume: 0.0,
             contact_height: 0.005,
             max_speed: 1e3,
@@ -152,6 +163,7 @@ impl Default for Numerics {
             twist_factor: None,
             spin_penalty: None,
             capillary: CapillaryMode::default(),
+            capillary_area: CapillaryArea::default(),
             refine: None,
         }
     }
@@ -175,6 +187,16 @@ impl Numerics {
         require_non_negative(&f("l_far"), self.l_far)?;
         require_positive(&f("l_near"), self.l_near)?;
         require_positive(&f("decay"), self.decay)?;
+        require_non_negative(&f("merge_fraction"), self.merge_fraction)?;
+        if self.merge_fraction >= 0.5 {
+            return Err(StitchError::invalid(
+                f("merge_fraction"),
+                format!(
+                    "must be below 0.5 (a split's children are half their parent), got {}",
+                    self.merge_fraction
+                ),
+            ));
+        }
         require_non_negative(&f("min_volume"), self.min_volume)?;
         require_positive(&f("contact_height"), self.contact_height)?;
         require_positive(&f("max_speed"), self.max_speed)?;
@@ -301,10 +323,12 @@ impl Numerics {
             self.l_near = r.l_near;
             self.decay = r.decay;
             self.min_volume = r.min_volume;
+            self.merge_fraction = r.merge_fraction;
         }
         self.emission_length = nozzle.emission_length;
         self.top_fraction = nozzle.top_fraction;
         self.capillary = model.capillary;
+        self.capillary_area = model.capillary_area;
         match (model.twist_factor, model.spin_penalty) {
             (1.0, 0.0) => (self.twist, self.twist_factor) = (Twist::Physical, None),
             (f, 0.0) => (self.twist, self.twist_factor) = (Twist::Reduced, Some(f)),
@@ -327,11 +351,13 @@ impl Numerics {
             l_near: self.l_near,
             decay: self.decay,
             min_volume: self.min_volume,
+            merge_fraction: self.merge_fraction,
         }
     }
 
-    /// Set the model's twisting modulus, spin regulariser and capillary treatment
-    /// from `twist`, `twist_factor`, `spin_penalty` and `capillary`.
+    /// Set the model's twisting modulus, spin regulariser, capillary treatment and
+    /// lateral area from `twist`, `twist_factor`, `spin_penalty`, `capillary` and
+    /// `capillary_area`.
     pub fn configure(&self, model: &mut Model) {
         let (factor, penalty) = match self.twist {
             Twist::Physical => (1.0, 0.0),
@@ -343,6 +369,7 @@ impl Numerics {
         model.twist_factor = factor;
         model.spin_penalty = penalty;
         model.capillary = self.capillary;
+        model.capillary_area = self.capillary_area;
     }
 }
 
