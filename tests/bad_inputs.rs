@@ -303,19 +303,22 @@ fn checkpoint_mutations(cp: &Value) -> Vec<(String, String)> {
 
 /// Mutations after which the checkpoint is still valid and `stitch run` continues it
 /// to exit code 0: fields with a default (`thread.landed` and `thread.id`, rebuilt;
-/// `nozzle.top_fraction`; every `numerics` field but `h`'s rules), the numerics the
-/// load takes from the nozzle and the model (`emission_length`, `top_fraction`,
-/// `twist`, `capillary`: any value), signed quantities made negative or zero
-/// (positions, velocities, spins, the Lagrangian label, lateral gravity, the nozzle's
-/// velocity; a free vertex at or below the belt is captured by the next step),
-/// counters, `min_volume` and the time set to zero, no gravity, and the shortest
-/// threads that can run (3 and 4 vertices). A restart applies the scenario's
-/// `[numerics]`, so the checkpoint's own are only checked.
+/// `nozzle.top_fraction`, `model.capillary_area`; every `numerics` field), the
+/// numerics the load takes from the nozzle and the model (`emission_length`,
+/// `top_fraction`, `twist`, `capillary`: any value), signed quantities made negative
+/// or zero (positions, velocities, spins, the Lagrangian label, lateral gravity, the
+/// nozzle's velocity; a free vertex at or below the belt is captured by the next
+/// step), counters, `min_volume`, `merge_fraction` (no coarsening) and the time set
+/// to zero, no gravity, and the shortest threads that can run (3 and 4 vertices). A
+/// restart applies the scenario's `[numerics]`, so the checkpoint's own are only
+/// checked.
 const ACCEPTED_CHECKPOINTS: &[&str] = &[
     "3-vertex thread",
     "4-vertex thread",
+    "drop model.capillary_area",
     "drop nozzle.top_fraction",
     "drop numerics.capillary",
+    "drop numerics.capillary_area",
     "drop numerics.capture",
     "drop numerics.contact_height",
     "drop numerics.decay",
@@ -327,6 +330,7 @@ const ACCEPTED_CHECKPOINTS: &[&str] = &[
     "drop numerics.max_captures",
     "drop numerics.max_halvings",
     "drop numerics.max_speed",
+    "drop numerics.merge_fraction",
     "drop numerics.min_volume",
     "drop numerics.seed",
     "drop numerics.top_fraction",
@@ -348,6 +352,7 @@ const ACCEPTED_CHECKPOINTS: &[&str] = &[
     "zero model.gravity[2]",
     "zero nozzle.emitted",
     "zero numerics.emission_length",
+    "zero numerics.merge_fraction",
     "zero numerics.min_volume",
     "zero numerics.top_fraction",
     "zero thread.lag[5]",
