@@ -10,7 +10,10 @@
 //! * `h` — current fall height `H^`, `v` — current belt speed `V^` (may be constant).
 //!
 //! Blank lines and lines starting with `#` are skipped. Every parse error names the
-//! file and the 1-based line number.
+//! file and the 1-based line number: a missing column in the header, a row with
+//! another number of fields than the header, a value that is not a finite number,
+//! a time that does not increase strictly. The analysis further needs uniform
+//! sampling ([`ContactRecord::uniform_dt`]).
 
 use crate::error::{Result, StitchError};
 use std::io::{BufRead, BufWriter, Write};
@@ -197,6 +200,18 @@ impl ContactRecord {
                 }
                 vals[k] = v;
             }
+            if let Some(&prev) = rec.t.last()
+                && vals[0] <= prev
+            {
+                return Err(perr(
+                    lineno,
+                    format!(
+                        "t = {} does not follow the previous sample's t = {prev} (time must \
+                         increase strictly)",
+                        vals[0]
+                    ),
+                ));
+            }
             rec.push(vals[0], vals[1], vals[2], vals[3], vals[4]);
         }
         if index.is_none() {
@@ -328,7 +343,20 @@ mod tests {
         assert!(e.contains("non-uniform") && e.contains("line 4"), "{e}");
         let r = parse("t,x,y,h,v\n0,0,0,1,0\n").unwrap();
         assert!(r.uniform_dt().is_err());
-        let r = parse("t,x,y,h,v\n1,0,0,1,0\n0,0,0,1,0\n").unwrap();
+        // A file whose time does not increase is refused at the line; a record
+        // built in memory, by the analysis.
+        for t in ["0", "1"] {
+            let e = parse(&format!("t,x,y,h,v\n1,0,0,1,0\n{t},0,0,1,0\n"))
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("line 3") && e.contains("increase strictly"),
+                "{e}"
+            );
+        }
+        let mut r = ContactRecord::default();
+        r.push(1.0, 0.0, 0.0, 1.0, 0.0);
+        r.push(0.0, 0.0, 0.0, 1.0, 0.0);
         assert!(
             r.uniform_dt()
                 .unwrap_err()
