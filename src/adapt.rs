@@ -1,4 +1,5 @@
-//! Adaptive refinement: splitting an edge in two (model.md §9).
+//! Adaptive refinement: splitting an edge in two (docs/model.md, Adaptive
+//! refinement; seed Section II.D).
 //!
 //! On a split of edge `j` at fraction `theta` of its length:
 //! - the new vertex's position and velocity come from a cubic (4th-order) Lagrange

@@ -49,7 +49,8 @@ fn draw_writes_profile_summary_and_plot() {
 }
 
 /// `stitch converge`: one row per case, the default's changes zero, every case
-/// coiling (a short run at H^ = 0.5; the tables of the README use 1500 time units).
+/// coiling (a short run at H^ = 0.5; the tables of docs/validation.md use 1500 time
+/// units).
 #[test]
 fn converge_writes_one_row_per_case() {
     let dir = std::env::temp_dir().join(format!("stitch-converge-{}", std::process::id()));

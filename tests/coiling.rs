@@ -360,7 +360,7 @@ fn a_tiny_seeded_jitter_breaks_the_symmetry_of_a_straight_start() {
         .unwrap();
         let mut sim = sc.build().unwrap();
         // The symmetric thread only compresses at the bottom until its edges
-        // collapse (a non-positive pivot, docs/model.md §6 Time step): stop there.
+        // collapse (a non-positive pivot, docs/model.md, Time step): stop there.
         let mut r: f64 = 0.0;
         for _ in 0..6000 {
             if sim.step().is_err() {

@@ -394,11 +394,12 @@ fn fall_model(model: Model, steps: usize) -> Vec<Vec3> {
 #[test]
 fn twist_compliant_result_does_not_depend_on_the_regularisation() {
     // The twist-compliant model is regularised by a small twisting modulus (factor
-    // 1e-3 of the physical one by default). KNOWN LIMITATION (see README): the
-    // discrete spins of a twist-free thread are fixed only through sums of
-    // neighbouring spins, so the result still drifts slowly (logarithmically) with
-    // the regulariser. Measured: halving/doubling it moves the thread by about a
-    // quarter of the physical-vs-compliant difference; this test guards that figure.
+    // 1e-3 of the physical one by default). KNOWN LIMITATION (docs/limitations.md,
+    // Twist-compliant model): the discrete spins of a twist-free thread are fixed
+    // only through sums of neighbouring spins, so the result still drifts slowly
+    // (logarithmically) with the regulariser. Measured: halving/doubling it moves
+    // the thread by about a quarter of the physical-vs-compliant difference; this
+    // test guards that figure.
     let steps = 20;
     let a = fall_steps(1e-3, steps);
     let again = fall_steps(1e-3, steps);

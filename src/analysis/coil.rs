@@ -1,4 +1,5 @@
-//! Steady-coiling measurements from a contact-point record (issue 3).
+//! Steady-coiling measurements from a contact-point record (docs/model.md,
+//! Contact point).
 //!
 //! Over a window of samples: the coil centre `c` is the mean contact point, the angle
 //! `theta(t) = atan2(y - c_y, x - c_x)` is unwrapped, and the coiling frequency is

@@ -1,4 +1,5 @@
-//! Pattern analysis on contact-point records (issue 4; the README, "Pattern analysis").
+//! Pattern analysis on contact-point records (seed Section IV;
+//! docs/guide/analysis.md).
 //!
 //! Pure functions on records, so that they run on simulated, synthetic or measured data
 //! alike:

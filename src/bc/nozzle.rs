@@ -1,4 +1,4 @@
-//! The nozzle (model.md §7).
+//! The nozzle (docs/model.md, Nozzle; seed Section II.E).
 //!
 //! Two vertices `r_0, r_1` are fixed relative to the nozzle (`r_1` at the exit),
 //! clamping the tangent to the vertical; edge 0 has zero spin. Edge 1, from `r_1` to

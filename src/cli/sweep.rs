@@ -65,7 +65,7 @@ pub fn run_sweep(
 /// Run (or continue) a sweep.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
-    /// Sweep file (TOML; see `sweeps/` and the README).
+    /// Sweep file (TOML; see `sweeps/` and docs/guide/sweeps.md).
     pub config: PathBuf,
     /// Output directory (re-running with the same directory resumes).
     #[arg(long)]

@@ -1,4 +1,5 @@
-//! Strain rates, all linear in the generalised velocity `q` (model.md §3).
+//! Strain rates, all linear in the generalised velocity `q`
+//! (docs/model.md, Strain rates; seed eq. (6), (7)).
 //!
 //! - stretching rate of edge j: `s_j = t^j . (u_{j+1} - u_j) / l^j`
 //! - angular velocity of edge j: `omega^j = t^j x (u_{j+1} - u_j) / l^j + w^j t^j`

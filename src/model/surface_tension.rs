@@ -1,4 +1,5 @@
-//! Surface tension from the surface energy (model.md §5).
+//! Surface tension from the surface energy
+//! (docs/model.md, External forces: Surface tension).
 //!
 //! `E_gamma = sum_j 2 gamma sqrt(pi V^j l^j)` (lateral area of a cylinder of volume
 //! `V^j` and length `l^j`). With the capillary tension

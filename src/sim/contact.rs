@@ -1,4 +1,5 @@
-//! The contact point between the thread and the belt (model.md §8).
+//! The contact point between the thread and the belt
+//! (docs/model.md, Contact point).
 //!
 //! Definition used throughout `stitch`: follow the thread from the nozzle downwards
 //! and take the first point where its centre-line comes down to the height

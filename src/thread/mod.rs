@@ -1,5 +1,5 @@
-//! The discrete thread: state (model.md §2), derived geometry and the ordering of
-//! the unknowns.
+//! The discrete thread: state, derived geometry and the ordering of the unknowns
+//! (docs/model.md, Unknowns and geometry).
 
 pub mod geometry;
 pub mod state;

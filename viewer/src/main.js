@@ -88,7 +88,7 @@ class Viewer {
     this.clipTop = new THREE.Plane(new THREE.Vector3(0, 0, -1), 0);
     this.scene.add(this.tubeMesh);
     // A round end where the thread stops on the belt (the belt keeps only a few
-    // landed vertices: docs/model.md §8 Belt).
+    // landed vertices: docs/model.md, Belt).
     this.tubeEnd = new THREE.Mesh(new THREE.SphereGeometry(1, 18, 12), new THREE.MeshStandardMaterial({ roughness: 0.55 }));
     this.scene.add(this.tubeEnd);
 
