@@ -78,6 +78,45 @@ impl WindowFeatures<'_> {
 /// per branch of the coiling curve at the window's `H^`, or one constant); an empty list
 /// means `Omega^_c` is unknown and the `lock` criterion is skipped. The candidate giving
 /// the best-scoring match is kept.
+///
+/// One 2000-sample window of the paper's kinematic model of alternating loops
+/// (x at `2/3 Omega^_c`, y at `1/3` and `1 Omega^_c`) with 2% noise, its spectra,
+/// peaks and label, as [`analyze`](super::analyze) does for each window of a record:
+///
+/// ```
+/// use rand::SeedableRng;
+/// use stitch::analysis::report::detrended_std;
+/// use stitch::analysis::{Label, Rules, SpectrumAnalyzer, WindowFeatures, classify, kinematic};
+///
+/// let omega_c = 1.2;
+/// let motion = kinematic::preset("alternating_loops").unwrap().modes(omega_c);
+/// let dt = kinematic::default_dt(omega_c); // 15 periods of Omega_c / 3 per window
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+/// let noise = 0.02 * motion.max_amplitude();
+/// let rec = motion.record(2000, dt, 0.0, 0.85, 0.1, noise, &mut rng);
+///
+/// let mut fft = SpectrumAnalyzer::new(rec.len());
+/// let (sx, sy) = (fft.transform(&rec.x, dt), fft.transform(&rec.y, dt));
+/// // Peaks above 4% of the largest bin (the default of `stitch analyze`).
+/// let threshold = 0.04 * sx.max_amplitude().max(sy.max_amplitude());
+/// let (px, py) = (fft.peaks(&sx, threshold, 8), fft.peaks(&sy, threshold, 8));
+/// let window = WindowFeatures {
+///     x: &px,
+///     y: &py,
+///     d_omega: sx.d_omega,
+///     std_x: detrended_std(&rec.x),
+///     std_y: detrended_std(&rec.y),
+/// };
+/// let c = classify(&window, &[omega_c], &Rules::default());
+/// assert_eq!(c.label, Label::AlternatingLoops);
+/// // The locked frequency is the coil's to 8e-6 (the peaks fall between the bins,
+/// // 2.2% of Omega_c apart, and are located to a thousandth of a bin).
+/// assert!((c.omega0.unwrap() / omega_c - 1.0).abs() < 1e-4);
+///
+/// // The contact point at rest is a catenary.
+/// let rest = WindowFeatures { x: &[], y: &[], d_omega: sx.d_omega, std_x: 0.0, std_y: 0.0 };
+/// assert_eq!(classify(&rest, &[omega_c], &Rules::default()).label, Label::Catenary);
+/// ```
 pub fn classify(w: &WindowFeatures, omega_c: &[f64], rules: &Rules) -> Classification {
     let none = Classification {
         label: Label::Unclassified,

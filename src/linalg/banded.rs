@@ -197,6 +197,46 @@ impl SymBanded {
     ///
     /// Returns [`LinalgError::NonPositivePivot`] with the row index if the matrix is
     /// not (numerically) positive definite.
+    ///
+    /// Solving the 1D Poisson matrix `tridiag(-1, 2, -1)` of order 6 for the
+    /// right-hand side that makes the solution all ones, then finding that the
+    /// indefinite `tridiag(-1, 1, -1)` fails at its second row:
+    ///
+    /// ```
+    /// use stitch::linalg::{LinalgError, SymBanded};
+    ///
+    /// let n = 6;
+    /// let mut a = SymBanded::new(n, 1); // half-bandwidth 1: tridiagonal
+    /// for i in 0..n {
+    ///     a.add(i, i, 2.0);
+    ///     if i > 0 {
+    ///         a.add(i, i - 1, -1.0); // lower band only: A[i, i-1] = A[i-1, i]
+    ///     }
+    /// }
+    /// let mut b = vec![0.0; n];
+    /// a.mul_vec(&vec![1.0; n], &mut b); // b = A 1 = (1, 0, 0, 0, 0, 1)
+    /// assert_eq!(b, [1.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
+    ///
+    /// a.factor()?; // A = L L^T in place
+    /// a.solve_in_place(&mut b); // b becomes x
+    /// for x in &b {
+    ///     assert!((x - 1.0).abs() < 1e-14);
+    /// }
+    ///
+    /// let mut indefinite = SymBanded::new(3, 1);
+    /// for i in 0..3 {
+    ///     indefinite.add(i, i, 1.0);
+    ///     if i > 0 {
+    ///         indefinite.add(i, i - 1, -1.0);
+    ///     }
+    /// }
+    /// // Second pivot: 1 - (-1)^2 / 1 = 0.
+    /// assert!(matches!(
+    ///     indefinite.factor(),
+    ///     Err(LinalgError::NonPositivePivot { row: 1, .. })
+    /// ));
+    /// # Ok::<(), LinalgError>(())
+    /// ```
     pub fn factor(&mut self) -> Result<()> {
         // The step matrix has half-bandwidth FAST_BANDWIDTH: a kernel with
         // compile-time loop bounds is about twice as fast as the general one.
