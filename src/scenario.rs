@@ -183,8 +183,8 @@ pub struct Ramp {
     pub height_rate: f64,
     /// `dV^/dt`.
     pub belt_rate: f64,
-    /// `d gamma^/dt`: surface tension switched on gradually (model.md §5), e.g. from
-    /// a checkpointed Pi3 = 0 coil; stops at `gamma_max`.
+    /// `d gamma^/dt`: surface tension switched on gradually (docs/model.md, Start
+    /// and ramps), e.g. from a checkpointed Pi3 = 0 coil; stops at `gamma_max`.
     pub gamma_rate: f64,
     /// Largest surface tension `gamma^` the ramp reaches.
     pub gamma_max: f64,

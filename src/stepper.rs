@@ -1,4 +1,5 @@
-//! Linearised implicit Euler step (model.md §6), the paper's "semi-implicit" scheme:
+//! Linearised implicit Euler step (docs/model.md, Time step; seed eq. (19)–(22)), the
+//! paper's "semi-implicit" scheme:
 //!
 //! ```text
 //! (M/h + H(r^n) + h K_gamma) q^{n+1} = (M/h) q^n + F_ext(r^n)
@@ -21,10 +22,13 @@ use crate::thread::{DofMap, Geometry, Thread};
 /// Prescribed values of some unknowns for one step (indices from [`DofMap`]).
 #[derive(Clone, Debug, Default)]
 pub struct Constraints {
+    /// `(unknown, value)` pairs: the row of each unknown is replaced by `q_p = value`
+    /// ([`SymBanded::prescribe`]). An unknown listed twice takes its last value.
     pub fixed: Vec<(usize, f64)>,
 }
 
 impl Constraints {
+    /// Remove every prescription (keeping the allocation).
     pub fn clear(&mut self) {
         self.fixed.clear();
     }
@@ -40,8 +44,19 @@ impl Constraints {
     }
 }
 
-/// What one linear solve did, with the terms of the energy balance
-/// `h F.u^{n+1} = dKE + 2 h D(q^{n+1}) + (1/2) |u^{n+1} - u^n|_M^2`.
+/// What one linear solve did, with the terms of its energy balance. The dot product
+/// of the step `(M/h + H + h K_gamma) q^{n+1} = (M/h) q^n + F` with `h q^{n+1}` over
+/// the free unknowns (prescribed unknowns doing no work) is
+///
+/// ```text
+/// h F.u^{n+1} = dKE + 2 h D(q^{n+1}) + (1/2) |u^{n+1} - u^n|_M^2
+///               + h^2 q^{n+1}.K_gamma q^{n+1}
+/// ```
+///
+/// with `D(q) = (1/2) q.H q` and `dKE = KE(u^{n+1}) - KE(u^n)`. The report holds
+/// every term but the last, the work of the implicit capillary stiffness, which is
+/// zero without surface tension (docs/model.md, Time step; `tests/exact.rs` checks
+/// the balance without surface tension).
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct SolveReport {
     /// Time step used.
@@ -52,8 +67,9 @@ pub struct SolveReport {
     pub dissipation: ModeSplit,
     /// Power of the external forces on the free unknowns, `F_ext . u^{n+1}`.
     pub external_power: f64,
-    /// Kinetic energy before and after (free vertices).
+    /// Kinetic energy `(1/2) |u^n|_M^2` before the step (free vertices).
     pub kinetic_before: f64,
+    /// Kinetic energy `(1/2) |u^{n+1}|_M^2` after the step (free vertices).
     pub kinetic_after: f64,
     /// `(1/2) |u^{n+1} - u^n|_M^2`, the numerical damping of implicit Euler.
     pub numerical_damping: f64,
@@ -80,6 +96,8 @@ pub struct Stepper {
     /// (sorted) unknowns it prescribed.
     factor_valid: bool,
     factor_ps: Vec<usize>,
+    /// The geometry of the thread at the last assembly, the frozen configuration
+    /// `r^n` of the step.
     pub geom: Geometry,
 }
 
@@ -105,6 +123,7 @@ impl Default for Stepper {
 }
 
 impl Stepper {
+    /// Empty buffers, sized at the first solve.
     pub fn new() -> Self {
         Self::default()
     }

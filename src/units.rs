@@ -1,4 +1,5 @@
-//! Units and dimensionless groups (model.md §1).
+//! Units and dimensionless groups (docs/model.md, Units and groups; seed eq. (1),
+//! (2)).
 //!
 //! Simulations run with `rho = mu = g = 1`. Scales: `L* = (nu^2/g)^(1/3)`,
 //! `T* = (nu/g^2)^(1/3)`, `U* = (nu g)^(1/3)`. Groups:
@@ -30,8 +31,11 @@ pub struct Physical {
 /// Length, time and velocity scales.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Scales {
+    /// `L* = (nu^2 / g)^(1/3)` (m).
     pub length: f64,
+    /// `T* = (nu / g^2)^(1/3)` (s).
     pub time: f64,
+    /// `U* = L* / T* = (nu g)^(1/3)` (m/s).
     pub velocity: f64,
 }
 
@@ -49,8 +53,11 @@ pub struct Dimensionless {
 /// The three groups.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Groups {
+    /// `Pi1 = (nu^5 / (g Q^3))^(1/5)`: viscosity against gravity at the flow rate.
     pub pi1: f64,
+    /// `Pi2 = (nu Q / (g d^4))^(1/4)`: the nozzle's size.
     pub pi2: f64,
+    /// `Pi3 = gamma d^2 / (rho nu Q)`: surface tension.
     pub pi3: f64,
 }
 
@@ -194,7 +201,8 @@ mod tests {
         assert!((g.pi1 - 609.0).abs() < 2.0, "Pi1 = {}", g.pi1);
         assert!((g.pi2 - 0.370).abs() < 0.002, "Pi2 = {}", g.pi2);
         assert!((g.pi3 - 1.83).abs() < 0.01, "Pi3 = {}", g.pi3);
-        // model.md quotes 8.34e-4 from the rounded d^ and Q^; unrounded gives 8.29e-4.
+        // 8.34e-4 = Q^ / (pi d^2 / 4) with the rounded d^ = 0.187 and Q^ = 22.9e-6 of
+        // docs/model.md, Units and groups; the unrounded groups give 8.29e-4.
         assert!((d.u0() / 8.34e-4 - 1.0).abs() < 0.01, "U0 = {}", d.u0());
         // The groups agree whichever way they are computed, and invert.
         let g2 = d.groups();

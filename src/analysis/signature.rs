@@ -18,15 +18,25 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Label {
+    /// Coiling carried along by the belt: x and y at `Omega^_c`, in quadrature.
     TranslatedCoiling,
+    /// Side-to-side meanders: y at `omega_0`, x at `2 omega_0`.
     Meanders,
+    /// Loops alternating side to side: x at `2/3`, y at `1/3` and `1` (in `omega_0`).
     AlternatingLoops,
+    /// Coiling with a period-doubling: x and y at `omega_0` and `omega_0 / 2`.
     DoubleCoiling,
+    /// Meanders with a period-doubling: y at `omega_0`, x at `omega_0 / 2`.
     DoubleMeanders,
+    /// Coils stretched along the belt: x and y at `omega_0 / 2`.
     StretchedCoiling,
+    /// The W pattern: x at `omega_0 / 2`, y at `omega_0`.
     WPattern,
+    /// The contact point at rest (a steady catenary, possibly dragged by the belt).
     Catenary,
+    /// Many comparable incommensurate peaks on both axes.
     Disorder,
+    /// None of the above.
     Unclassified,
 }
 
@@ -247,7 +257,8 @@ pub const SIGNATURES: &[Signature] = &[
     },
 ];
 
-/// Global thresholds of the classifier (all documented in the README, "Pattern analysis").
+/// Global thresholds of the classifier (all documented in docs/guide/analysis.md,
+/// Classifier).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Rules {
     /// Relative frequency tolerance when looking for an expected peak at `ratio * omega_0`
@@ -267,12 +278,12 @@ pub struct Rules {
     /// Catenary: the contact point is at rest when the standard deviation of both x and y
     /// over the window is below this (record length units).
     pub rest_amplitude: f64,
-    /// Catenary dragged by the belt: the transverse motion at rest (standard
-    /// deviation of y below `rest_amplitude`) and the longitudinal one below this
-    /// (record length units; default 5e-3, one nominal edge length at the belt). A
-    /// dragged thread's contact point ripples along the belt at the emission
-    /// frequency by up to ~3e-3 (a numerical artefact that shrinks with the
-    /// emission length, README "Results"), not a pattern; in-plane folding moves it
+    /// Catenary dragged by the belt: the transverse motion at rest (standard deviation
+    /// of y below `rest_amplitude`) and the longitudinal one below this (record length
+    /// units; default 5e-3, one nominal edge length at the belt). A dragged thread's
+    /// contact point ripples along the belt at the emission frequency by up to ~3e-3 (a
+    /// numerical artefact that shrinks with the emission length: docs/limitations.md,
+    /// Emission ripple of a dragged thread), not a pattern; in-plane folding moves it
     /// by ~5e-2.
     pub planar_rest_amplitude: f64,
 }

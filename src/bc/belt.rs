@@ -1,4 +1,5 @@
-//! The belt (model.md §8): the plane `z = 0` moving at `(V, 0, 0)`.
+//! The belt (docs/model.md, Belt; seed Section II.E): the plane `z = 0` moving at
+//! `(V, 0, 0)`.
 //!
 //! Fluid that touches it sticks: a landed vertex is prescribed to move with the belt,
 //! and an edge whose two ends have landed keeps zero spin. Landed vertices far
@@ -25,6 +26,8 @@ pub struct Belt {
 }
 
 impl Belt {
+    /// A belt moving at `speed` along `+x`, keeping 4 landed vertices, nothing
+    /// deposited yet.
     pub fn new(speed: f64) -> Self {
         Belt {
             speed,

@@ -27,6 +27,8 @@ pub struct TakeUp {
 }
 
 impl TakeUp {
+    /// A take-up plane at height `z` drawing the thread down at `speed`, merging
+    /// outflow edges shorter than 0.3 of the edge above.
     pub fn new(z: f64, speed: f64) -> Self {
         TakeUp {
             z,

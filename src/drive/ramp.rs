@@ -1,8 +1,8 @@
-//! Height ramps at V = 0 (issue 3): settle steady coiling at `from`, move the nozzle
-//! slowly up to `to` and back down, and measure the coil (frequency, radius, thread
-//! radius at the contact) every `spacing` in `H^`, each time over the last
-//! `periods` turns of the contact point. Hysteresis and jumps between branches then
-//! show as differences between the `up` and `down` rows.
+//! Height ramps at V = 0 (docs/guide/scenarios.md, `stitch coil`): settle steady
+//! coiling at `from`, move the nozzle slowly up to `to` and back down, and measure the
+//! coil (frequency, radius, thread radius at the contact) every `spacing` in `H^`, each
+//! time over the last `periods` turns of the contact point. Hysteresis and jumps
+//! between branches then show as differences between the `up` and `down` rows.
 
 use super::progress::ProgressSink;
 use super::runner::sample;
@@ -17,7 +17,10 @@ use std::f64::consts::PI;
 /// Parameters of a ramp.
 #[derive(Clone, Debug, Serialize)]
 pub struct CoilRamp {
+    /// Lower end of the ramp in `H^`: where the coil settles, and where the down ramp
+    /// ends.
     pub from: f64,
+    /// Upper end of the ramp in `H^`, where the up ramp turns back.
     pub to: f64,
     /// `|dH^/dt|`.
     pub rate: f64,
@@ -27,12 +30,15 @@ pub struct CoilRamp {
     pub spacing: f64,
     /// Turns per measurement window.
     pub periods: f64,
-    /// Surface tension switched on while settling: `(start time, d gamma/dt, gamma)`
-    /// (a vertical start with surface tension fails; see the README).
+    /// Surface tension switched on while settling: `(start time, d gamma/dt, final
+    /// gamma)`, stepped by [`step_gamma`] (a vertical start with surface tension fails:
+    /// docs/limitations.md, Surface tension from the vertical start).
     pub settle_gamma: Option<(f64, f64, f64)>,
 }
 
 impl CoilRamp {
+    /// Check that every length, rate and time is positive and `to > from`; the error
+    /// names the field.
     pub fn validate(&self) -> Result<()> {
         for (f, v) in [
             ("from", self.from),
@@ -62,25 +68,39 @@ impl CoilRamp {
 /// One measurement along the ramp.
 #[derive(Clone, Debug, Serialize)]
 pub struct CoilPoint {
+    /// Height of the nozzle `H^` when measured.
     pub h: f64,
+    /// Coiling frequency `Omega` over the window (rad per unit time).
     pub omega: f64,
+    /// Mean coil radius `R` over the window.
     pub radius: f64,
+    /// Mean thread radius at the contact point over the window, `a_1`.
     pub a1: f64,
+    /// Relative standard deviation of the coil radius over the window (at most
+    /// [`MAX_SCATTER`]).
     pub radius_scatter: f64,
+    /// `"up"` or `"down"`: the direction of the ramp.
     pub direction: &'static str,
+    /// Time at the end of the window.
     pub time: f64,
 }
 
 /// The whole ramp's record.
 #[derive(Debug, Default)]
 pub struct RampResult {
+    /// The measurements, up ramp then down ramp (windows that do not circle are left
+    /// out).
     pub points: Vec<CoilPoint>,
+    /// The contact point after every step, settling included.
     pub record: ContactRecord,
     /// Thread radius at the contact point, per record sample.
     pub a1: Vec<f64>,
+    /// Steps taken, settling included.
     pub steps: u64,
     /// Whether the coil was steady (1% over 5 turns) when the ramp started.
     pub settled_steady: bool,
+    /// Why the ramp stopped early (the error chain of the failed step), if it did;
+    /// the record and points so far are kept.
     pub failure: Option<String>,
 }
 

@@ -21,16 +21,28 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// Counters of a run.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct RunStats {
+    /// Steps of length `numerics.h` taken by this run (not those of the checkpoint
+    /// it continues).
     pub steps: u64,
+    /// Sub-steps (more than `steps` when steps were halved).
     pub substeps: u64,
+    /// Solves discarded by the belt's roll-back.
     pub rollbacks: u64,
+    /// Vertices captured by the belt.
     pub captures: u64,
+    /// Edges split by refinement.
     pub splits: u64,
+    /// Vertices emitted at the nozzle.
     pub emissions: u64,
+    /// Landed vertices dropped by truncation.
     pub dropped: u64,
+    /// Mean number of vertices over the steps.
     pub mean_vertices: f64,
+    /// Largest number of vertices at the end of a step.
     pub max_vertices: usize,
+    /// Wall-clock time of the run (s).
     pub wall_seconds: f64,
+    /// Wall-clock time per step (µs).
     pub us_per_step: f64,
     /// Fluid emitted minus fluid in the thread and on the belt (relative to emitted).
     pub mass_defect: f64,
@@ -40,8 +52,11 @@ pub struct RunStats {
 
 /// The result of [`run`].
 pub struct RunResult {
+    /// The simulation at the end (or at the last good step of a failed run).
     pub sim: Simulation,
+    /// The contact record, with the samples given in [`RunOptions::record`] first.
     pub record: ContactRecord,
+    /// The run's counters.
     pub stats: RunStats,
 }
 
@@ -275,9 +290,11 @@ pub struct RunSummary<'a> {
     pub provenance: Provenance<'a, Scenario>,
     /// The fluid's dimensionless groups.
     pub groups: Groups,
-    /// Time, height and belt speed at the end (rounded by [`round_param`]).
+    /// Time at the end (rounded by [`round_param`]).
     pub final_time: f64,
+    /// Height of the nozzle at the end (rounded).
     pub final_height: f64,
+    /// Belt speed at the end (rounded).
     pub final_belt_speed: f64,
     /// Vertices at the end.
     pub vertices: usize,

@@ -84,8 +84,9 @@ pub struct Summary<'a> {
     pub steps: u64,
     /// Whether the coil was steady when the ramp started.
     pub settled_steady: bool,
-    /// Wall time and its rate.
+    /// Wall-clock time of the ramp (s).
     pub wall_seconds: f64,
+    /// Wall-clock time per step (µs).
     pub us_per_step: f64,
     /// A failed step's message.
     pub failure: Option<String>,

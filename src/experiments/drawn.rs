@@ -1,4 +1,4 @@
-//! The exactly solvable drawn thread (docs/model.md §12 Drawn thread).
+//! The exactly solvable drawn thread (docs/model.md, Drawn thread).
 //!
 //! Inertia off, gravity on, no surface tension; the nozzle emits at `U0` and a
 //! take-up plane at depth `H` draws the thread at `U_H = U0 (1 + H/L)^2`, with
@@ -24,17 +24,19 @@ use serde::Serialize;
 /// Parameters of the drawn-thread run.
 #[derive(Clone, Debug, Serialize)]
 pub struct DrawnConfig {
-    /// Ejection speed `U0`.
+    /// Ejection speed `U0` (default 1).
     pub u0: f64,
-    /// Depth of the take-up plane in units of `L`.
+    /// Depth of the take-up plane in units of `L` (default 2).
     pub height_over_l: f64,
-    /// Target number of vertices in the steady thread (sets the emission length).
+    /// Target number of vertices in the steady thread (sets the emission length;
+    /// default 100).
     pub vertices: usize,
-    /// Nozzle diameter in units of `L` (no effect on the exact solution).
+    /// Nozzle diameter in units of `L` (no effect on the exact solution; default
+    /// 0.05).
     pub diameter_over_l: f64,
-    /// Time step in units of the emission period `l_e / U0`.
+    /// Time step in units of the emission period `l_e / U0` (default 0.05).
     pub h_over_emission_period: f64,
-    /// Duration in transit times.
+    /// Duration in transit times (default 6).
     pub transits: f64,
 }
 
@@ -54,12 +56,20 @@ impl Default for DrawnConfig {
 /// Result of the drawn-thread run: the final profile and its error.
 #[derive(Clone, Debug, Serialize)]
 pub struct DrawnResult {
+    /// Ejection speed `U0`.
     pub u0: f64,
+    /// The drawing length `L = sqrt(6 nu U0 / g)`.
     pub length_l: f64,
+    /// Depth `H` of the take-up plane below the exit.
     pub height: f64,
+    /// Emission length `l_e = H / (1.45 vertices)` (emitted edges live between
+    /// `l_e` and `2 l_e`, about `1.45 l_e` on average).
     pub emission_length: f64,
+    /// Time step.
     pub h: f64,
+    /// Vertices at the end.
     pub vertices: usize,
+    /// Steps taken.
     pub steps: u64,
     /// Largest relative error of the vertex speeds over the last transit time, each
     /// sample comparing the velocities of a solve with the exact speed at the
@@ -77,13 +87,17 @@ pub struct DrawnResult {
     pub mean_profile_error: f64,
     /// Mass balance: emitted - (in thread + taken up - initial), relative to emitted.
     pub mass_defect: f64,
-    /// Depth below the nozzle of each free vertex, with simulated and exact speed.
+    /// Depth below the nozzle of each free vertex at the end.
     pub z: Vec<f64>,
+    /// Simulated downward speed `-u_z` of each of those vertices.
     pub u_sim: Vec<f64>,
+    /// Exact speed `U(z) = U0 (1 + z/L)^2` at each of those depths.
     pub u_exact: Vec<f64>,
 }
 
 impl DrawnConfig {
+    /// Check the parameters (positive, `vertices` in 8..=1000000); the error names
+    /// the field.
     pub fn validate(&self) -> Result<()> {
         let pos = crate::error::require_positive;
         pos("u0", self.u0)?;
@@ -282,21 +296,31 @@ pub struct Summary<'a> {
     /// Version, command and configuration.
     #[serde(flatten)]
     pub provenance: crate::io::Provenance<'a, DrawnConfig>,
-    /// `U0`, `L`, the plane's depth, the emission length and the time step.
+    /// Ejection speed `U0`.
     pub u0: f64,
+    /// The drawing length `L`.
     pub length_l: f64,
+    /// Depth of the take-up plane.
     pub height: f64,
+    /// Emission length.
     pub emission_length: f64,
+    /// Time step.
     pub h: f64,
-    /// Errors of the speed profile (see [`DrawnResult`]) and the mass balance.
+    /// [`DrawnResult::max_rel_error`].
     pub max_rel_error: f64,
+    /// [`DrawnResult::mean_max_rel_error`].
     pub mean_max_rel_error: f64,
+    /// [`DrawnResult::rms_rel_error`].
     pub rms_rel_error: f64,
+    /// [`DrawnResult::mean_profile_error`].
     pub mean_profile_error: f64,
+    /// [`DrawnResult::mass_defect`].
     pub mass_defect: f64,
-    /// Vertices, steps and the wall time of the run.
+    /// Vertices at the end.
     pub vertices: usize,
+    /// Steps taken.
     pub steps: u64,
+    /// Wall-clock time of the run (s).
     pub wall_seconds: f64,
 }
 

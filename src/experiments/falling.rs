@@ -21,10 +21,15 @@ use crate::units::{Dimensionless, Physical};
 /// The benchmark scene.
 #[derive(Debug)]
 pub struct FallingThread {
+    /// The physical terms: Morris et al.'s silicone oil (surface tension on).
     pub model: Model,
+    /// The emitting nozzle at the thread's upper end.
     pub nozzle: Nozzle,
+    /// The hanging thread.
     pub thread: Thread,
+    /// The stepper and its buffers.
     pub stepper: Stepper,
+    /// Time step.
     pub h: f64,
     step: u64,
     cons: Constraints,
@@ -133,16 +138,21 @@ pub struct BenchReport {
     /// The machine: CPU model (`/proc/cpuinfo`, "unknown" elsewhere) and the number
     /// of logical CPUs.
     pub cpu: String,
+    /// Logical CPUs of the machine.
     pub logical_cpus: usize,
-    /// Timed steps and their length.
+    /// Timed steps.
     pub steps: usize,
+    /// Their length.
     pub h: f64,
-    /// Vertices over the timed steps (at the start of each): mean, min, max.
+    /// Mean number of vertices over the timed steps (at the start of each).
     pub vertices_mean: f64,
+    /// Fewest vertices at the start of a timed step.
     pub vertices_min: usize,
+    /// Most vertices at the start of a timed step.
     pub vertices_max: usize,
-    /// Wall time per step, and per step and (mean) vertex.
+    /// Wall time per step (µs).
     pub us_per_step: f64,
+    /// Wall time per step and (mean) vertex (ns).
     pub ns_per_vertex_step: f64,
     /// Time on the CPU per step over the timed loop (Linux
     /// `/proc/thread-self/schedstat`; for the hanging scene it includes the copy
@@ -150,6 +160,8 @@ pub struct BenchReport {
     /// time the thread spent waiting for a CPU: well above 0 on a busy machine,
     /// whose wall times then overstate the cost. `null` where not available.
     pub cpu_us_per_step: Option<f64>,
+    /// The fraction of the loop's wall time spent waiting for a CPU (see
+    /// `cpu_us_per_step`).
     pub runqueue_wait_fraction: Option<f64>,
 }
 

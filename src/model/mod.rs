@@ -1,4 +1,5 @@
-//! The physical terms of the discrete viscous thread (model.md §3–5).
+//! The physical terms of the discrete viscous thread (docs/model.md, Strain rates,
+//! Dissipation and twist variants, External forces).
 //!
 //! Viscous terms derive from the Rayleigh dissipation potential `D(q) = q^T H q / 2`
 //! (quadratic in the generalised velocity at fixed geometry): each writes its part of
@@ -44,8 +45,8 @@ pub struct Model {
     /// Gravity vector `g` (default `(0, 0, -1)`).
     pub gravity: Vec3,
     /// Twisting modulus as a fraction of the physical `2 mu I` (1 = physical; the
-    /// twist-compliant model of the paper uses 0, regularised here by a small
-    /// positive factor, 1e-3 by default, see model.md §4).
+    /// twist-compliant model of the paper uses 0, regularised here by a small positive
+    /// factor, 1e-3 by default, see docs/model.md, Dissipation and twist variants).
     pub twist_factor: f64,
     /// Spin regulariser `eps` (see [`bend_twist`]): ties neighbouring spins without
     /// touching the centre-line; used with `twist_factor = 0`.

@@ -1,4 +1,5 @@
-//! The sewing machine: nozzle, thread and belt advanced together (model.md §6–9).
+//! The sewing machine: nozzle, thread and belt advanced together (docs/model.md,
+//! Time step, Nozzle, Belt and Adaptive refinement).
 //!
 //! One step of length `h` ([`Simulation::step`]), each stage a method of its own:
 //! 1. *prediction* (`predict_landing`): the lowest free vertex whose velocity at the

@@ -1,7 +1,8 @@
-//! The paper's start (model.md §10): a vertical thread of uniform radius (the
-//! nozzle's) in equal segments from the nozzle down to the belt, its lower end clamped
-//! to the belt, with a tiny seeded lateral perturbation of the free vertices (a
-//! perfectly straight thread is a symmetric state that never buckles).
+//! The paper's start (docs/model.md, Start and ramps; seed Section III): a vertical
+//! thread of uniform radius (the nozzle's) in equal segments from the nozzle down to
+//! the belt, its lower end clamped to the belt, with a tiny seeded lateral perturbation
+//! of the free vertices (a perfectly straight thread is a symmetric state that never
+//! buckles).
 
 use super::{Numerics, Simulation};
 use crate::bc::{Belt, Nozzle};

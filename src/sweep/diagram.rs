@@ -14,14 +14,19 @@ use std::path::Path;
 /// A run of consecutive windows of one job with the same label.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Region {
+    /// The job's index.
     pub job: usize,
+    /// The control the job varies (`h` or `v`).
     pub vary: Vary,
     /// The fixed control's value.
     pub at: f64,
+    /// The label of every window of the region.
     pub label: Label,
-    /// The varied control at the first and last window (window means).
+    /// The varied control at the first window (window mean).
     pub from: f64,
+    /// The varied control at the last window (window mean).
     pub to: f64,
+    /// Number of windows.
     pub windows: usize,
 }
 
@@ -86,10 +91,15 @@ pub fn write_regions(path: &Path, regions: &[Region]) -> Result<()> {
 /// One example window of a pattern.
 #[derive(Clone, Debug, Serialize)]
 pub struct Example {
+    /// The pattern.
     pub label: Label,
+    /// `H^` of the window (its mean).
     pub h: f64,
+    /// `V^` of the window (its mean).
     pub v: f64,
+    /// The job it comes from.
     pub job: usize,
+    /// Start time of the window in the job's record.
     pub t_start: f64,
     /// Windows in the region it was taken from.
     pub region_windows: usize,
@@ -135,8 +145,11 @@ pub fn examples(rows: &[PatternRow], regions: &[Region]) -> Vec<Example> {
 /// to 1e-3).
 #[derive(Clone, Debug, Serialize)]
 pub struct Agreement {
+    /// Windows present in both sweeps.
     pub compared: usize,
+    /// Of those, windows with the same label.
     pub same: usize,
+    /// `same / compared` (0 when nothing compares).
     pub fraction: f64,
     /// Windows of each label in the first sweep and how many the second labels alike.
     pub per_label: BTreeMap<String, (usize, usize)>,

@@ -42,21 +42,29 @@ pub enum Status {
 /// `result.json` of a job.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct JobResult {
+    /// The job: its number, the control it varies and the fixed one.
     pub job: Job,
+    /// Where the job stands: finished, failed or interrupted.
     pub status: Status,
     /// The failing step's message (status `failed`).
     pub failure: Option<String>,
-    /// Steps, wall time and mean vertex count of the ramp phase (this invocation).
+    /// Steps of the ramp phase (this invocation).
     pub ramp_steps: u64,
+    /// Wall-clock time of the ramp phase (this invocation, s).
     pub ramp_wall_seconds: f64,
+    /// Wall-clock time of the settling phase (this invocation, s).
     pub settle_wall_seconds: f64,
+    /// Mean vertex count of the ramp phase (this invocation).
     pub mean_vertices: f64,
     /// Whether a phase was resumed from a checkpoint.
     pub resumed: bool,
-    /// `(H^, V^)` reached.
+    /// `H^` reached.
     pub end_h: f64,
+    /// `V^` reached.
     pub end_v: f64,
+    /// Analysis windows of the ramp's record.
     pub windows: usize,
+    /// Windows per label.
     pub label_counts: BTreeMap<String, usize>,
 }
 

@@ -1,6 +1,6 @@
-//! Sweeps of the `(H^, V^)` plane (issue 5): independent slow ramps run in
-//! parallel, each in its own resumable directory, merged into one table of
-//! labelled windows (`patterns.csv`).
+//! Sweeps of the `(H^, V^)` plane (docs/guide/sweeps.md): independent slow ramps run in
+//! parallel, each in its own resumable directory, merged into one table of labelled
+//! windows (`patterns.csv`).
 //!
 //! ```text
 //! OUT/sweep.json      the sweep (a different sweep in OUT is an error)
@@ -39,6 +39,7 @@ pub struct JobEntry {
     /// Job directory (relative to the summary's directory for a sweep, as given to
     /// `merge` for a merged one).
     pub dir: PathBuf,
+    /// The job's result (flattened into the entry).
     #[serde(flatten)]
     pub result: JobResult,
 }
@@ -46,9 +47,13 @@ pub struct JobEntry {
 /// `summary.json` of a sweep, a shard or a merge.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SweepSummary {
+    /// Version of `stitch` that wrote the file.
     pub stitch_version: String,
+    /// The command that wrote it: `"sweep"` or `"merge"`.
     pub command: String,
+    /// The sweep's configuration.
     pub config: SweepConfig,
+    /// The shard run here (`--shard K/N`), if any.
     pub shard: Option<Shard>,
     /// Number of jobs in the whole sweep.
     pub total_jobs: usize,
@@ -56,8 +61,12 @@ pub struct SweepSummary {
     pub jobs: Vec<JobEntry>,
     /// Jobs of the sweep (or shard) not finished here.
     pub missing: Vec<usize>,
+    /// Wall-clock time of this invocation of `sweep` (s; not of earlier ones it
+    /// resumed), or the sum over the merged directories for `merge`.
     pub wall_seconds: f64,
+    /// Ramp steps summed over the jobs present.
     pub steps: u64,
+    /// Windows per label over every job.
     pub label_counts: BTreeMap<String, usize>,
 }
 
@@ -168,6 +177,7 @@ fn check_same_sweep(out: &Path, cfg: &SweepConfig) -> Result<()> {
 pub struct DirLock(PathBuf);
 
 impl DirLock {
+    /// Take the lock of `out` (released when the value is dropped).
     pub fn acquire(out: &Path) -> Result<DirLock> {
         let path = out.join("sweep.lock");
         let host = std::fs::read_to_string("/proc/sys/kernel/hostname")

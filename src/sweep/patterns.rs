@@ -20,16 +20,23 @@ pub const HEADER: &str = "h,v,label,omega_x1,omega_y1,omega_c,job,t_start,score"
 /// One analysis window.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PatternRow {
+    /// `H^` (window mean, rounded as a parameter).
     pub h: f64,
+    /// `V^` (window mean, rounded as a parameter).
     pub v: f64,
+    /// The window's label.
     pub label: Label,
     /// Frequency of the largest x peak.
     pub omega_x1: Option<f64>,
     /// Frequency of the largest y peak.
     pub omega_y1: Option<f64>,
+    /// The `Omega^_c` candidate that gave the label (none when unknown).
     pub omega_c: Option<f64>,
+    /// The job's number.
     pub job: usize,
+    /// Start time of the window in the job's record.
     pub t_start: f64,
+    /// Score of the matching signature (smaller is closer; none without a match).
     pub score: Option<f64>,
 }
 

@@ -18,8 +18,9 @@ use std::path::{Path, PathBuf};
 pub struct Failure {
     /// Job number.
     pub job: usize,
-    /// `(H^, V^)` reached.
+    /// `H^` reached.
     pub h: f64,
+    /// `V^` reached.
     pub v: f64,
     /// The failing step's message.
     pub failure: String,
@@ -41,9 +42,11 @@ pub struct DiagramSummary {
     pub compare: Option<PathBuf>,
     /// The sweep's name.
     pub sweep: String,
-    /// Windows, jobs present and jobs missing.
+    /// Windows of every job present.
     pub windows: usize,
+    /// Jobs present.
     pub jobs: usize,
+    /// Jobs of the sweep missing from the directory.
     pub missing_jobs: Vec<usize>,
     /// One example per pattern.
     pub examples: Vec<Example>,
@@ -53,8 +56,9 @@ pub struct DiagramSummary {
     pub regions: Vec<Region>,
     /// Agreement with the sweep given to compare with.
     pub agreement: Option<Agreement>,
-    /// Wall time of the sweep (sum over shards for a merge) and ramp steps per second.
+    /// Wall time of the sweep (sum over shards for a merge, s).
     pub wall_seconds: f64,
+    /// Ramp steps per second of wall time.
     pub steps_per_second: f64,
 }
 

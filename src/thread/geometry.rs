@@ -1,4 +1,5 @@
-//! Geometry derived from the state at fixed configuration (model.md §2).
+//! Geometry derived from the state at fixed configuration (docs/model.md, Unknowns
+//! and geometry; seed eq. (10), (17)).
 //!
 //! Per edge `j`: `e^j = r_{j+1} - r_j`, `l^j = |e^j|`, `t^j = e^j / l^j`,
 //! `A^j = V^j / l^j`, `I^j = (A^j)^2 / (4 pi)`.
@@ -12,9 +13,13 @@ use std::f64::consts::PI;
 /// Geometric quantities of a configuration, recomputed once per step.
 #[derive(Clone, Debug, Default)]
 pub struct Geometry {
+    /// Edge lengths `l^j = |r_{j+1} - r_j|`.
     pub len: Vec<f64>,
+    /// Edge tangents `t^j = (r_{j+1} - r_j) / l^j`.
     pub tan: Vec<Vec3>,
+    /// Edge cross-section areas `A^j = V^j / l^j` (incompressibility, seed eq. (10)).
     pub area: Vec<f64>,
+    /// Edge moments of area `I^j = (A^j)^2 / (4 pi)` (circular cross-section).
     pub inertia: Vec<f64>,
     /// Voronoi length of each vertex (ends get half an edge).
     pub vor: Vec<f64>,

@@ -1,4 +1,4 @@
-//! State of a discrete viscous thread (model.md §2).
+//! State of a discrete viscous thread (docs/model.md, Unknowns and geometry).
 //!
 //! Vertices `r_0 .. r_{N-1}` with velocities `u_i`; edges `j = 0 .. N-2` joining
 //! `r_j` to `r_{j+1}`, each with a fluid volume `V^j` and a spin velocity `w^j`.
@@ -44,6 +44,7 @@ impl DofMap {
         Self::BLOCK * a + 3
     }
 
+    /// The ordering of the unknowns of a thread of `n_vertices` vertices.
     pub fn new(n_vertices: usize) -> Self {
         DofMap { n_vertices }
     }
