@@ -8,41 +8,53 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 pub struct Vec3(pub [f64; 3]);
 
 impl Vec3 {
+    /// The zero vector.
     pub const ZERO: Vec3 = Vec3([0.0; 3]);
+    /// `e_x`, the direction of the belt's motion.
     pub const EX: Vec3 = Vec3([1.0, 0.0, 0.0]);
+    /// `e_y`, transverse to the belt.
     pub const EY: Vec3 = Vec3([0.0, 1.0, 0.0]);
+    /// `e_z`, upwards (gravity is `-g e_z`).
     pub const EZ: Vec3 = Vec3([0.0, 0.0, 1.0]);
 
+    /// The vector `(x, y, z)`.
     #[inline]
     pub fn new(x: f64, y: f64, z: f64) -> Self {
         Vec3([x, y, z])
     }
+    /// First component.
     #[inline]
     pub fn x(self) -> f64 {
         self.0[0]
     }
+    /// Second component.
     #[inline]
     pub fn y(self) -> f64 {
         self.0[1]
     }
+    /// Third component (the height above the belt for a position).
     #[inline]
     pub fn z(self) -> f64 {
         self.0[2]
     }
+    /// Scalar product `a . b`.
     #[inline]
     pub fn dot(self, o: Vec3) -> f64 {
         self.0[0] * o.0[0] + self.0[1] * o.0[1] + self.0[2] * o.0[2]
     }
+    /// Vector product `a x b` (right-handed).
     #[inline]
     pub fn cross(self, o: Vec3) -> Vec3 {
         let [a, b, c] = self.0;
         let [d, e, f] = o.0;
         Vec3([b * f - c * e, c * d - a * f, a * e - b * d])
     }
+    /// Squared Euclidean norm `|a|^2`.
     #[inline]
     pub fn norm2(self) -> f64 {
         self.dot(self)
     }
+    /// Euclidean norm `|a|`.
     #[inline]
     pub fn norm(self) -> f64 {
         self.norm2().sqrt()
@@ -53,6 +65,7 @@ impl Vec3 {
         let n = self.norm();
         if n > 0.0 { self * (1.0 / n) } else { self }
     }
+    /// Whether every component is finite (neither NaN nor infinite).
     #[inline]
     pub fn is_finite(self) -> bool {
         self.0.iter().all(|v| v.is_finite())

@@ -111,6 +111,8 @@ pub struct Provenance<'a, C: Serialize> {
 }
 
 impl<'a, C: Serialize> Provenance<'a, C> {
+    /// The provenance of an output of `command` made from `config`, stamped with
+    /// this build's version.
     pub fn new(command: &'a str, config: &'a C) -> Self {
         Provenance {
             stitch_version: env!("CARGO_PKG_VERSION"),

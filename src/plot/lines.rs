@@ -11,8 +11,11 @@ use std::path::Path;
 pub struct Series<'a> {
     /// Legend text ([`super::text`] markup).
     pub label: &'a str,
+    /// Abscissae.
     pub x: &'a [f64],
+    /// Ordinates (as many as `x`).
     pub y: &'a [f64],
+    /// Line or point colour.
     pub color: RGBColor,
     /// Draw points instead of a line.
     pub points: bool,

@@ -29,10 +29,14 @@ use std::path::{Path, PathBuf};
 /// What [`write_viewer`] wrote.
 #[derive(Clone, Debug)]
 pub struct ViewReport {
+    /// The page written.
     pub path: PathBuf,
+    /// What was viewed: a run or a sweep job.
     pub kind: SourceKind,
-    /// Frames embedded, and found.
+    /// Frames (thread snapshots) embedded in the page.
     pub frames: usize,
+    /// Frames found in the directory (more than embedded when thinned to
+    /// [`ViewOptions::max_frames`]).
     pub frames_found: usize,
     /// Contact samples embedded.
     pub samples: usize,

@@ -95,6 +95,7 @@ impl Default for ViewOptions {
 /// Everything the page shows.
 #[derive(Clone, Debug)]
 pub struct ViewData {
+    /// What the directory holds: a run or a sweep job.
     pub kind: SourceKind,
     /// The directory, as given.
     pub source: String,
