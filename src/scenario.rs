@@ -5,7 +5,7 @@ use crate::adapt::RefineProfile;
 use crate::error::{
     Result, StitchError, require_non_negative as non_negative, require_positive as positive,
 };
-use crate::model::{CapillaryMode, Model};
+use crate::model::{CapillaryArea, CapillaryMode, Model};
 use crate::sim::start::{self, VerticalStart};
 use crate::sim::{Capture, Landing, Numerics, Simulation};
 use crate::units::{Dimensionless, Groups, Physical};
@@ -120,6 +120,10 @@ pub struct NumericsSpec {
     pub l_near: f64,
     /// Decay height of the nominal length near the belt.
     pub decay: f64,
+    /// Edges shorter than this fraction of their nominal length are merged with a
+    /// neighbour (default 0.25; 0 disables coarsening; must be below 1/2, the
+    /// shortest child of a split).
+    pub merge_fraction: f64,
     pub contact_height: f64,
     pub max_speed: f64,
     /// Seeded lateral nozzle jitter per step (keeps planar states from sticking).
@@ -127,6 +131,11 @@ pub struct NumericsSpec {
     pub seed: u64,
     pub twist: Twist,
     pub capillary: CapillaryMode,
+    /// Lateral area in the surface energy: `"frustums"` (default: the edges'
+    /// cylinders joined by conical transitions, which adds the axial curvature) or
+    /// `"cylinders"` (the paper's slender limit; from a vertical start it sheds
+    /// bulges from the nozzle region).
+    pub capillary_area: CapillaryArea,
 }
 
 impl Default for NumericsSpec {
@@ -143,12 +152,14 @@ impl Default for NumericsSpec {
             l_far: 0.0,
             l_near: n.refine.l_near,
             decay: n.refine.decay,
+            merge_fraction: n.refine.merge_fraction,
             contact_height: n.contact_height,
             max_speed: n.max_speed,
             jitter: n.jitter,
             seed: n.seed,
             twist: Twist::Physical,
             capillary: CapillaryMode::default(),
+            capillary_area: CapillaryArea::default(),
         }
     }
 }
@@ -281,6 +292,16 @@ impl Scenario {
         non_negative("numerics.l_far", n.l_far)?;
         positive("numerics.l_near", n.l_near)?;
         positive("numerics.decay", n.decay)?;
+        non_negative("numerics.merge_fraction", n.merge_fraction)?;
+        if n.merge_fraction >= 0.5 {
+            return Err(StitchError::invalid(
+                "numerics.merge_fraction",
+                format!(
+                    "must be below 0.5 (a split's children are half their parent), got {}",
+                    n.merge_fraction
+                ),
+            ));
+        }
         positive("numerics.contact_height", n.contact_height)?;
         positive("numerics.max_speed", n.max_speed)?;
         non_negative("numerics.jitter", n.jitter)?;
@@ -330,6 +351,7 @@ impl Scenario {
                 l_near: n.l_near,
                 decay: n.decay,
                 min_volume: 0.0,
+                merge_fraction: n.merge_fraction,
             },
             contact_height: n.contact_height,
             max_speed: n.max_speed,
@@ -349,6 +371,7 @@ impl Scenario {
         };
         Model {
             capillary: self.numerics.capillary,
+            capillary_area: self.numerics.capillary_area,
             ..base
         }
     }

@@ -266,6 +266,7 @@ impl Stepper {
             let LinalgError::NonPositivePivot { row, .. } = source;
             SolveError::Factor {
                 unknown: d.name(row),
+                near: th.edges_near(row),
                 source,
             }
         })?;

@@ -64,7 +64,7 @@ fn forbidden(line: &str) -> Option<&'static str> {
     let lower = line.to_lowercase();
     let section_sign = '\u{a7}';
     if let Some(i) = lower.find("model.md") {
-        let rest = lower[i + "model.md".len()..].trim_start();
+        let rest = lower[i + "model.md".len()..].trim_start_matches([' ', ',']);
         if rest.starts_with(section_sign) {
             return Some("a section number of model.md (cite the section by name)");
         }
@@ -100,6 +100,7 @@ fn the_detector_finds_each_forbidden_form_and_passes_citations_by_name() {
         format!("see docs/model.md {s}7 Nozzle"),
         format!("[model.md {s}12](model.md#12-drawn-thread)"),
         format!("(model.md{s}3)"),
+        format!("(docs/model.md, {s}9 Adaptive refinement)"),
         // Built from pieces, so that this file does not hold them itself.
         format!("//! Height ramps ({} 3): settle", "Issue"),
         format!("fixed in {} #12", "issue"),

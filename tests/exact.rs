@@ -64,15 +64,21 @@ fn trouton_stretching_of_a_hanging_thread() {
     }
 }
 
-/// Capillary contraction of a straight thread (no gravity, quasi-static): the
-/// surface tension `T = pi gamma a` of every edge cancels at interior vertices and
-/// pulls the free end up, so the thread shortens at the uniform Trouton rate
-/// `s = -T / (3 mu A) = -gamma / (3 mu a)`. MEASURED exact to rounding.
+/// Capillary contraction of a straight thread (no gravity, quasi-static): the surface
+/// tension `T = pi gamma a` of every edge cancels at interior vertices and pulls the
+/// free end up, so the thread shortens at the uniform Trouton rate
+/// `s = -T / (3 mu A) = -gamma / (3 mu a)`. The nozzle edge has the thread's area: a
+/// step of radius at the exit would add a conical transition to the surface
+/// (docs/model.md, External forces: Surface tension; frustums) and pull edge 1 harder.
+/// MEASURED exact to rounding.
 #[test]
 fn capillary_contraction_of_a_straight_thread() {
     for &(n, gamma, mu) in &[(30usize, 0.1, 1.0), (11, 0.02, 0.3)] {
-        let noz = clamp();
         let area = 0.01;
+        let noz = Nozzle {
+            diameter: 2.0 * (area / std::f64::consts::PI).sqrt(),
+            ..clamp()
+        };
         let mut th = noz.vertical_thread(1.0, n, area);
         let model = Model {
             mu,

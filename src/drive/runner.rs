@@ -32,6 +32,9 @@ pub struct RunStats {
     pub captures: u64,
     /// Edges split by refinement.
     pub splits: u64,
+    /// Vertices removed by coarsening.
+    #[serde(default)]
+    pub merges: u64,
     /// Vertices emitted at the nozzle.
     pub emissions: u64,
     /// Landed vertices dropped by truncation.
@@ -201,6 +204,7 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
                 stats.rollbacks += r.rollbacks as u64;
                 stats.captures += r.captures as u64;
                 stats.splits += r.splits as u64;
+                stats.merges += r.merges as u64;
                 stats.emissions += r.emissions as u64;
                 stats.dropped += r.dropped as u64;
                 nsum += r.vertices as f64;
