@@ -221,6 +221,34 @@ impl Simulation {
 
     /// Advance by one step of length `numerics.h` (the stages of the module doc;
     /// halved sub-steps when too many vertices land at once).
+    ///
+    /// The paper's vertical start at H^ = 0.5 over a still belt, 30 steps, then the
+    /// contact point and the fluid's balance:
+    ///
+    /// ```
+    /// use stitch::scenario::Scenario;
+    ///
+    /// // The default fluid (Pi1 = 610, Pi2 = 0.37, Pi3 = 0) and numerics (h = 0.1).
+    /// let mut sim = Scenario::from_toml("[setup]\nheight = 0.5\n", "doc")?.build()?;
+    /// let initial = sim.fluid_accounted();
+    /// for _ in 0..30 {
+    ///     let report = sim.step()?;
+    ///     assert!(report.vertices > 3 && report.time == sim.time);
+    /// }
+    /// assert!((sim.time - 3.0).abs() < 1e-12);
+    ///
+    /// // The contact point: where the thread, followed down from the nozzle, first
+    /// // reaches the height z_c (`numerics.contact_height`, 0.005) above the belt.
+    /// let c = sim.contact().expect("the vertical start stands on the belt");
+    /// assert!((c.point.z() - 0.005).abs() < 1e-12);
+    /// assert!(c.point.x().hypot(c.point.y()) < 0.01); // still below the nozzle
+    /// assert!(c.radius > 0.0);
+    ///
+    /// // Every drop of fluid emitted is in the thread or on the belt.
+    /// let emitted = sim.nozzle.emitted;
+    /// assert!(((sim.fluid_accounted() - initial - emitted) / emitted).abs() < 1e-12);
+    /// # Ok::<(), stitch::StitchError>(())
+    /// ```
     pub fn step(&mut self) -> Result<StepReport> {
         let mut rep = StepReport::default();
         self.thread.ensure_ids();
