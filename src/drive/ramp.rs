@@ -30,9 +30,10 @@ pub struct CoilRamp {
     pub spacing: f64,
     /// Turns per measurement window.
     pub periods: f64,
-    /// Surface tension switched on while settling: `(start time, d gamma/dt, final
-    /// gamma)`, stepped by [`step_gamma`] (a vertical start with surface tension fails:
-    /// docs/limitations.md, Surface tension from the vertical start).
+    /// Surface tension switched on while settling, the deferred start:
+    /// `(start time, d gamma/dt, final gamma)`, stepped by [`step_gamma`] (an option:
+    /// the vertical start works with surface tension, docs/model.md, Start and
+    /// ramps).
     pub settle_gamma: Option<(f64, f64, f64)>,
 }
 
