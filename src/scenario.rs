@@ -1,5 +1,6 @@
 //! Scenario files (TOML): fluid, set-up, numerics, outputs, ramps — validated with
-//! errors that name the offending field. See `examples/*.toml` and the README.
+//! errors that name the offending field. See `scenarios/*.toml` and
+//! docs/guide/scenarios.md.
 
 use crate::adapt::RefineProfile;
 use crate::error::{
@@ -16,8 +17,11 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FluidSpec {
+    /// `Pi1 = (nu^5 / (g Q^3))^(1/5)` (default 610, Morris et al.'s silicone oil).
     pub pi1: f64,
+    /// `Pi2 = (nu Q / (g d^4))^(1/4)` (default 0.37).
     pub pi2: f64,
+    /// `Pi3 = gamma d^2 / (rho nu Q)` (default 0: no surface tension).
     pub pi3: f64,
     /// Physical values in SI units (`nu, rho, gamma, diameter, flow_rate, g`).
     pub physical: Option<Physical>,
@@ -93,7 +97,9 @@ pub enum Twist {
     /// Physical twisting modulus `2 mu I`.
     #[default]
     Physical,
-    /// Twist-compliant (modulus 1e-3 of the physical one; see README limitations).
+    /// A weakly twisting thread: modulus 1e-3 of the physical one. Not the seed
+    /// paper's twist-free thread, [`Model::twist_compliant`] (modulus 0 and a spin
+    /// regulariser): docs/model.md, Dissipation and twist variants.
     Compliant,
 }
 
@@ -101,18 +107,24 @@ pub enum Twist {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct NumericsSpec {
+    /// Time step `h` (default 0.1).
     pub h: f64,
     /// Emission length `l_e` (converged default 0.0025: half the paper's 0.86/172).
     pub emission_length: f64,
     /// Inflow edge length after an emission, in units of `l_e` (see `Nozzle`).
     /// Default 3: the inflow edge then varies between 3 and 4 `l_e` (not 1 and 2),
     /// which removes a slow modulation of the lower coiling branch at H^ = 1.3
-    /// (radius scatter 5.5% -> 2.1% with 0.1.0's roll-back; 1.24% now) and shrinks the emission-frequency ripple of a
-    /// dragged thread's contact point by ~0.7x (`tests/coiling.rs`, README).
+    /// (radius scatter 5.5% -> 2.1% with 0.1.0's roll-back; 1.24% now) and shrinks
+    /// the emission-frequency ripple of a dragged thread's contact point by ~0.7x
+    /// (`tests/coiling.rs`; docs/limitations.md, Emission ripple of a dragged thread).
     pub top_fraction: f64,
+    /// Capture method (default `roll_back`).
     pub landing: Landing,
+    /// How roll-back constrains a captured vertex (default `exact`).
     pub capture: Capture,
+    /// Most vertices captured in one (sub)step before the step is halved (default 3).
     pub max_captures: usize,
+    /// Most successive halvings of one step (default 5).
     pub max_halvings: u32,
     /// Nominal edge length far from the belt (0: twice the emission length).
     pub l_far: f64,
@@ -124,12 +136,18 @@ pub struct NumericsSpec {
     /// neighbour (default 0.25; 0 disables coarsening; must be below 1/2, the
     /// shortest child of a split).
     pub merge_fraction: f64,
+    /// Height `z_c` of the contact point above the belt (default 0.005).
     pub contact_height: f64,
+    /// A free vertex faster than this stops the run (default 1e3).
     pub max_speed: f64,
     /// Seeded lateral nozzle jitter per step (keeps planar states from sticking).
     pub jitter: f64,
+    /// Seed of the jitter (default 1).
     pub seed: u64,
+    /// Twisting model (default `physical`).
     pub twist: Twist,
+    /// Treatment of the capillary force in the step (default: its transverse part
+    /// implicit).
     pub capillary: CapillaryMode,
     /// Lateral area in the surface energy: `"frustums"` (default: the edges'
     /// cylinders joined by conical transitions, which adds the axial curvature) or
@@ -238,10 +256,15 @@ pub const DEFERRED_GAMMA_SPAN: f64 = 300.0;
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scenario {
+    /// `[fluid]`: the dimensionless groups or the physical values.
     pub fluid: FluidSpec,
+    /// `[setup]`: height, belt speed, duration, the start or a checkpoint.
     pub setup: Setup,
+    /// `[numerics]`.
     pub numerics: NumericsSpec,
+    /// `[output]`: sampling, snapshots, checkpoints.
     pub output: OutputSpec,
+    /// `[ramp]`: slow changes of height, belt speed and surface tension.
     pub ramp: Ramp,
 }
 
@@ -377,9 +400,9 @@ impl Scenario {
     }
 
     /// Start without surface tension and switch the fluid's on from `start` at `rate`
-    /// (default: reached [`DEFERRED_GAMMA_SPAN`] after `start`): a vertical start with
-    /// surface tension fails (README, "Known limitations"). Returns the fluid's
-    /// `gamma^`. The fluid is left as given, except that its surface tension is zero.
+    /// (default: reached [`DEFERRED_GAMMA_SPAN`] after `start`): the deferred start
+    /// (docs/model.md, Start and ramps). Returns the fluid's `gamma^`. The fluid is
+    /// left as given, except that its surface tension is zero.
     pub fn defer_surface_tension(&mut self, start: f64, rate: Option<f64>) -> Result<f64> {
         let gamma = self.fluid.dimensionless()?.gamma;
         self.fluid.pi3 = 0.0;

@@ -52,20 +52,27 @@ pub struct Row {
     /// The case (`default`, `h/2`, `edge lengths/2`, `emission length/2`,
     /// `all lengths/2`, `no coarsening`, `cylinder area`).
     pub case: String,
-    /// Its time step, emission length and nominal edge lengths.
+    /// Its time step.
     pub h: f64,
+    /// Its emission length.
     pub emission_length: f64,
+    /// Its nominal edge length far from the belt.
     pub l_far: f64,
+    /// Its nominal edge length near the belt.
     pub l_near: f64,
-    /// Coiling frequency, coil radius and its relative scatter.
+    /// Coiling frequency `Omega` over the last third of the run.
     pub omega: f64,
+    /// Coil radius `R` over the last third of the run.
     pub radius: f64,
+    /// Relative standard deviation of the coil radius.
     pub radius_scatter: f64,
-    /// Relative changes from the default case.
+    /// Relative change of `Omega` from the default case.
     pub omega_change: f64,
+    /// Relative change of `R` from the default case.
     pub radius_change: f64,
-    /// Mean vertex count and wall time of the run.
+    /// Mean vertex count of the run.
     pub mean_vertices: f64,
+    /// Wall-clock time of the run (s).
     pub wall_seconds: f64,
     /// Vertices removed by coarsening over the run.
     pub merges: u64,

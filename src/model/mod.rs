@@ -46,9 +46,10 @@ pub struct Model {
     pub gamma: f64,
     /// Gravity vector `g` (default `(0, 0, -1)`).
     pub gravity: Vec3,
-    /// Twisting modulus as a fraction of the physical `2 mu I` (1 = physical; the
-    /// twist-compliant model of the paper uses 0, regularised here by a small positive
-    /// factor, 1e-3 by default, see docs/model.md, Dissipation and twist variants).
+    /// Twisting modulus as a fraction `c_t` of the physical `2 mu I` (default 1,
+    /// physical). The scenario's `twist = "compliant"` sets 1e-3; the seed paper's
+    /// twist-free thread, [`Model::twist_compliant`], sets 0 and ties the spins by
+    /// `spin_penalty` instead (docs/model.md, Dissipation and twist variants).
     pub twist_factor: f64,
     /// Spin regulariser `eps` (see [`bend_twist`]): ties neighbouring spins without
     /// touching the centre-line; used with `twist_factor = 0`.

@@ -140,11 +140,13 @@ pub struct StepReport {
     pub rollbacks: u32,
     /// Vertices captured by the belt.
     pub captures: u32,
-    /// Edges split by refinement, vertices removed by coarsening (merges), vertices
-    /// emitted, vertices dropped.
+    /// Edges split by refinement.
     pub splits: u32,
+    /// Vertices removed by coarsening (merges).
     pub merges: u32,
+    /// Vertices emitted.
     pub emissions: u32,
+    /// Vertices dropped by truncation.
     pub dropped: u32,
     /// Vertices at the end of the step.
     pub vertices: usize,
@@ -162,13 +164,19 @@ const LOW_VERTICES: usize = 5;
 /// The full state of a run: everything needed to continue it bit for bit.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Simulation {
+    /// Material constants and switches.
     pub model: Model,
+    /// The nozzle (emission, jitter).
     pub nozzle: Nozzle,
+    /// The belt (capture, truncation).
     pub belt: Belt,
+    /// The thread.
     pub thread: Thread,
+    /// Numerical parameters.
     pub numerics: Numerics,
     /// Whether inertia is on (off only for tests).
     pub inertia: bool,
+    /// Simulated time.
     pub time: f64,
     /// Sub-steps taken so far (stamps edge births).
     pub substep: u64,

@@ -46,11 +46,13 @@ pub enum Vary {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RampBlock {
+    /// The control the ramps vary.
     pub vary: Vary,
     /// Fixed values of the other control.
     pub at: Vec<f64>,
-    /// Start and end of the varied control.
+    /// Start of the varied control.
     pub from: f64,
+    /// End of the varied control.
     pub to: f64,
     /// `|d(control)/dt|`.
     pub rate: f64,
@@ -60,10 +62,17 @@ pub struct RampBlock {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AnalysisSpec {
+    /// Samples per window (default 2000).
     pub window: usize,
+    /// Samples between window starts (default 500).
     pub hop: usize,
+    /// Peak threshold relative to the window's largest bin (default 0.04).
     pub peak_threshold: f64,
+    /// Catenary when the standard deviations of x and y are below this (default
+    /// [`Rules::rest_amplitude`](crate::analysis::Rules::rest_amplitude)).
     pub rest_amplitude: f64,
+    /// ... or when that of y is and that of x is below this (default
+    /// [`Rules::planar_rest_amplitude`](crate::analysis::Rules::planar_rest_amplitude)).
     pub planar_rest_amplitude: f64,
 }
 
@@ -104,8 +113,11 @@ pub struct SweepConfig {
     /// Settling time at each ramp's start point.
     pub settle: f64,
     /// Surface tension switched on during settling at this `d gamma^/dt` (0: the
-    /// fluid's surface tension from the start). A vertical start with Pi3 = 1.84 fails
-    /// above H^ ~ 0.8; ramping gamma up on a coiling thread does not.
+    /// fluid's surface tension from the start): the deferred start, an option since
+    /// the vertical start works with surface tension (docs/model.md, Start and
+    /// ramps). With the cylinder area of 0.2.0 a vertical start with Pi3 = 1.84
+    /// failed from H^ ~ 0.45 up (docs/limitations.md, Surface tension from the
+    /// vertical start).
     #[serde(default)]
     pub settle_gamma_rate: f64,
     /// Settling time before the surface-tension ramp starts.
@@ -115,9 +127,13 @@ pub struct SweepConfig {
     /// to the sweep file.
     #[serde(default)]
     pub coiling: Option<PathBuf>,
+    /// The scenario every job starts from (its height, belt speed and duration are
+    /// the job's).
     pub base: Scenario,
+    /// Analysis settings (default: those of `stitch analyze`).
     #[serde(default)]
     pub analysis: AnalysisSpec,
+    /// The ramp blocks, in order.
     pub ramps: Vec<RampBlock>,
 }
 
@@ -126,11 +142,15 @@ pub struct SweepConfig {
 pub struct Job {
     /// Position in the sweep (fixes the directory and the shard).
     pub index: usize,
+    /// The control the ramp varies.
     pub vary: Vary,
     /// The fixed control's value.
     pub at: f64,
+    /// Start of the varied control.
     pub from: f64,
+    /// End of the varied control.
     pub to: f64,
+    /// `|d(control)/dt|`.
     pub rate: f64,
 }
 
@@ -318,6 +338,7 @@ impl SweepConfig {
 pub struct Shard {
     /// 1-based.
     pub k: usize,
+    /// Number of shards.
     pub n: usize,
 }
 
