@@ -10,6 +10,8 @@
 //! [`stepper`] advances, with the boundary conditions of [`bc`] and the splits of
 //! [`adapt`]. [`experiments`] holds the exactly solvable set-ups used to validate it.
 
+#![warn(missing_docs)]
+
 pub mod adapt;
 pub mod analysis;
 pub mod bc;

@@ -1,4 +1,4 @@
-//! The benchmark scenes ([`bench`]):
+//! The benchmark scenes ([`bench()`]):
 //!
 //! * a free-falling thread, `N` vertices hanging from an emitting nozzle in a
 //!   helical initial shape, with inertia, gravity and surface tension (transverse
@@ -99,7 +99,7 @@ impl FallingThread {
     }
 }
 
-/// Which scene [`bench`] times.
+/// Which scene [`bench()`] times.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum BenchScene {
     /// The hanging thread of [`FallingThread`] with `vertices` vertices and time step
@@ -128,7 +128,7 @@ impl BenchScene {
     }
 }
 
-/// What [`bench`] measured (`stitch bench` prints it as one JSON line).
+/// What [`bench()`] measured (`stitch bench` prints it as one JSON line).
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct BenchReport {
     /// `stitch` version.

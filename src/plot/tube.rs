@@ -5,7 +5,7 @@
 //! that half-width about the projected edge, closed at both ends by half of the
 //! projected end circle ([`cylinder_outline`]); the gap a bend leaves between two
 //! bands is filled by a quadrilateral that never reaches beyond the tube
-//! ([`joint`]), however short the edges (near the nozzle they are much shorter than
+//! (`joint`), however short the edges (near the nozzle they are much shorter than
 //! the radius). Far edges are drawn first.
 
 use super::scale::viridis;
@@ -80,7 +80,7 @@ fn joint(a: (f64, f64), b: (f64, f64), c: (f64, f64), ra: f64, rc: f64) -> Optio
 /// `radii[j]` (data units; at least one pixel), its axis at an angle of cosine
 /// `cosines[j]` to the viewing direction, in increasing order of `depth[j]` (far
 /// first), coloured by radius between `lo` and `hi` (viridis); the gap at each bend
-/// is filled ([`joint`]). `ppu`: pixels per data unit, the same on both axes.
+/// is filled (`joint`). `ppu`: pixels per data unit, the same on both axes.
 #[allow(clippy::too_many_arguments)]
 pub fn draw_tube<DB: DrawingBackend>(
     chart: &mut ChartContext<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
