@@ -2,9 +2,9 @@
 # Regenerate the figures of docs/figures/ and the curves of data/ from the commands
 # listed in docs/validation.md (section Figures), then copy each output into place.
 #
-#   bash scripts/figures.sh               the short ones: curve184 pi3_184 line_ab viewer
+#   bash scripts/figures.sh               the short ones: pi3_184 line_ab viewer
 #   bash scripts/figures.sh NAME...       the named ones, in the order given below
-#   bash scripts/figures.sh all           every figure (about 40 minutes on 2 cores)
+#   bash scripts/figures.sh all           every figure (about 70 minutes on 2 cores)
 #   bash scripts/figures.sh --list        the names, with what each makes and how long
 #
 # Runs go to out/figures/NAME (FIGURES_OUT overrides out/figures), each started from an
@@ -17,13 +17,13 @@ cd "$(dirname "$0")/.."
 # name | made files | approximate time on the 2-core machine
 TARGETS=(
   "curve0|data/coiling_pi3_0.csv data/coiling_pi3_0.png|~12 min"
-  "curve184|data/coiling_pi3_184.csv data/coiling_pi3_184.png|~10 s"
+  "curve184|data/coiling_pi3_184.csv data/coiling_pi3_184.png|~30 min"
   "pi3_0|docs/figures/phase_diagram_pi3_0.png docs/figures/trace_*.png|~25 min"
   "pi3_184|docs/figures/phase_diagram_pi3_184.png|~1 min"
   "line_ab|docs/figures/line_ab_portrait.png|~30 s"
   "viewer|docs/figures/viewer.png (needs chromium and npm: scripts/test_viewer.sh)|~1 min"
 )
-SHORT=(curve184 pi3_184 line_ab viewer)
+SHORT=(pi3_184 line_ab viewer)
 OUT=${FIGURES_OUT:-out/figures}
 STITCH=target/release/stitch
 
@@ -79,7 +79,7 @@ fig_curve0() {
 
 fig_curve184() {
   local d; d=$(fresh curve184)
-  run "$STITCH" coil --pi3 1.84 --from 0.35 --to 0.85 --out "$d"
+  run "$STITCH" coil --pi3 1.84 --from 0.35 --to 2.5 --out "$d"
   place "$d/coiling.csv" data/coiling_pi3_184.csv
   place "$d/coiling.png" data/coiling_pi3_184.png
 }
