@@ -35,11 +35,11 @@ fn run(sc: &Scenario) -> (CoilMeasure, runner::RunStats) {
     (m, res.stats)
 }
 
-/// H^ = 0.86, the paper's vertical start with Pi3 = 1.84 (docs/model.md, §10 Start
-/// and ramps): the start-up thread drains, pinches and retracts; with the cylinders'
-/// area and no coarsening it fails at t = 102.3 (edges crushed to 3e-7, a/l = 5e4,
-/// docs/validation.md, Surface tension from the vertical start). It must run to the
-/// end and reach the coil of the deferred start.
+/// H^ = 0.86, the paper's vertical start with Pi3 = 1.84 (docs/model.md, Start and
+/// ramps): the start-up thread drains, pinches and retracts; with the cylinders' area
+/// and no coarsening it fails at t = 102.3 (edges crushed to 3e-7, a/l = 5e4,
+/// docs/validation.md, Surface tension from the vertical start). It must run to the end
+/// and reach the coil of the deferred start.
 #[test]
 fn a_vertical_start_with_surface_tension_reaches_the_deferred_starts_coil() {
     let (v, stats) = run(&scenario(0.86, ""));

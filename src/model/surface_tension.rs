@@ -39,7 +39,8 @@
 //!   harmonic mean `beta` stays below twice the shorter edge, so that a thin
 //!   filament next to a thick edge (a pinched thread) keeps a thin filament's tension.
 //!   With it a thread started vertical reaches steady coiling where the cylinders'
-//!   area sheds periodic bulges from the nozzle region (docs/model.md, §5.2).
+//!   area sheds periodic bulges from the nozzle region (docs/model.md, External
+//!   forces: Surface tension).
 
 use crate::linalg::SymBanded;
 use crate::thread::{Geometry, Thread};
