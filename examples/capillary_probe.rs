@@ -1,11 +1,11 @@
-//! Diagnostic for a failing start with surface tension (docs/model.md, §5.2 Surface
-//! tension and §6 Time step): run the vertical start until a step fails, then
-//! dissect the step matrix of the last good state. It prints whether the matrix
-//! factors without the capillary stiffness, with its transverse part and with the
-//! full (indefinite) one; the vertex and component of the failing row and the
-//! shape of the edges near it (crushed edges have `a/l >> 1`); the three smallest
-//! eigenvalues of each matrix with the row where their eigenvector peaks; and the
-//! last 20 states of the edges around the failing row.
+//! Diagnostic for a failing start with surface tension (docs/model.md, External forces:
+//! Surface tension, and Time step): run the vertical start until a step fails, then
+//! dissect the step matrix of the last good state. It prints whether the matrix factors
+//! without the capillary stiffness, with its transverse part and with the full
+//! (indefinite) one; the vertex and component of the failing row and the shape of the
+//! edges near it (crushed edges have `a/l >> 1`); the three smallest eigenvalues of
+//! each matrix with the row where their eigenvector peaks; and the last 20 states of
+//! the edges around the failing row.
 //!
 //! `cargo run --release --example capillary_probe -- H [PI3] [extra numerics toml]`
 //!

@@ -1,9 +1,9 @@
-//! Diagnostic: how the adaptive mesh behaves in a run (docs/model.md, §9 Adaptive
-//! refinement). Every `DT` time units: the vertex count, the merges and splits
-//! since the last line, the range of the contact point's distance from the axis,
-//! the free vertices within 0.02 of the belt and the landed ones; at the end, the
-//! histogram of `l / l_nominal` over the free edges in the second half of the run
-//! (merging sets in below `numerics.merge_fraction`, default 0.25).
+//! Diagnostic: how the adaptive mesh behaves in a run (docs/model.md, Adaptive
+//! refinement). Every `DT` time units: the vertex count, the merges and splits since
+//! the last line, the range of the contact point's distance from the axis, the free
+//! vertices within 0.02 of the belt and the landed ones; at the end, the histogram of
+//! `l / l_nominal` over the free edges in the second half of the run (merging sets in
+//! below `numerics.merge_fraction`, default 0.25).
 //!
 //! `cargo run --release --example mesh_probe -- H V PI3 T [DT] [extra numerics toml]`
 //!

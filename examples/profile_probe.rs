@@ -1,7 +1,7 @@
 //! Diagnostic: the radius profile of a draining or pinching thread (docs/model.md,
-//! §10 Start and ramps). From `T0` to `T1`, every `DT` time units, one line of
-//! `1000 a` (the radius of the edge crossing the height) at 17 heights between the
-//! belt and the nozzle; `-` where no edge crosses.
+//! Start and ramps). From `T0` to `T1`, every `DT` time units, one line of `1000 a`
+//! (the radius of the edge crossing the height) at 17 heights between the belt and the
+//! nozzle; `-` where no edge crosses.
 //!
 //! `cargo run --release --example profile_probe -- H PI3 T0 T1 DT [extra toml]`
 //!

@@ -1,5 +1,5 @@
 //! Adaptive mesh: splitting an edge in two, and merging two edges into one
-//! (model.md §9).
+//! (docs/model.md, Adaptive refinement; seed Section II.D).
 //!
 //! On a split of edge `j` at fraction `theta` of its length:
 //! - the new vertex's position and velocity come from a cubic (4th-order) Lagrange

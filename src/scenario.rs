@@ -31,11 +31,11 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FluidSpec {
-    /// Viscous-gravity group `Pi1` (default 610, Morris 2008).
+    /// `Pi1 = (nu^5 / (g Q^3))^(1/5)` (default 610, Morris et al.'s silicone oil).
     pub pi1: f64,
-    /// Nozzle group `Pi2` (default 0.37).
+    /// `Pi2 = (nu Q / (g d^4))^(1/4)` (default 0.37).
     pub pi2: f64,
-    /// Surface-tension group `Pi3` (default 0).
+    /// `Pi3 = gamma d^2 / (rho nu Q)` (default 0: no surface tension).
     pub pi3: f64,
     /// Physical values in SI units (`nu, rho, gamma, diameter, flow_rate, g`; default
     /// none). When given they define the groups, and `pi1, pi2, pi3` are refused.
@@ -183,15 +183,15 @@ pub const DEFERRED_GAMMA_SPAN: f64 = 300.0;
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scenario {
-    /// The fluid (default: Morris 2008 without surface tension).
+    /// `[fluid]`: the dimensionless groups or the physical values.
     pub fluid: FluidSpec,
-    /// Geometry, duration and start.
+    /// `[setup]`: height, belt speed, duration, the start or a checkpoint.
     pub setup: Setup,
-    /// Numerical parameters.
+    /// `[numerics]`.
     pub numerics: Numerics,
-    /// What is written, and how often.
+    /// `[output]`: sampling, snapshots, checkpoints.
     pub output: OutputSpec,
-    /// Slow changes during the run (none by default).
+    /// `[ramp]`: slow changes of height, belt speed and surface tension.
     pub ramp: Ramp,
 }
 
@@ -313,9 +313,9 @@ impl Scenario {
     }
 
     /// Start without surface tension and switch the fluid's on from `start` at `rate`
-    /// (default: reached [`DEFERRED_GAMMA_SPAN`] after `start`): a vertical start with
-    /// surface tension fails (README, "Known limitations"). Returns the fluid's
-    /// `gamma^`. The fluid is left as given, except that its surface tension is zero.
+    /// (default: reached [`DEFERRED_GAMMA_SPAN`] after `start`): the deferred start
+    /// (docs/model.md, Start and ramps). Returns the fluid's `gamma^`. The fluid is
+    /// left as given, except that its surface tension is zero.
     pub fn defer_surface_tension(&mut self, start: f64, rate: Option<f64>) -> Result<f64> {
         let gamma = self.fluid.dimensionless()?.gamma;
         self.fluid.pi3 = 0.0;

@@ -64,12 +64,13 @@ fn trouton_stretching_of_a_hanging_thread() {
     }
 }
 
-/// Capillary contraction of a straight thread (no gravity, quasi-static): the
-/// surface tension `T = pi gamma a` of every edge cancels at interior vertices and
-/// pulls the free end up, so the thread shortens at the uniform Trouton rate
-/// `s = -T / (3 mu A) = -gamma / (3 mu a)`. The nozzle edge has the thread's area:
-/// a step of radius at the exit would add a conical transition to the surface
-/// (model.md §5.2, frustums) and pull edge 1 harder. MEASURED exact to rounding.
+/// Capillary contraction of a straight thread (no gravity, quasi-static): the surface
+/// tension `T = pi gamma a` of every edge cancels at interior vertices and pulls the
+/// free end up, so the thread shortens at the uniform Trouton rate
+/// `s = -T / (3 mu A) = -gamma / (3 mu a)`. The nozzle edge has the thread's area: a
+/// step of radius at the exit would add a conical transition to the surface
+/// (docs/model.md, External forces: Surface tension; frustums) and pull edge 1 harder.
+/// MEASURED exact to rounding.
 #[test]
 fn capillary_contraction_of_a_straight_thread() {
     for &(n, gamma, mu) in &[(30usize, 0.1, 1.0), (11, 0.02, 0.3)] {
@@ -399,11 +400,12 @@ fn fall_model(model: Model, steps: usize) -> Vec<Vec3> {
 #[test]
 fn twist_compliant_result_does_not_depend_on_the_regularisation() {
     // The twist-compliant model is regularised by a small twisting modulus (factor
-    // 1e-3 of the physical one by default). KNOWN LIMITATION (see README): the
-    // discrete spins of a twist-free thread are fixed only through sums of
-    // neighbouring spins, so the result still drifts slowly (logarithmically) with
-    // the regulariser. Measured: halving/doubling it moves the thread by about a
-    // quarter of the physical-vs-compliant difference; this test guards that figure.
+    // 1e-3 of the physical one by default). KNOWN LIMITATION (docs/limitations.md,
+    // Twist-compliant model): the discrete spins of a twist-free thread are fixed
+    // only through sums of neighbouring spins, so the result still drifts slowly
+    // (logarithmically) with the regulariser. Measured: halving/doubling it moves
+    // the thread by about a quarter of the physical-vs-compliant difference; this
+    // test guards that figure.
     let steps = 20;
     let a = fall_steps(1e-3, steps);
     let again = fall_steps(1e-3, steps);

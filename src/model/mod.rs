@@ -1,4 +1,5 @@
-//! The physical terms of the discrete viscous thread (model.md §3–5).
+//! The physical terms of the discrete viscous thread (docs/model.md, Strain rates,
+//! Dissipation and twist variants, External forces).
 //!
 //! Viscous terms derive from the Rayleigh dissipation potential `D(q) = q^T H q / 2`
 //! (quadratic in the generalised velocity at fixed geometry): each writes its part of

@@ -1,5 +1,6 @@
-//! Surface tension from the surface energy `E_gamma = gamma S` (model.md §5), `S` the
-//! lateral area of the thread, in one of two discretisations ([`CapillaryArea`]).
+//! Surface tension from the surface energy `E_gamma = gamma S` (docs/model.md,
+//! External forces: Surface tension), `S` the lateral area of the thread, in one of
+//! two discretisations ([`CapillaryArea`]).
 //!
 //! With edge radii `a^j = sqrt(V^j / (pi l^j))` at fixed volumes, `E_gamma` is a
 //! function of the edge lengths only, so its force is a tension per edge,
@@ -38,7 +39,8 @@
 //!   harmonic mean `beta` stays below twice the shorter edge, so that a thin
 //!   filament next to a thick edge (a pinched thread) keeps a thin filament's tension.
 //!   With it a thread started vertical reaches steady coiling where the cylinders'
-//!   area sheds periodic bulges from the nozzle region (docs/model.md, §5.2).
+//!   area sheds periodic bulges from the nozzle region (docs/model.md, External
+//!   forces: Surface tension).
 
 use crate::linalg::SymBanded;
 use crate::thread::{Geometry, Thread};

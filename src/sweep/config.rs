@@ -50,7 +50,7 @@ pub struct RampBlock {
     pub vary: Vary,
     /// Fixed values of the other control.
     pub at: Vec<f64>,
-    /// Start and end of the varied control.
+    /// Start of the varied control.
     pub from: f64,
     /// End of the varied control.
     pub to: f64,
@@ -68,9 +68,11 @@ pub struct AnalysisSpec {
     pub hop: usize,
     /// Peak threshold relative to the window's largest bin (default 0.04).
     pub peak_threshold: f64,
-    /// Catenary when the standard deviations of x and y are below this.
+    /// Catenary when the standard deviations of x and y are below this (default
+    /// [`Rules::rest_amplitude`](crate::analysis::Rules::rest_amplitude)).
     pub rest_amplitude: f64,
-    /// ... or when that of y is and that of x is below this.
+    /// ... or when that of y is and that of x is below this (default
+    /// [`Rules::planar_rest_amplitude`](crate::analysis::Rules::planar_rest_amplitude)).
     pub planar_rest_amplitude: f64,
 }
 
@@ -111,8 +113,11 @@ pub struct SweepConfig {
     /// Settling time at each ramp's start point.
     pub settle: f64,
     /// Surface tension switched on during settling at this `d gamma^/dt` (0: the
-    /// fluid's surface tension from the start). A vertical start with Pi3 = 1.84 fails
-    /// above H^ ~ 0.8; ramping gamma up on a coiling thread does not.
+    /// fluid's surface tension from the start): the deferred start, an option since
+    /// the vertical start works with surface tension (docs/model.md, Start and
+    /// ramps). With the cylinder area of 0.2.0 a vertical start with Pi3 = 1.84
+    /// failed from H^ ~ 0.45 up (docs/limitations.md, Surface tension from the
+    /// vertical start).
     #[serde(default)]
     pub settle_gamma_rate: f64,
     /// Settling time before the surface-tension ramp starts.
@@ -122,8 +127,10 @@ pub struct SweepConfig {
     /// to the sweep file.
     #[serde(default)]
     pub coiling: Option<PathBuf>,
-    /// The scenario every job starts from (its height, belt speed and duration are the job's).
+    /// The scenario every job starts from (its height, belt speed and duration are
+    /// the job's).
     pub base: Scenario,
+    /// Analysis settings (default: those of `stitch analyze`).
     #[serde(default)]
     /// Analysis settings (default: those of `stitch analyze`).
     pub analysis: AnalysisSpec,
