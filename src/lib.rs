@@ -13,6 +13,7 @@
 pub mod adapt;
 pub mod analysis;
 pub mod bc;
+pub mod continuation;
 pub mod drive;
 pub mod error;
 pub mod experiments;
