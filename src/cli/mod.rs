@@ -4,6 +4,7 @@
 pub mod analyze;
 pub mod bench;
 pub mod coil;
+pub mod continuation;
 pub mod converge;
 pub mod draw;
 pub mod kinematic;
@@ -35,6 +36,8 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// Steady-coiling frequency against height: ramp H^ up and back down at V^ = 0.
     Coil(coil::CoilArgs),
+    /// Steady coils from the rotating-frame equations, followed through their folds.
+    Continuation(continuation::ContinuationArgs),
     /// Steady coiling at one height with h, edge lengths and emission length halved.
     Converge(converge::ConvergeArgs),
     /// The paper's line AB (V^ = 0.02, H^ 0.55 -> 1.55) with its pattern analysis.
@@ -190,6 +193,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::LineAb(a) => line_ab::run(&a),
         Command::Coil(a) => coil::run(&a),
         Command::Converge(a) => converge::run(&a),
+        Command::Continuation(a) => continuation::run(&a),
         Command::Analyze(a) => analyze::run(a),
         Command::Kinematic(a) => kinematic::run(a),
     }

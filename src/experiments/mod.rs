@@ -1,3 +1,4 @@
 //! Validation set-ups with known answers.
 pub mod drawn;
 pub mod falling;
+pub mod steady;

@@ -30,4 +30,5 @@ pub fn plot_err<E: std::fmt::Display>(path: &std::path::Path, e: E) -> crate::St
 }
 pub mod lines;
 pub mod scale;
+pub mod steady;
 pub mod thread;

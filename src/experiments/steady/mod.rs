@@ -1,0 +1,6 @@
+//! Protocols around the steady-coiling reference ([`crate::continuation`]): its start
+//! from a DVT steady coil, the curve `Omega^_c(H^)` through its folds, and the
+//! comparisons of the DVT with it (docs/continuation.md).
+
+pub mod curve;
+pub mod seed;

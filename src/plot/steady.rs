@@ -1,0 +1,169 @@
+//! Figures of the steady-coiling reference: branches of the continuation (stable and
+//! unstable parts, folds) with the DVT's ramps, and profiles along the thread, in
+//! one or several panels side by side.
+
+use super::{ensure_font, plot_err};
+use crate::error::Result;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// How a curve is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    /// A solid line, 2 px.
+    Line,
+    /// A thin line, 1 px.
+    Thin,
+    /// Filled dots.
+    Points,
+    /// Open circles, larger (fold points).
+    Rings,
+}
+
+/// One curve; an empty label puts no legend entry.
+pub struct Curve<'a> {
+    pub label: &'a str,
+    pub x: &'a [f64],
+    pub y: &'a [f64],
+    pub color: RGBColor,
+    pub style: Style,
+}
+
+/// One panel: axes labels and curves.
+pub struct Panel<'a> {
+    pub xlabel: &'a str,
+    pub ylabel: &'a str,
+    pub curves: &'a [Curve<'a>],
+}
+
+fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in vals.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = 0.05 * (hi - lo).max(1e-12);
+    (lo - pad, hi + pad)
+}
+
+/// Draw `panels` side by side (each 900 x 640 px) under `title`.
+pub fn panels(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
+    ensure_font();
+    let w = 900 * panels.len().max(1) as u32;
+    let root = BitMapBackend::new(path, (w, 680)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
+    let root = root
+        .titled(title, ("sans-serif", 26))
+        .map_err(|e| plot_err(path, e))?;
+    let areas = root.split_evenly((1, panels.len().max(1)));
+    for (area, p) in areas.iter().zip(panels) {
+        let (x0, x1) = range(p.curves.iter().flat_map(|c| c.x.iter().copied()));
+        let (y0, y1) = range(p.curves.iter().flat_map(|c| c.y.iter().copied()));
+        let mut chart = ChartBuilder::on(area)
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(75)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| plot_err(path, e))?;
+        chart
+            .configure_mesh()
+            .x_desc(p.xlabel)
+            .y_desc(p.ylabel)
+            .label_style(("sans-serif", 16))
+            .draw()
+            .map_err(|e| plot_err(path, e))?;
+        let mut any_label = false;
+        for c in p.curves {
+            let col = c.color;
+            let pts: Vec<(f64, f64)> =
+                c.x.iter()
+                    .copied()
+                    .zip(c.y.iter().copied())
+                    .filter(|(a, b)| a.is_finite() && b.is_finite())
+                    .collect();
+            let anno = match c.style {
+                Style::Line | Style::Thin => {
+                    let wd = if c.style == Style::Line { 2 } else { 1 };
+                    chart
+                        .draw_series(LineSeries::new(pts, col.stroke_width(wd)))
+                        .map_err(|e| plot_err(path, e))?
+                }
+                Style::Points => chart
+                    .draw_series(pts.into_iter().map(|q| Circle::new(q, 3, col.filled())))
+                    .map_err(|e| plot_err(path, e))?,
+                Style::Rings => chart
+                    .draw_series(
+                        pts.into_iter()
+                            .map(|q| Circle::new(q, 6, col.stroke_width(2))),
+                    )
+                    .map_err(|e| plot_err(path, e))?,
+            };
+            if !c.label.is_empty() {
+                any_label = true;
+                let style = c.style;
+                anno.label(c.label).legend(move |(x, y)| match style {
+                    Style::Line | Style::Thin => {
+                        let wd = if style == Style::Line { 2 } else { 1 };
+                        PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(wd)).into_dyn()
+                    }
+                    Style::Points => Circle::new((x + 10, y), 4, col.filled()).into_dyn(),
+                    Style::Rings => Circle::new((x + 10, y), 6, col.stroke_width(2)).into_dyn(),
+                });
+            }
+        }
+        if any_label {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 15))
+                .draw()
+                .map_err(|e| plot_err(path, e))?;
+        }
+    }
+    root.present().map_err(|e| plot_err(path, e))
+}
+
+/// Split a branch into runs of consecutive points with the same flag (stable or
+/// not), each run sharing its end points with its neighbours so that the line is
+/// unbroken.
+pub fn runs(x: &[f64], y: &[f64], flag: &[bool]) -> Vec<(Vec<f64>, Vec<f64>, bool)> {
+    let mut out: Vec<(Vec<f64>, Vec<f64>, bool)> = Vec::new();
+    for i in 0..x.len() {
+        match out.last_mut() {
+            Some(r) if r.2 == flag[i] => {
+                r.0.push(x[i]);
+                r.1.push(y[i]);
+            }
+            _ => {
+                let mut r = (Vec::new(), Vec::new(), flag[i]);
+                if i > 0 {
+                    r.0.push(x[i - 1]);
+                    r.1.push(y[i - 1]);
+                }
+                r.0.push(x[i]);
+                r.1.push(y[i]);
+                out.push(r);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_share_their_ends() {
+        let r = runs(&[0.0, 1.0, 2.0, 3.0], &[0.0; 4], &[true, true, false, true]);
+        assert_eq!(r.len(), 3);
+        assert_eq!(r[0].0, vec![0.0, 1.0]);
+        assert_eq!(r[1].0, vec![1.0, 2.0]);
+        assert_eq!(r[2].0, vec![2.0, 3.0]);
+    }
+}
