@@ -2,5 +2,6 @@
 //! from a DVT steady coil, the curve `Omega^_c(H^)` through its folds, and the
 //! comparisons of the DVT with it (docs/continuation.md).
 
+pub mod cross;
 pub mod curve;
 pub mod seed;
