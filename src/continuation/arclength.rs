@@ -51,6 +51,8 @@ pub struct Options {
     pub mesh_tol: f64,
     /// Contact height of the DVT, for the measures.
     pub contact_height: f64,
+    /// Stop at the first point after this many folds (0: no limit).
+    pub stop_after_folds: usize,
 }
 
 impl Default for Options {
@@ -69,6 +71,7 @@ impl Default for Options {
             refine_folds: true,
             mesh_tol: 1e-6,
             contact_height: measure::DVT_CONTACT_HEIGHT,
+            stop_after_folds: 0,
         }
     }
 }
@@ -383,7 +386,7 @@ pub fn run(
                 // Refine the working mesh (equidistributed, 1.5 times the intervals).
                 let n = (g.intervals() * 3).div_ceil(2);
                 let sc = Scales::of(&g, prob.lambda_scale());
-                let fine = mesh::adapt(&g, prob.tab, &sc, n);
+                let fine = mesh::adapt(&prob.system(gl), &g, &sc, n);
                 let tf = remesh_tangent(prob, &g, &tn, &fine.mesh);
                 let mut h = fine.clone();
                 let mut hl = gl;
@@ -407,6 +410,9 @@ pub fn run(
         let p = make(&d, lambda, &t, branch, false, rep.iterations, mc);
         on_point(&p);
         points.push(p);
+        if opts.stop_after_folds > 0 && branch >= opts.stop_after_folds {
+            break;
+        }
         ds = if rep.iterations <= 3 {
             (ds * 1.4).min(opts.max_step)
         } else if rep.iterations >= 6 {

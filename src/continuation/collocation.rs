@@ -177,6 +177,11 @@ fn right_scales(sc: &Scales) -> [f64; NBC_RIGHT] {
 }
 
 impl System<'_> {
+    /// `dy / dsigma` at `y`.
+    pub fn rhs(&self, y: &[f64; NY], omega: f64, length: f64) -> [f64; NY] {
+        self.f(y, omega, length)
+    }
+
     fn f(&self, y: &[f64; NY], omega: f64, length: f64) -> [f64; NY] {
         rhs(
             &self.law,

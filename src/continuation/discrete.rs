@@ -62,6 +62,21 @@ impl Discrete {
         out
     }
 
+    /// `d/dsigma` of the collocation polynomial of interval `j` at `tau`.
+    pub fn derivative_in(&self, tab: &Tableau, j: usize, tau: f64) -> [f64; NY] {
+        let w = interpolation_weight_derivatives(tab, tau);
+        let h = self.mesh[j + 1] - self.mesh[j];
+        let mut out = [0.0; NY];
+        for (k, o) in out.iter_mut().enumerate() {
+            let mut v = w[0] * self.nodes[j][k];
+            for i in 0..self.stages {
+                v += w[i + 1] * self.stage(j, i)[k];
+            }
+            *o = v / h;
+        }
+        out
+    }
+
     /// The state at `sigma`.
     pub fn eval(&self, tab: &Tableau, sigma: f64) -> [f64; NY] {
         if sigma >= 1.0 {
@@ -109,15 +124,20 @@ impl Discrete {
 
     /// Transfer onto the mesh `mesh` by evaluating the collocation polynomials.
     pub fn remeshed(&self, tab: &Tableau, mesh: Vec<f64>) -> Discrete {
+        self.remeshed_to(tab, tab, mesh)
+    }
+
+    /// Transfer onto `mesh` and the scheme `to` (`tab` the scheme of `self`).
+    pub fn remeshed_to(&self, tab: &Tableau, to: &Tableau, mesh: Vec<f64>) -> Discrete {
         let nodes: Vec<[f64; NY]> = mesh.iter().map(|&s| self.eval(tab, s)).collect();
-        let mut stage_values = Vec::with_capacity((mesh.len() - 1) * tab.stages());
+        let mut stage_values = Vec::with_capacity((mesh.len() - 1) * to.stages());
         for w in mesh.windows(2) {
-            for &c in &tab.c {
+            for &c in &to.c {
                 stage_values.push(self.eval(tab, w[0] + c * (w[1] - w[0])));
             }
         }
         Discrete {
-            stages: tab.stages(),
+            stages: to.stages(),
             mesh,
             nodes,
             stage_values,
@@ -158,6 +178,30 @@ pub fn interpolation_weights(tab: &Tableau, tau: f64) -> Vec<f64> {
                 .filter(|(b, _)| *b != a)
                 .map(|(_, &tb)| (tau - tb) / (pts[a] - tb))
                 .product()
+        })
+        .collect()
+}
+
+/// Derivatives in `tau` of the Lagrange weights of the points `0, c_1, .., c_m`.
+pub fn interpolation_weight_derivatives(tab: &Tableau, tau: f64) -> Vec<f64> {
+    let mut pts = Vec::with_capacity(tab.stages() + 1);
+    pts.push(0.0);
+    pts.extend_from_slice(&tab.c);
+    let n = pts.len();
+    (0..n)
+        .map(|a| {
+            let denom: f64 = (0..n)
+                .filter(|&b| b != a)
+                .map(|b| pts[a] - pts[b])
+                .product();
+            let mut s = 0.0;
+            for k in (0..n).filter(|&k| k != a) {
+                s += (0..n)
+                    .filter(|&b| b != a && b != k)
+                    .map(|b| tau - pts[b])
+                    .product::<f64>();
+            }
+            s / denom
         })
         .collect()
 }
@@ -222,7 +266,12 @@ mod tests {
         for s in [0.0, 0.1, 0.4, 0.77, 1.0] {
             assert!((d.eval(&tab, s)[5] - f(s)).abs() < 1e-14);
         }
-        // Third derivative of 0.5 s^3 is 3.
+        // Derivatives of the interpolant, and the third derivative of 0.5 s^3 is 3.
+        let fp = |s: f64| -2.0 + 1.5 * s * s;
+        for (j, tau) in [(0, 0.3), (1, 0.0), (1, 0.9)] {
+            let s = d.mesh[j] + tau * (d.mesh[j + 1] - d.mesh[j]);
+            assert!((d.derivative_in(&tab, j, tau)[3] - fp(s)).abs() < 1e-12);
+        }
         assert!((d.top_derivative(&tab, 1)[0] - 3.0).abs() < 1e-10);
         let fine = d.remeshed(&tab, subdivide(&mesh, 2));
         assert_eq!(fine.intervals(), 4);

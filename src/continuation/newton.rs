@@ -213,5 +213,25 @@ pub fn residual(prob: &Problem, d: &Discrete, lambda: f64) -> Residual {
     prob.system(lambda).residual(d)
 }
 
+/// The defect of the collocation polynomials, `max |u' - F(u)|` over the points
+/// `tau` of every interval, each component scaled by its typical size: zero at the
+/// collocation points, `O(h^m)` elsewhere.
+pub fn defect(prob: &Problem, d: &Discrete, lambda: f64, taus: &[f64]) -> f64 {
+    let sys = prob.system(lambda);
+    let sc = super::collocation::Scales::of(d, prob.lambda_scale());
+    let mut worst: f64 = 0.0;
+    for j in 0..d.intervals() {
+        for &tau in taus {
+            let u = d.eval_in(prob.tab, j, tau);
+            let du = d.derivative_in(prob.tab, j, tau);
+            let f = sys.rhs(&u, d.omega, d.length);
+            for k in 0..NY {
+                worst = worst.max(((du[k] - f[k]) / sc.state[k]).abs());
+            }
+        }
+    }
+    worst
+}
+
 /// Correction type re-exported for the continuation.
 pub type Step = Correction;

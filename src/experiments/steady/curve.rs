@@ -74,6 +74,22 @@ impl CurveConfig {
         if !(o.mesh_tol.is_finite() && o.mesh_tol >= 0.0) {
             return Err(E::invalid("mesh_tol", "must be >= 0"));
         }
+        let sd = &self.seed;
+        for (f, v) in [
+            ("seed_height", sd.height),
+            ("seed_duration", sd.duration),
+            ("seed_window", sd.window),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(E::invalid(f, format!("must be positive, got {v}")));
+            }
+        }
+        if sd.window >= sd.duration {
+            return Err(E::invalid(
+                "seed_window",
+                "must be shorter than the seed duration",
+            ));
+        }
         if self.seed.intervals < 4 {
             return Err(E::invalid("intervals", "must be at least 4"));
         }

@@ -10,9 +10,10 @@
 //! DVT runs of different lengths).
 
 use crate::analysis::coil;
+use crate::continuation::collocation::Scales;
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::newton::{self, NewtonOptions, Problem};
-use crate::continuation::{Discrete, Param, Setting, Tableau, dvt};
+use crate::continuation::{Discrete, Param, Setting, Tableau, dvt, mesh};
 use crate::scenario::{FluidSpec, Scenario, Setup};
 use crate::thread::Thread;
 
@@ -90,13 +91,17 @@ pub fn first_solution(setting: &Setting, tab: &Tableau, opts: &SeedOptions) -> R
         setting: s,
         param: Param::Height,
     };
-    newton::solve_fixed(
-        &prob,
-        &mut d,
-        &NewtonOptions {
-            max_iter: 60,
-            ..NewtonOptions::default()
-        },
-    )?;
+    let nopts = NewtonOptions {
+        max_iter: 60,
+        ..NewtonOptions::default()
+    };
+    newton::solve_fixed(&prob, &mut d, &nopts)?;
+    // The seed's mesh only follows the height; equidistribute the error twice.
+    for _ in 0..2 {
+        let sc = Scales::of(&d, 1.0);
+        let mut a = mesh::adapt(&prob.system(opts.height), &d, &sc, opts.intervals);
+        newton::solve_fixed(&prob, &mut a, &nopts)?;
+        d = a;
+    }
     Ok(d)
 }
