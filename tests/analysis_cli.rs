@@ -77,14 +77,32 @@ fn kinematic_then_analyze_every_preset() {
 /// translated coiling, double coiling, with a two-branch coiling curve.
 #[test]
 fn ramp_gives_portrait_and_labels_in_order() {
-    let d = tmp("ramp");
-    let coiling = d.join("coiling.csv");
-    std::fs::write(
-        &coiling,
+    ramp_labels(
+        "ramp",
+        "coiling.csv",
         "h,omega,radius,a1,direction\n0.6,1.0,0.1,0,up\n1.6,1.5,0.1,0,up\n\
          1.3,2.2,0.05,0,down\n1.6,2.4,0.05,0,down\n",
-    )
-    .unwrap();
+    );
+}
+
+/// The same with the curve as `stitch continuation` writes it: the two stable
+/// branches and, between them, an unstable one (`stable = 0`) that is skipped.
+#[test]
+fn continuation_files_are_an_omega_c_source() {
+    ramp_labels(
+        "ramp_continuation",
+        "continuation.csv",
+        "h,omega,radius,length,u_contact,a_contact,branch,fold,stable\n\
+         0.6,1.0,0.1,1,0,0,0,0,1\n1.6,1.5,0.1,1,0,0,0,1,1\n\
+         1.6,1.8,0.1,1,0,0,1,0,0\n1.3,2.0,0.1,1,0,0,1,1,0\n\
+         1.3,2.2,0.05,1,0,0,2,0,1\n1.6,2.4,0.05,1,0,0,2,0,1\n",
+    );
+}
+
+fn ramp_labels(name: &str, file: &str, curve: &str) {
+    let d = tmp(name);
+    let coiling = d.join(file);
+    std::fs::write(&coiling, curve).unwrap();
     let omega_c = |h: f64| 1.0 + 0.5 * (h - 0.6);
     let segs = [
         ("meanders", 0.7),

@@ -3,8 +3,13 @@
 //! `coiling.csv` has a header naming at least the columns `h` and `omega` (the columns
 //! `radius`, `a1`, `direction` of the simulator's file are read if present; only
 //! `direction` is used). Rows are grouped into *branches* by the value of `direction`
-//! (e.g. `up` and `down` for H^ increasing and decreasing; a file without that column is
-//! one branch). Each branch is sorted by `h` and interpolated linearly.
+//! (e.g. `up` and `down` for H^ increasing and decreasing), or, without that column, of
+//! `branch`; a file with neither is one branch. Each branch is sorted by `h` and
+//! interpolated linearly. The `continuation.csv` of `stitch continuation` is read the
+//! same way: its `branch` column numbers the parts of the curve between folds, and its
+//! rows with `stable = 0` (the parts where `H^` decreases along the curve, which no
+//! DVT ramp follows: docs/model.md §17 Steady coiling) are skipped, so that its candidates are the
+//! stable coils that coexist at a height.
 //!
 //! **Rule for several branches.** At a given `H^`, every branch whose `h` range covers
 //! it gives a candidate `Omega^_c` (in file order of first appearance); if no branch
@@ -69,13 +74,13 @@ impl CoilingCurve {
     /// Parse from a reader; `name` is used in error messages.
     pub fn from_reader<R: BufRead>(reader: R, name: &str) -> Result<Self> {
         let perr = |line: usize, reason: String| crate::io::line_error(name, line, reason);
-        let mut cols: Option<(usize, usize, Option<usize>, usize)> = None;
+        let mut cols: Option<(usize, usize, Option<usize>, Option<usize>, usize)> = None;
         let mut branches: Vec<Branch> = Vec::new();
         for item in crate::io::data_lines(reader, name) {
             let (lineno, line) = item?;
             let line = line.as_str();
             let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-            let Some((ih, iw, id, nf)) = cols else {
+            let Some((ih, iw, id, is, nf)) = cols else {
                 let find = |c: &str| fields.iter().position(|f| *f == c);
                 let (Some(ih), Some(iw)) = (find("h"), find("omega")) else {
                     return Err(perr(
@@ -83,7 +88,8 @@ impl CoilingCurve {
                         format!("header `{line}` must name columns `h` and `omega`"),
                     ));
                 };
-                cols = Some((ih, iw, find("direction"), fields.len()));
+                let group = find("direction").or_else(|| find("branch"));
+                cols = Some((ih, iw, group, find("stable"), fields.len()));
                 continue;
             };
             if fields.len() != nf {
@@ -102,6 +108,11 @@ impl CoilingCurve {
                     )),
                 }
             };
+            if let Some(k) = is
+                && num(k, "stable")? == 0.0
+            {
+                continue;
+            }
             let h = num(ih, "h")?;
             let w = num(iw, "omega")?;
             if w <= 0.0 {
@@ -195,5 +206,24 @@ mod tests {
         assert!(CoilingCurve::from_reader("a,b\n".as_bytes(), "c").is_err());
         assert!(CoilingCurve::from_reader("h,omega\n".as_bytes(), "c").is_err());
         assert!(OmegaC::Unknown.candidates(1.0).is_empty());
+    }
+
+    #[test]
+    fn continuation_files_give_their_stable_branches() {
+        // Branch 0 up to a fold, the unstable branch 1 back, branch 2 beyond.
+        let csv = "h,omega,radius,length,u_contact,a_contact,branch,fold,stable\n\
+                   1.0,1.0,0.1,1,0,0,0,0,1\n1.3,1.1,0.1,1,0,0,0,0,1\n1.4,1.2,0.1,1,0,0,0,1,1\n\
+                   1.3,1.5,0.1,1,0,0,1,0,0\n1.2,1.8,0.1,1,0,0,1,1,0\n\
+                   1.25,1.9,0.1,1,0,0,2,0,1\n1.6,2.2,0.1,1,0,0,2,0,1\n";
+        let c = CoilingCurve::from_reader(csv.as_bytes(), "continuation.csv").unwrap();
+        assert_eq!(c.branches.len(), 2);
+        assert_eq!(c.branches[0].direction, "0");
+        assert_eq!(c.branches[1].direction, "2");
+        let w = c.candidates(1.3);
+        assert_eq!(w.len(), 2);
+        assert!((w[0] - 1.1).abs() < 1e-12 && (w[1] - 1.9 - 0.3 * 0.05 / 0.35).abs() < 1e-9, "{w:?}");
+        assert_eq!(c.candidates(1.1).len(), 1);
+        let e = CoilingCurve::from_reader("h,omega,stable\n1,1,x\n".as_bytes(), "c").unwrap_err();
+        assert!(e.to_string().contains("stable"), "{e}");
     }
 }

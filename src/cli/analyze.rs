@@ -19,8 +19,9 @@ pub struct AnalyzeArgs {
     /// Steady-coiling frequency Omega_c (constant).
     #[arg(long, conflicts_with = "coiling")]
     pub omega_c: Option<f64>,
-    /// Coiling curve `coiling.csv` (columns `h,omega` and optionally `radius,a1,direction`), interpolated
-    /// at each window's mean H.
+    /// Coiling curve `coiling.csv` (columns `h,omega` and optionally `radius,a1,direction`)
+    /// or the `continuation.csv` of `stitch continuation` (its stable branches),
+    /// interpolated at each window's mean H.
     #[arg(long)]
     pub coiling: Option<PathBuf>,
     /// Samples per window.

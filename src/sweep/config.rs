@@ -111,8 +111,8 @@ pub struct SweepConfig {
     /// Settling time before the surface-tension ramp starts.
     #[serde(default)]
     pub settle_gamma_start: f64,
-    /// Steady-coiling curve `Omega_c(H^)` (`coiling.csv` of `stitch coil`), relative
-    /// to the sweep file.
+    /// Steady-coiling curve `Omega_c(H^)` (`coiling.csv` of `stitch coil`, or the
+    /// `continuation.csv` of `stitch continuation`), relative to the sweep file.
     #[serde(default)]
     pub coiling: Option<PathBuf>,
     pub base: Scenario,
