@@ -13,6 +13,7 @@ pub mod phase_diagram;
 pub mod progress;
 pub mod run;
 pub mod sweep;
+pub mod validate;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::ffi::OsString;
@@ -38,6 +39,8 @@ pub enum Command {
     Coil(coil::CoilArgs),
     /// Steady coils from the rotating-frame equations, followed through their folds.
     Continuation(continuation::ContinuationArgs),
+    /// The DVT against the continuation: ramps over branches, folds, h -> 0, shape.
+    Validate(validate::ValidateArgs),
     /// Steady coiling at one height with h, edge lengths and emission length halved.
     Converge(converge::ConvergeArgs),
     /// The paper's line AB (V^ = 0.02, H^ 0.55 -> 1.55) with its pattern analysis.
@@ -194,6 +197,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Coil(a) => coil::run(&a),
         Command::Converge(a) => converge::run(&a),
         Command::Continuation(a) => continuation::run(&a),
+        Command::Validate(a) => validate::run(&a),
         Command::Analyze(a) => analyze::run(a),
         Command::Kinematic(a) => kinematic::run(a),
     }

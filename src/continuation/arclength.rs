@@ -53,6 +53,8 @@ pub struct Options {
     pub contact_height: f64,
     /// Stop at the first point after this many folds (0: no limit).
     pub stop_after_folds: usize,
+    /// Keep the solution of every point (in [`BranchResult::solutions`]).
+    pub keep_solutions: bool,
 }
 
 impl Default for Options {
@@ -72,6 +74,7 @@ impl Default for Options {
             mesh_tol: 1e-6,
             contact_height: measure::DVT_CONTACT_HEIGHT,
             stop_after_folds: 0,
+            keep_solutions: false,
         }
     }
 }
@@ -100,6 +103,8 @@ pub struct Point {
 #[derive(Debug)]
 pub struct BranchResult {
     pub points: Vec<Point>,
+    /// The solution of every point, when kept (`(lambda, solution)`).
+    pub solutions: Vec<(f64, Discrete)>,
     /// The last converged solution.
     pub last: Discrete,
     pub last_lambda: f64,
@@ -305,15 +310,22 @@ pub fn run(
                 intervals: d.intervals(),
             }
         };
-    let fail = |points: Vec<Point>, d: Discrete, lambda: f64, e: ContinuationError| BranchResult {
+    let mut solutions: Vec<(f64, Discrete)> = Vec::new();
+    let keep = |sols: &mut Vec<(f64, Discrete)>, d: &Discrete, lam: f64| {
+        if opts.keep_solutions {
+            sols.push((lam, d.clone()));
+        }
+    };
+    let fail = |points: Vec<Point>, solutions, d: Discrete, lambda: f64, e: ContinuationError| BranchResult {
         points,
+        solutions,
         last: d,
         last_lambda: lambda,
         failure: Some(e),
     };
     let mut t = match tangent(prob, &d, lambda, None, opts.direction) {
         Ok(t) => t,
-        Err(e) => return fail(points, d, lambda, e),
+        Err(e) => return fail(points, solutions, d, lambda, e),
     };
     let mut branch = 0;
     let mc = if opts.mesh_tol > 0.0 {
@@ -324,6 +336,7 @@ pub fn run(
     let p0 = make(&d, lambda, &t, branch, false, 0, mc);
     on_point(&p0);
     points.push(p0);
+    keep(&mut solutions, &d, lambda);
     let mut ds = opts.step;
     let passed = |lam: f64| (lam - opts.target) * opts.direction > 0.0;
     while points.len() < opts.max_points && !passed(lambda) {
@@ -359,7 +372,7 @@ pub fn run(
                     min_step: opts.min_step,
                     residual: r,
                 };
-                return fail(points, d, lambda, e);
+                return fail(points, solutions, d, lambda, e);
             }
             continue;
         };
@@ -375,6 +388,7 @@ pub fn run(
                     let fp = make(&fd, fl, &ft, branch, true, it, mc);
                     on_point(&fp);
                     points.push(fp);
+                    keep(&mut solutions, &fd, fl);
                 }
             }
             branch += 1;
@@ -399,6 +413,7 @@ pub fn run(
                         let p = make(&d, lambda, &t, branch, false, rep.iterations, mc);
                         on_point(&p);
                         points.push(p);
+                        keep(&mut solutions, &d, lambda);
                         continue;
                     }
                 }
@@ -410,6 +425,7 @@ pub fn run(
         let p = make(&d, lambda, &t, branch, false, rep.iterations, mc);
         on_point(&p);
         points.push(p);
+        keep(&mut solutions, &d, lambda);
         if opts.stop_after_folds > 0 && branch >= opts.stop_after_folds {
             break;
         }
@@ -423,6 +439,7 @@ pub fn run(
     }
     BranchResult {
         points,
+        solutions,
         last: d,
         last_lambda: lambda,
         failure: None,

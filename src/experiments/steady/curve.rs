@@ -169,20 +169,46 @@ pub fn compute(cfg: &CurveConfig, on_event: &mut dyn FnMut(Event)) -> Result<Cur
     Ok(CurveResult { branch })
 }
 
-/// The solution at height `h` on the branch with index `branch` of a curve, from
-/// the nearest recorded point of that branch (re-solved from the seed if needed is
-/// the caller's business): Newton at fixed `H^` from `start`.
-pub fn solve_at(prob: &Problem, start: &Discrete, h: f64) -> Result<Discrete> {
-    let mut d = start.clone();
-    let mut lam = prob.setting.height;
-    newton::solve(
-        prob,
-        &mut d,
-        &mut lam,
-        Extra::Fixed(h),
-        &Options::default().newton,
-    )?;
-    Ok(d)
+/// The steady solutions at height `h` on the parts of the curve where `H^`
+/// increases along the branch (the stable ones, [`forward_flags`]), sorted by
+/// `Omega`: each from the nearest recorded solution of a part that spans `h`,
+/// converged at `H^ = h`. Needs the solutions kept (`options.keep_solutions`).
+pub fn stable_solutions_at(
+    cfg: &CurveConfig,
+    res: &CurveResult,
+    h: f64,
+) -> Result<Vec<(f64, Discrete)>> {
+    let tab = Tableau::gauss(cfg.stages);
+    let setting = cfg.setting.with(Param::Height, h);
+    let prob = Problem {
+        tab: &tab,
+        setting,
+        param: Param::Height,
+    };
+    let pts = &res.branch.points;
+    let sols = &res.branch.solutions;
+    let flags = forward_flags(pts);
+    let mut out: Vec<(f64, Discrete)> = Vec::new();
+    for i in 0..pts.len().saturating_sub(1) {
+        let (a, b) = (&pts[i], &pts[i + 1]);
+        let same = a.branch == b.branch || a.fold || b.fold;
+        if !(same && flags[i] && flags[i + 1]) {
+            continue;
+        }
+        let (lo, hi) = (a.lambda.min(b.lambda), a.lambda.max(b.lambda));
+        if !(lo..=hi).contains(&h) || sols.len() <= i + 1 {
+            continue;
+        }
+        let k = if (a.lambda - h).abs() <= (b.lambda - h).abs() { i } else { i + 1 };
+        let mut d = sols[k].1.clone();
+        let mut lam = sols[k].0;
+        newton::solve(&prob, &mut d, &mut lam, Extra::Fixed(h), &cfg.options.newton)?;
+        if !out.iter().any(|(w, _)| (w / d.omega - 1.0).abs() < 1e-6) {
+            out.push((d.omega, d));
+        }
+    }
+    out.sort_by(|x, y| x.0.total_cmp(&y.0));
+    Ok(out)
 }
 
 /// Header of `continuation.csv` (the first three columns are those of the
@@ -194,7 +220,7 @@ radius_zc,a_zc,dh_ds,mesh_change,intervals";
 /// Whether each point lies on a part of the curve where `H^` increases along the
 /// branch (between folds, the parts where it decreases are unstable: a fold of a
 /// one-parameter family is where a real eigenvalue crosses zero; the DVT's ramps
-/// show which parts are stable, docs/continuation.md). A fold point takes the flag
+/// show which parts are stable, docs/model.md §17 Steady coiling). A fold point takes the flag
 /// of the part it ends.
 pub fn forward_flags(points: &[Point]) -> Vec<bool> {
     let mut out = Vec::with_capacity(points.len());

@@ -1,7 +1,9 @@
 //! Protocols around the steady-coiling reference ([`crate::continuation`]): its start
 //! from a DVT steady coil, the curve `Omega^_c(H^)` through its folds, and the
-//! comparisons of the DVT with it (docs/continuation.md).
+//! comparisons of the DVT with it (docs/model.md §17 Steady coiling).
 
+pub mod compare;
 pub mod cross;
 pub mod curve;
 pub mod seed;
+pub mod validate;
