@@ -1,4 +1,4 @@
-//! The steady-coiling reference (docs/continuation.md): the discrete solution solves
+//! The steady-coiling reference (docs/model.md §17 Steady coiling): the discrete solution solves
 //! the ODE, converges at the order of the scheme, does not depend on its DVT seed,
 //! obeys the scaling of the viscous limit, passes a fold, agrees with the DVT at
 //! small H^, and stays a steady coil when placed into the DVT.
@@ -118,7 +118,7 @@ fn collocation_converges_at_order_2m() {
     // mesh halved again and again, the changes of Omega shrink 4-fold per halving
     // with one point and 16-fold with two (three points are in their asymptotic
     // regime only on meshes fine enough to resolve the boundary layers, where the
-    // changes reach rounding: docs/continuation.md).
+    // changes reach rounding: docs/model.md §17 Steady coiling).
     let (tab3, d3) = reference();
     let setting = Setting::paper(0.0, H);
     let sc = stitch::continuation::collocation::Scales::of(d3, 1.0);

@@ -1,5 +1,5 @@
 //! The steady equations of a coiling thread in the frame rotating with the coil
-//! (docs/model.md, Steady coiling in the rotating frame).
+//! (docs/model.md §17 Steady coiling).
 //!
 //! Dimensionless with `rho = mu = g = 1`. In the frame rotating at `Omega` about the
 //! nozzle axis `e_z`, the centre-line is a fixed curve `x(s)`, `s` the arclength from
@@ -32,7 +32,7 @@
 //! M' = -d3 x N
 //! ```
 //!
-//! The third line is the constitutive law of the DVT (docs/model.md, Strain rates):
+//! The third line is the constitutive law of the DVT (docs/model.md §3 Strain rates):
 //! the bending and twisting rates are the derivative along the thread of the angular
 //! velocity of the cross-sections, `d omega / ds = d omega_r / ds` (the rotation
 //! `Omega e_z` is uniform and drops out), written in the rotating frame
@@ -41,7 +41,7 @@
 //! instead `U` times the rate of the material Darboux vector `omega_r / U`, i.e.
 //! `rate - (U' / U) P`: it is kept to measure how much that choice matters. The
 //! fourth line is the axial part of `N`: Trouton's viscous tension `3 mu A U'` plus
-//! the capillary tension `pi gamma a` (docs/model.md, Surface tension). The fifth is
+//! the capillary tension `pi gamma a` (docs/model.md §5.2 Surface tension). The fifth is
 //! the momentum balance per unit length (`rho A` times the acceleration of a
 //! material point of the steady flow in the rotating frame: convective, Coriolis
 //! and centrifugal parts; weight `-A e_z`), the sixth the moment balance without
@@ -79,7 +79,7 @@ pub const NSCALAR: usize = 2;
 #[serde(rename_all = "snake_case")]
 pub enum BendingRate {
     /// `M = B omega'`: the derivative along the thread of the angular velocity of
-    /// the cross-sections, as in the DVT (docs/model.md, Strain rates).
+    /// the cross-sections, as in the DVT (docs/model.md §3 Strain rates).
     #[default]
     Dvt,
     /// `M = B U (omega_r / U)'`: `U` times the rate of the material Darboux vector

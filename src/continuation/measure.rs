@@ -1,6 +1,6 @@
 //! What a steady solution says about the coil: frequency, radius, thread radius and
 //! speed at the contact point, and the same at the DVT's contact height `z_c`
-//! (docs/model.md, Belt: the DVT's contact point is where the centre-line, followed
+//! (docs/model.md §11 Contact point: the DVT's contact point is where the centre-line, followed
 //! from the nozzle, first comes down to `z_c`); profiles along the thread.
 
 use super::discrete::Discrete;

@@ -1,6 +1,6 @@
 //! Steady coiling as a boundary-value problem, followed by pseudo-arclength
 //! continuation through its folds: an independent reference for the DVT
-//! (docs/model.md, Steady coiling in the rotating frame).
+//! (docs/model.md §17 Steady coiling).
 //!
 //! In the frame rotating with the coil the thread is steady: its centre-line is a
 //! fixed curve from the nozzle to the contact point, along which the fluid flows.

@@ -43,14 +43,14 @@ fn lab_state(sol: &Discrete, tab: &Tableau, sigma: f64) -> (Vec3, Vec3, Vec3, f6
 /// end is `(top_fraction + 1/2) l_e` below the exit, its lower end moving at the
 /// speed `U(s)` of the steady solution. Emission splits the inflow edge at length
 /// `(1 + f) l_e` (`f` the top fraction) with the linear area profile `A0 + k s`,
-/// `k = 2 (V1 / l1 - A0) / l1` (docs/model.md, §7 Nozzle): the lower child gets
+/// `k = 2 (V1 / l1 - A0) / l1` (docs/model.md §7 Nozzle): the lower child gets
 /// `A0 l_e + (V1 / l1 - A0) (2 f + 1) l_e / (1 + f)`. In the periodic cycle that is
 /// the volume `Q T` emitted per period `T = int_{f l_e}^{(1+f) l_e} ds / U`, which
 /// fixes `V1` before the split; at the phase wanted, `V1` is `Q int ds / U` less.
 /// This is not the integral of the steady area over the edge: the single inflow
 /// edge stretches uniformly, and an inflow edge of the continuum's volume (0.8% less
 /// at `H^ = 0.86`) makes the first emitted edge too thin, a defect that the
-/// stretching tail amplifies into a neck on its way down (docs/continuation.md).
+/// stretching tail amplifies into a neck on its way down (docs/model.md §17 Steady coiling).
 fn inflow_volume(sol: &Discrete, tab: &Tableau, q: f64, a0: f64, le: f64, f: f64) -> f64 {
     let inv_u = |a: f64, b: f64| -> f64 {
         let n = 64;

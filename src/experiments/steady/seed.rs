@@ -1,7 +1,7 @@
 //! The first steady solution of a continuation, from a short DVT run.
 //!
 //! The DVT starts vertical at the seed height without surface tension (a vertical
-//! start with it fails; docs/model.md, §10 Start and ramps) and runs for
+//! start with it fails; docs/model.md §10 Start and ramps) and runs for
 //! `duration` time units, by which the thread coils; the coiling frequency is
 //! measured on the contact point over the last `window` time units. The thread at
 //! the end, turned into the rotating frame, is the first guess
