@@ -84,11 +84,13 @@ fn converge_writes_one_row_per_case() {
         ]
     );
     assert_eq!((rows[0][8], rows[0][9]), ("0.00000", "0.00000"));
+    // MEASURED Omega 0.3755–0.3776, changes -0.36% .. +0.18% (bounds: Omega
+    // within 2% of those, changes below 0.6%, x1.7).
     for r in &rows {
         let omega: f64 = r[5].parse().unwrap();
         let change: f64 = r[8].parse().unwrap();
-        assert!((0.3..0.45).contains(&omega), "{r:?}");
-        assert!(change.abs() < 0.02, "{r:?}");
+        common::between(&format!("converge {}: Omega", r[0]), omega, 0.368, 0.385);
+        common::within(&format!("converge {}: |change|", r[0]), change.abs(), 0.006);
     }
     // h and the lengths are those of each case.
     assert_eq!(rows[1][1], "0.05");
@@ -104,8 +106,11 @@ fn bad_arguments_exit_with_code_2() {
     assert_eq!(run(&["draw", "--out", "/tmp/x", "--vertices", "3"]), 2);
     assert_eq!(run(&["draw", "--out", "/tmp/x", "--height", "-1"]), 2);
     assert_eq!(run(&["draw", "--out", "/tmp/x", "--vertices", "many"]), 2);
-    assert_eq!(run(&["bench", "--vertices", "2"]), 2);
-    assert_eq!(run(&["bench", "--h", "nan"]), 2);
+    assert_eq!(run(&["bench", "--scene", "hanging", "--vertices", "2"]), 2);
+    assert_eq!(run(&["bench", "--scene", "hanging", "--h", "nan"]), 2);
+    // The coil has its own N and h: asking for either is refused, not ignored.
+    assert_eq!(run(&["bench", "--vertices", "50"]), 2);
+    assert_eq!(run(&["bench", "--scene", "coil", "--h", "0.05"]), 2);
     assert_eq!(run(&["no-such-command"]), 2);
 }
 
@@ -130,9 +135,40 @@ fn bad_values_name_the_field() {
     assert!(e.contains("`vertices`"), "{e}");
 }
 
+/// `stitch bench` prints one JSON line naming the scene, the machine and the vertex
+/// count (constant for the hanging scene, every step taken from the same state).
 #[test]
 fn bench_prints_a_json_line() {
-    assert_eq!(run(&["bench", "--vertices", "50", "--steps", "20"]), 0);
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_stitch"))
+        .args([
+            "bench",
+            "--scene",
+            "hanging",
+            "--vertices",
+            "50",
+            "--steps",
+            "20",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert_eq!(out.lines().count(), 1, "{out}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["scene"], "hanging");
+    assert!(
+        v["cpu"].is_string() && v["logical_cpus"].as_u64().unwrap() >= 1,
+        "{v}"
+    );
+    assert_eq!(
+        (&v["vertices_min"], &v["vertices_max"], &v["vertices_mean"]),
+        (
+            &serde_json::json!(50),
+            &serde_json::json!(50),
+            &serde_json::json!(50.0)
+        )
+    );
+    assert!(v["us_per_step"].as_f64().unwrap() > 0.0);
 }
 
 #[test]

@@ -20,6 +20,7 @@ use super::record::ContactRecord;
 use super::signature::{Label, Rules};
 use super::spectrum::{Peak, SpectrumAnalyzer, relative_phases};
 use crate::error::{Result, StitchError};
+use crate::io::round_param;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::{BufWriter, Write};
@@ -223,6 +224,9 @@ pub struct ParamsOut {
 pub struct Analysis {
     /// Version of `stitch` that wrote the file.
     pub stitch_version: &'static str,
+    /// The command that wrote the file: `"analyze"` (the configuration is in
+    /// `parameters`).
+    pub command: &'static str,
     /// The record analysed.
     pub source: String,
     /// Number of samples.
@@ -359,7 +363,9 @@ pub fn analyze(
         let px = an.peaks(&sx, thr.max(floor(&sx.amplitudes)), params.max_peaks);
         let py = an.peaks(&sy, thr.max(floor(&sy.amplitudes)), params.max_peaks);
         let d_omega = sx.d_omega;
-        let h = mean(&rec.h[r.clone()]);
+        // Window means are parameters: rounded like them (crate::io, "How numbers
+        // are written").
+        let h = round_param(mean(&rec.h[r.clone()]));
         let feats = WindowFeatures {
             x: &px,
             y: &py,
@@ -391,7 +397,7 @@ pub fn analyze(
             t_start: rec.t[r.start],
             t_end: rec.t[r.end - 1],
             h,
-            v: mean(&rec.v[r.clone()]),
+            v: round_param(mean(&rec.v[r.clone()])),
             omega_c: oc,
             label: c.label,
             score: c.score,
@@ -423,6 +429,7 @@ pub fn analyze(
         );
     let analysis = Analysis {
         stitch_version: env!("CARGO_PKG_VERSION"),
+        command: "analyze",
         source: source.to_string(),
         samples: n,
         dt,
@@ -442,6 +449,43 @@ pub fn analyze(
     Ok((analysis, spectra))
 }
 
+/// What [`analyze_dir`] read, computed and wrote.
+#[derive(Debug, Clone)]
+pub struct DirAnalysis {
+    /// The record analysed, `DIR/contact.csv`.
+    pub record: ContactRecord,
+    /// Its analysis (written to `DIR/analysis.json`).
+    pub analysis: Analysis,
+    /// Its spectra (written to `DIR/spectra.csv`).
+    pub spectra: Spectra,
+    /// The `Omega^_c` the windows were matched with.
+    pub omega_c: OmegaC,
+}
+
+/// `stitch analyze DIR`: analyse `dir/contact.csv` with `params` and `Omega^_c` from
+/// a constant or a coiling curve ([`omega_c_source`]), and write `dir/analysis.json`
+/// and `dir/spectra.csv`.
+pub fn analyze_dir(
+    dir: &Path,
+    params: &AnalysisParams,
+    omega_c: Option<f64>,
+    coiling: Option<&Path>,
+) -> Result<DirAnalysis> {
+    params.validate()?;
+    let (oc, info) = omega_c_source(omega_c, coiling)?;
+    let csv = dir.join("contact.csv");
+    let record = ContactRecord::read_csv(&csv)?;
+    let (analysis, spectra) = analyze(&record, params, &oc, info, &csv.display().to_string())?;
+    write_json(&dir.join("analysis.json"), &analysis)?;
+    write_spectra_csv(&dir.join("spectra.csv"), &analysis, &spectra)?;
+    Ok(DirAnalysis {
+        record,
+        analysis,
+        spectra,
+        omega_c: oc,
+    })
+}
+
 /// Write `spectra.csv`: one row per window and bin, columns
 /// `window,t_start,t_end,h,v,omega,omega_over_omega_c,amp_x,amp_y`
 /// (`omega_over_omega_c` empty when `Omega^_c` is unknown).
@@ -457,11 +501,20 @@ pub fn write_spectra_csv(path: &Path, analysis: &Analysis, spectra: &Spectra) ->
     for (win, (ax, ay)) in analysis.windows.iter().zip(&spectra.windows) {
         for (k, (a, b)) in ax.iter().zip(ay).enumerate() {
             let om = k as f64 * spectra.d_omega;
-            let ratio = win.omega_c.map_or(String::new(), |c| format!("{}", om / c));
+            let f = crate::io::fmt_float;
+            let ratio = win.omega_c.map_or(String::new(), |c| f(om / c));
             writeln!(
                 w,
                 "{},{},{},{},{},{},{},{:e},{:e}",
-                win.index, win.t_start, win.t_end, win.h, win.v, om, ratio, a, b
+                win.index,
+                f(win.t_start),
+                f(win.t_end),
+                f(win.h),
+                f(win.v),
+                f(om),
+                ratio,
+                a,
+                b
             )
             .map_err(io)?;
         }
@@ -471,16 +524,39 @@ pub fn write_spectra_csv(path: &Path, analysis: &Analysis, spectra: &Spectra) ->
 
 /// Write `analysis.json` (pretty-printed).
 pub fn write_json(path: &Path, analysis: &Analysis) -> Result<()> {
-    let s = serde_json::to_string_pretty(analysis).map_err(|e| StitchError::Parse {
-        path: path.display().to_string(),
-        reason: format!("cannot serialise: {e}"),
+    let s = serde_json::to_string_pretty(analysis).map_err(|e| {
+        StitchError::parse(path.display().to_string(), format!("cannot serialise: {e}"))
     })?;
     std::fs::write(path, s + "\n").map_err(|e| StitchError::io(path, e))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{detrended_std, format_counts};
+    use super::{AnalysisParams, analyze_dir, detrended_std, format_counts};
+    use crate::analysis::kinematic::{default_dt, preset};
+    use rand::SeedableRng;
+
+    #[test]
+    fn a_directory_is_analysed_in_place() {
+        let dir = std::env::temp_dir().join(format!("stitch-analyze-dir-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = preset("meanders").unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let dt = default_dt(1.0);
+        let rec = p
+            .modes(1.0)
+            .record(4000, dt, 0.0, 1.0, p.typical_belt_speed(1.0), 0.0, &mut rng);
+        rec.write_csv(dir.join("contact.csv")).unwrap();
+        let params = AnalysisParams::default();
+        let a = analyze_dir(&dir, &params, Some(1.0), None).unwrap();
+        assert_eq!(a.record.len(), 4000);
+        assert_eq!(a.analysis.label.name(), "meanders");
+        assert_eq!(a.analysis.windows.len(), 5);
+        assert!(dir.join("analysis.json").exists() && dir.join("spectra.csv").exists());
+        let e = analyze_dir(&dir, &params, Some(-1.0), None).unwrap_err();
+        assert!(e.to_string().contains("--omega-c"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
 
     #[test]
     fn label_counts_on_one_line() {

@@ -14,6 +14,7 @@ pub mod progress;
 pub mod run;
 pub mod sweep;
 pub mod validate;
+pub mod view;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::ffi::OsString;
@@ -33,7 +34,7 @@ pub enum Command {
     Demo(DemoArgs),
     /// Drawn-thread validation against the exact profile U0 (1 + z/L)^2.
     Draw(draw::DrawArgs),
-    /// Time steps of a representative free-falling thread (one JSON line).
+    /// Time steps of a benchmark scene: a settled steady coil or a hanging thread (one JSON line).
     Bench(bench::BenchArgs),
     /// Steady-coiling frequency against height: ramp H^ up and back down at V^ = 0.
     Coil(coil::CoilArgs),
@@ -57,6 +58,8 @@ pub enum Command {
     Analyze(analyze::AnalyzeArgs),
     /// Synthetic contact record from a kinematic preset of the paper.
     Kinematic(kinematic::KinematicArgs),
+    /// Write DIR/viewer.html: the run or sweep job in DIR in 3D, in one offline page.
+    View(view::ViewArgs),
 }
 
 /// Arguments of `stitch demo`.
@@ -93,12 +96,7 @@ fn demo(a: &DemoArgs) -> anyhow::Result<()> {
     if let Some(f) = &res.stats.failure {
         anyhow::bail!("{f}");
     }
-    let n = res.record.len();
-    if let Some(m) = stitch::analysis::coil::measure(
-        &res.record.t[n - n / 3..],
-        &res.record.x[n - n / 3..],
-        &res.record.y[n - n / 3..],
-    ) {
+    if let Some(m) = stitch::analysis::coil::measure_last_third(&res.record) {
         println!(
             "  coiling frequency {:.4}, coil radius {:.4} (scatter {:.1}%), {:.2} s for {} steps -> {}",
             m.omega,
@@ -200,5 +198,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Validate(a) => validate::run(&a),
         Command::Analyze(a) => analyze::run(a),
         Command::Kinematic(a) => kinematic::run(a),
+        Command::View(a) => view::run(&a),
     }
 }

@@ -1,16 +1,22 @@
 //! Running a scenario with its observers: the contact record (every
 //! `sample_every` steps), VTK snapshots, checkpoints, a progress report, and the final
 //! outputs. A step that fails stops the run with a message naming the time and the
-//! cause; everything recorded so far and the last good checkpoint are kept.
+//! cause; everything recorded so far and the last good checkpoint are kept. A run
+//! cancelled through [`RunOptions::cancel`] stops between two steps, keeps its record
+//! and writes a checkpoint of the state it stopped at.
 
 use super::progress::Progress;
 use crate::analysis::ContactRecord;
+use crate::analysis::coil::{self, CoilMeasure};
 use crate::error::Result;
 use crate::io::vtk::{PvdWriter, snapshot_fields};
+use crate::io::{Provenance, npy, round_param, write_json};
 use crate::scenario::Scenario;
 use crate::sim::{Simulation, checkpoint};
+use crate::units::Groups;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Counters of a run.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
@@ -40,16 +46,18 @@ pub struct RunResult {
 }
 
 /// Sample the contact point of `sim` into `rec` (nozzle frame). Returns false when
-/// the thread does not reach the belt.
+/// the thread does not reach the belt. The time, height and belt speed are rounded by
+/// [`round_param`] (they carry the float dust of their accumulation); the position is
+/// stored exactly.
 pub fn sample(sim: &Simulation, rec: &mut ContactRecord) -> bool {
     match sim.contact() {
         Some(c) => {
             rec.push(
-                sim.time,
+                round_param(sim.time),
                 c.point.x() - sim.nozzle.exit.x(),
                 c.point.y() - sim.nozzle.exit.y(),
-                sim.height(),
-                sim.belt.speed,
+                round_param(sim.height()),
+                round_param(sim.belt.speed),
             );
             true
         }
@@ -75,6 +83,15 @@ pub struct RunOptions<'a> {
     pub record_with_checkpoint: bool,
     /// Stop after this many steps, as an interruption would (tests of resumption).
     pub step_budget: Option<u64>,
+    /// The run continues an interrupted one in `out`: keep the snapshots of
+    /// `out/thread.pvd` up to the start time and number the next ones after them
+    /// (default: start a new collection).
+    pub continue_snapshots: bool,
+    /// Stop before the next step once this flag is set (by another thread, a signal
+    /// handler or the progress report): `stats.failure` then reads `interrupted at
+    /// t = ...` and, unlike a failed step, a checkpoint of the state reached is written
+    /// (the state is whole), so the run can be continued from it.
+    pub cancel: Option<&'a AtomicBool>,
 }
 
 /// Run `sc` for its duration, writing snapshots and checkpoints under `out` (when
@@ -104,7 +121,17 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
     let mut rec = opts.record;
     let out = opts.out;
     let mut stats = RunStats::default();
+    let mut next_snap = sim.time;
     let mut pvd = match (out, sc.output.snapshot_every > 0.0) {
+        (Some(dir), true) if opts.continue_snapshots => {
+            let mut p = PvdWriter::open(&dir.join("thread.pvd"))?;
+            // Snapshots written after the checkpoint are written again.
+            p.truncate_after(sim.time + 0.5 * h)?;
+            if let Some(&(t, _)) = p.entries().last() {
+                next_snap = t + sc.output.snapshot_every;
+            }
+            Some(p)
+        }
         (Some(dir), true) => Some(PvdWriter::create(&dir.join("thread.pvd"))?),
         _ => None,
     };
@@ -126,27 +153,28 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
         checkpoint::save(sim, cp)
     };
     let t0 = std::time::Instant::now();
-    let (mut next_snap, mut next_cp) = (sim.time, sim.time + sc.output.checkpoint_every);
+    let mut next_cp = sim.time + sc.output.checkpoint_every;
     let mut nsum = 0.0;
     let mut reported = 0u64;
+    let mut cancelled = false;
     for k in 0..steps {
         if opts.step_budget.is_some_and(|b| k >= b) {
             stats.failure = Some(format!("interrupted after {k} steps (step budget)"));
             break;
         }
+        if opts.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            stats.failure = Some(format!(
+                "interrupted at t = {:.4} after {k} of {steps} steps",
+                sim.time
+            ));
+            cancelled = true;
+            break;
+        }
         if let Some(p) = pvd.as_mut()
             && sim.time >= next_snap - 1e-9
         {
-            {
-                let f = snapshot_fields(
-                    &sim.thread,
-                    sim.model.mu,
-                    sim.model.twist_factor,
-                    sim.model.spin_penalty,
-                );
-                p.write_snapshot(sim.time, &sim.thread, &f)?;
-                next_snap += sc.output.snapshot_every;
-            }
+            write_snapshot(p, &sim)?;
+            next_snap += sc.output.snapshot_every;
         }
         sim.nozzle.velocity = crate::math::Vec3::EZ * sc.ramp.height_rate;
         sim.belt.speed += sc.ramp.belt_rate * h;
@@ -164,7 +192,7 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
                 stats.max_vertices = stats.max_vertices.max(r.vertices);
             }
             Err(e) => {
-                stats.failure = Some(e.to_string());
+                stats.failure = Some(crate::error::chain(&e));
                 break;
             }
         }
@@ -191,6 +219,19 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
             reported = k + 1;
         }
     }
+    // The final state closes the time series (unless it was just written). After a
+    // failed step the state may not be drawable: the series then ends at the last
+    // snapshot, and the failure is what the run reports.
+    if let Some(p) = pvd.as_mut()
+        && p.entries()
+            .last()
+            .is_none_or(|e| e.0 < round_param(sim.time) - 1e-9)
+    {
+        let written = write_snapshot(p, &sim);
+        if stats.failure.is_none() {
+            written?;
+        }
+    }
     match progress {
         Progress::Own(p) => p.finish(),
         Progress::Shared(p) => p.inc(stats.steps.saturating_sub(reported)),
@@ -201,7 +242,7 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
     stats.mean_vertices = nsum / stats.steps.max(1) as f64;
     let accounted = sim.fluid_accounted() - initial;
     stats.mass_defect = (sim.nozzle.emitted - accounted) / sim.nozzle.emitted.max(1e-300);
-    if stats.failure.is_none()
+    if (stats.failure.is_none() || cancelled)
         && let Some(cp) = &cp_path
     {
         save_cp(&sim, &rec, cp)?;
@@ -211,4 +252,223 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
         record: rec,
         stats,
     })
+}
+
+/// Append a snapshot of `sim` at its (rounded) time to `pvd`.
+fn write_snapshot(pvd: &mut PvdWriter, sim: &Simulation) -> Result<()> {
+    let f = snapshot_fields(
+        &sim.thread,
+        sim.model.mu,
+        sim.model.twist_factor,
+        sim.model.spin_penalty,
+    );
+    pvd.write_snapshot(round_param(sim.time), &sim.thread, &f)?;
+    Ok(())
+}
+
+/// `summary.json` of a run: provenance, the fluid's groups, the final state, the
+/// counters and the coil over the last third of the record.
+#[derive(Debug, Serialize)]
+pub struct RunSummary<'a> {
+    /// Version, command and the scenario.
+    #[serde(flatten)]
+    pub provenance: Provenance<'a, Scenario>,
+    /// The fluid's dimensionless groups.
+    pub groups: Groups,
+    /// Time, height and belt speed at the end (rounded by [`round_param`]).
+    pub final_time: f64,
+    pub final_height: f64,
+    pub final_belt_speed: f64,
+    /// Vertices at the end.
+    pub vertices: usize,
+    /// Samples of the contact record.
+    pub samples: usize,
+    /// The run's counters.
+    pub stats: &'a RunStats,
+    /// Coil over the last third of the record (when the contact point circles; see
+    /// [`coil::measure_last_third`]).
+    pub coil: Option<CoilMeasure>,
+}
+
+impl<'a> RunSummary<'a> {
+    /// The summary of `res`, a run of `sc` by `command`.
+    pub fn new(sc: &'a Scenario, command: &'a str, res: &'a RunResult) -> Result<Self> {
+        Ok(RunSummary {
+            provenance: Provenance::new(command, sc),
+            groups: sc.fluid.dimensionless()?.groups(),
+            final_time: round_param(res.sim.time),
+            final_height: round_param(res.sim.height()),
+            final_belt_speed: round_param(res.sim.belt.speed),
+            vertices: res.sim.thread.n_vertices(),
+            samples: res.record.len(),
+            stats: &res.stats,
+            coil: coil::measure_last_third(&res.record),
+        })
+    }
+}
+
+/// Write the records of a finished (or failed) run of `sc` into `out`:
+/// `contact.csv`, `contact.npy` (columns `t, x, y, h, v`) and `summary.json`
+/// ([`RunSummary`]); returns the summary. Pictures are the caller's.
+pub fn write_outputs<'a>(
+    sc: &'a Scenario,
+    command: &'a str,
+    out: &Path,
+    res: &'a RunResult,
+) -> Result<RunSummary<'a>> {
+    let rec = &res.record;
+    rec.write_csv(out.join("contact.csv"))?;
+    npy::write_columns(
+        &out.join("contact.npy"),
+        &[&rec.t, &rec.x, &rec.y, &rec.h, &rec.v],
+    )?;
+    let s = RunSummary::new(sc, command, res)?;
+    write_json(&out.join("summary.json"), &s)?;
+    Ok(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_writes_its_record_and_a_summary_naming_its_scenario() {
+        let sc = Scenario::from_toml(
+            "[setup]\nheight = 0.5\nduration = 5.0\n[output]\nsnapshot_every = 0.0\n",
+            "t",
+        )
+        .unwrap();
+        let res = run(&sc, None).unwrap();
+        assert_eq!(res.stats.steps, 50);
+        assert_eq!(res.record.len(), 50, "one sample per step");
+        let dir = std::env::temp_dir().join(format!("stitch-runner-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let s = write_outputs(&sc, "test", &dir, &res).unwrap();
+        assert_eq!(s.samples, 50);
+        assert!(s.coil.is_some() || res.record.len() <= 30);
+        let back = ContactRecord::read_csv(dir.join("contact.csv")).unwrap();
+        assert_eq!(back.t, res.record.t);
+        let j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(j["command"], "test");
+        assert_eq!(j["config"]["setup"]["height"], 0.5);
+        assert_eq!(j["stats"]["steps"], 50);
+        assert_eq!(j["final_time"].as_f64(), Some(5.0));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    fn entries(dir: &Path) -> Vec<(f64, String)> {
+        PvdWriter::open(&dir.join("thread.pvd"))
+            .unwrap()
+            .entries()
+            .to_vec()
+    }
+
+    #[test]
+    fn the_time_series_ends_with_the_final_state_also_when_resumed() {
+        let sc = Scenario::from_toml(
+            "[setup]\nheight = 0.5\nduration = 5.0\n\
+             [output]\nsnapshot_every = 2.0\ncheckpoint_every = 2.0\n",
+            "t",
+        )
+        .unwrap();
+        let base = std::env::temp_dir().join(format!("stitch-pvd-{}", std::process::id()));
+        let (whole, cut) = (base.join("whole"), base.join("cut"));
+        for d in [&whole, &cut] {
+            std::fs::create_dir_all(d).unwrap();
+        }
+        run(&sc, Some(&whole)).unwrap();
+        let all = entries(&whole);
+        let times: Vec<f64> = all.iter().map(|e| e.0).collect();
+        assert_eq!(
+            times,
+            [0.0, 2.0, 4.0, 5.0],
+            "snapshots every 2, and the end"
+        );
+        assert!(whole.join(&all[3].1).exists());
+        // Interrupted at t = 3 (last checkpoint t = 2), resumed to t = 5: the same
+        // collection, the snapshot at t = 3 written after the checkpoint dropped.
+        let opts = |budget, cont| RunOptions {
+            out: Some(&cut),
+            end_time: Some(5.0),
+            step_budget: budget,
+            continue_snapshots: cont,
+            ..RunOptions::default()
+        };
+        let first = run_with(sc.build().unwrap(), &sc, opts(Some(30), false)).unwrap();
+        assert!(first.stats.failure.is_some());
+        let t: Vec<f64> = entries(&cut).iter().map(|e| e.0).collect();
+        assert_eq!(t, [0.0, 2.0, 3.0]);
+        let sim = checkpoint::load(&cut.join("checkpoint.json")).unwrap();
+        assert_eq!(round_param(sim.time), 2.0);
+        run_with(sim, &sc, opts(None, true)).unwrap();
+        assert_eq!(entries(&cut), all);
+        std::fs::remove_dir_all(&base).ok();
+    }
+
+    /// Sets its flag once the run reports `at` steps done.
+    struct CancelAt<'a>(u64, &'a AtomicBool);
+    impl crate::drive::ProgressSink for CancelAt<'_> {
+        fn set_position(&self, pos: u64) {
+            if pos >= self.0 {
+                self.1.store(true, Ordering::Relaxed);
+            }
+        }
+    }
+
+    #[test]
+    fn a_cancelled_run_stops_between_steps_and_continues_from_its_checkpoint() {
+        let sc = Scenario::from_toml(
+            "[setup]\nheight = 0.5\nduration = 100.0\n\
+             [output]\nsnapshot_every = 0.0\ncheckpoint_every = 0.0\n",
+            "t",
+        )
+        .unwrap();
+        let whole = run(&sc, None).unwrap();
+        assert_eq!(whole.stats.steps, 1000);
+        let dir = std::env::temp_dir().join(format!("stitch-cancel-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let flag = AtomicBool::new(false);
+        let sink = CancelAt(400, &flag);
+        let cut = run_with(
+            sc.build().unwrap(),
+            &sc,
+            RunOptions {
+                out: Some(&dir),
+                progress: Progress::Own(&sink),
+                cancel: Some(&flag),
+                ..RunOptions::default()
+            },
+        )
+        .unwrap();
+        // The progress report comes every 200 steps: the flag set at 400 stops the
+        // run before step 401.
+        assert_eq!(cut.stats.steps, 400);
+        let msg = cut.stats.failure.as_deref().unwrap();
+        assert!(
+            msg.starts_with("interrupted at t = 40.0000 after 400 of 1000 steps"),
+            "{msg}"
+        );
+        assert_eq!(cut.record.t, whole.record.t[..400]);
+        // The checkpoint holds the state the run stopped at; continuing from it to the
+        // end reproduces the uninterrupted run bit for bit.
+        let sim = checkpoint::load(&dir.join("checkpoint.json")).unwrap();
+        assert_eq!(sim.time, cut.sim.time);
+        let end = run_with(
+            sim,
+            &sc,
+            RunOptions {
+                end_time: Some(whole.sim.time),
+                record: cut.record,
+                ..RunOptions::default()
+            },
+        )
+        .unwrap();
+        assert!(end.stats.failure.is_none());
+        assert_eq!(end.record.x, whole.record.x);
+        assert_eq!(end.record.y, whole.record.y);
+        assert_eq!(end.sim.thread.pos, whole.sim.thread.pos);
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

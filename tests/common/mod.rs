@@ -2,6 +2,10 @@
 //! runs of the belt and coiling tests.
 #![allow(dead_code)]
 
+mod measure;
+#[allow(unused_imports)]
+pub use measure::*;
+
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use stitch::math::Vec3;

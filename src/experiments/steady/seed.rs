@@ -55,9 +55,9 @@ pub fn dvt_coil(setting: &Setting, opts: &SeedOptions) -> Result<(Thread, f64)> 
     };
     let res = crate::drive::runner::run(&sc, None)?;
     if let Some(f) = res.stats.failure {
-        return Err(ContinuationError::Dvt(crate::StitchError::StepFailed {
-            time: res.sim.time,
-            cause: f,
+        return Err(ContinuationError::Dvt(crate::StitchError::Study {
+            part: format!("seed DVT run at H^ = {}", opts.height),
+            reason: f,
         }));
     }
     let r = &res.record;
