@@ -221,7 +221,10 @@ mod tests {
         assert_eq!(c.branches[1].direction, "2");
         let w = c.candidates(1.3);
         assert_eq!(w.len(), 2);
-        assert!((w[0] - 1.1).abs() < 1e-12 && (w[1] - 1.9 - 0.3 * 0.05 / 0.35).abs() < 1e-9, "{w:?}");
+        assert!(
+            (w[0] - 1.1).abs() < 1e-12 && (w[1] - 1.9 - 0.3 * 0.05 / 0.35).abs() < 1e-9,
+            "{w:?}"
+        );
         assert_eq!(c.candidates(1.1).len(), 1);
         let e = CoilingCurve::from_reader("h,omega,stable\n1,1,x\n".as_bytes(), "c").unwrap_err();
         assert!(e.to_string().contains("stable"), "{e}");

@@ -3,7 +3,7 @@
 //! DVT at a sequence of time steps extrapolated to `h -> 0` against the reference,
 //! with the time-averaged shape of the thread.
 
-use super::continuation::{ContinuationArgs, ContactArg, RateArg, draw};
+use super::continuation::{ContactArg, ContinuationArgs, RateArg, draw};
 use super::progress::Bar;
 use clap::Args;
 use plotters::style::{BLACK, BLUE, RED};
@@ -61,6 +61,9 @@ pub struct ValidateArgs {
     /// Height of the shape comparison (default: the second height of the sequence).
     #[arg(long)]
     pub shape_height: Option<f64>,
+    /// Turns of the unstable coil over which a DVT run started on it is followed.
+    #[arg(long, default_value_t = 40.0)]
+    pub unstable_periods: f64,
     /// Skip the DVT sequence (figure and ramp table only).
     #[arg(long)]
     pub no_sequence: bool,
@@ -86,6 +89,19 @@ struct Stats {
     max_abs_d_radius: f64,
 }
 
+/// A DVT run from an unstable coil: where it started and where it ended.
+#[derive(Serialize)]
+struct UnstableSummary {
+    height: f64,
+    omega_ref: f64,
+    stable_omegas: Vec<f64>,
+    first_window_omega: f64,
+    last_window_omega: f64,
+    last_window_scatter: f64,
+    time: f64,
+    failure: Option<String>,
+}
+
 #[derive(Serialize)]
 struct Summary<'a> {
     #[serde(flatten)]
@@ -98,6 +114,7 @@ struct Summary<'a> {
     sequence: Option<&'a SequenceConfig>,
     extrapolated: Vec<&'a SequenceRow>,
     shape_max_rel_diff: Option<(f64, f64)>,
+    unstable: &'a [UnstableSummary],
     continuation_failure: Option<String>,
     wall_seconds: f64,
 }
@@ -165,15 +182,27 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
         window: a.window,
         shape_levels: 120,
     };
-    for (f, v) in [("--duration", seq.duration), ("--window", seq.window)] {
+    for (f, v) in [
+        ("--duration", seq.duration),
+        ("--window", seq.window),
+        ("--unstable-periods", a.unstable_periods),
+    ] {
         if !(v.is_finite() && v > 0.0) {
-            return Err(stitch::StitchError::invalid(f, format!("must be positive, got {v}")).into());
+            return Err(
+                stitch::StitchError::invalid(f, format!("must be positive, got {v}")).into(),
+            );
         }
     }
     if seq.window >= seq.duration {
-        return Err(stitch::StitchError::invalid("--window", "must be shorter than --duration").into());
+        return Err(
+            stitch::StitchError::invalid("--window", "must be shorter than --duration").into(),
+        );
     }
-    for (f, vs) in [("--heights", &seq.heights), ("--steps", &seq.steps), ("--lengths", &seq.lengths)] {
+    for (f, vs) in [
+        ("--heights", &seq.heights),
+        ("--steps", &seq.steps),
+        ("--lengths", &seq.lengths),
+    ] {
         if vs.is_empty() || vs.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
             return Err(stitch::StitchError::invalid(f, "must be positive numbers").into());
         }
@@ -191,17 +220,27 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
     let mut last_forward = true;
     let res = curve::compute(&cfg, &mut |ev| match ev {
         Event::Seeding => bar.0.set_message("DVT seed run"),
-        Event::Seeded { omega } => bar.println(&format!("seed: Omega^ = {omega:.6} at H^ = 0.86, Pi3 = 0")),
-        Event::Approaching => bar.0.set_message(format!("continuing to H^ = {}", cargs.from)),
+        Event::Seeded { omega } => {
+            bar.println(&format!("seed: Omega^ = {omega:.6} at H^ = 0.86, Pi3 = 0"))
+        }
+        Event::Approaching => bar
+            .0
+            .set_message(format!("continuing to H^ = {}", cargs.from)),
         Event::Point(p) => {
             if !p.fold {
                 last_forward = p.dlambda_ds > 0.0;
             }
             let _ = writeln!(csv, "{}", csv_row(p, last_forward)).and_then(|_| csv.flush());
             if p.fold {
-                bar.println(&format!("fold at H^ = {:.6}: Omega^ = {:.6}", p.lambda, p.coil.omega));
+                bar.println(&format!(
+                    "fold at H^ = {:.6}: Omega^ = {:.6}",
+                    p.lambda, p.coil.omega
+                ));
             }
-            bar.0.set_message(format!("continuation: H^ = {:.4}, Omega^ = {:.4}", p.lambda, p.coil.omega));
+            bar.0.set_message(format!(
+                "continuation: H^ = {:.4}, Omega^ = {:.4}",
+                p.lambda, p.coil.omega
+            ));
             bar.0.tick();
         }
     })?;
@@ -229,7 +268,11 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
         });
     }
     let pick = |d: &str| -> (Vec<f64>, Vec<f64>) {
-        ramps.iter().filter(|r| r.direction == d).map(|r| (r.h, r.omega)).unzip()
+        ramps
+            .iter()
+            .filter(|r| r.direction == d)
+            .map(|r| (r.h, r.omega))
+            .unzip()
     };
     let (hu, wu) = pick("up");
     let (hd, wd) = pick("down");
@@ -241,8 +284,20 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
         ),
         pts,
         &[
-            Curve { label: "DVT, H^ increasing", x: &hu, y: &wu, color: RED, style: Style::Points },
-            Curve { label: "DVT, H^ decreasing", x: &hd, y: &wd, color: BLUE, style: Style::Points },
+            Curve {
+                label: "DVT, H^ increasing",
+                x: &hu,
+                y: &wu,
+                color: RED,
+                style: Style::Points,
+            },
+            Curve {
+                label: "DVT, H^ decreasing",
+                x: &hd,
+                y: &wd,
+                color: BLUE,
+                style: Style::Points,
+            },
         ],
     )?;
     for j in &jumps {
@@ -265,7 +320,11 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
         writeln!(f, "{SEQUENCE_HEADER}")?;
         let (r, s) = validate::run_sequence(&cfg, &res, &seq, &mut |row| {
             let _ = writeln!(f, "{}", sequence_csv_row(row)).and_then(|_| f.flush());
-            let what = if row.dt == 0.0 { "h -> 0".to_string() } else { format!("h = {}", row.dt) };
+            let what = if row.dt == 0.0 {
+                "h -> 0".to_string()
+            } else {
+                format!("h = {}", row.dt)
+            };
             bar.println(&format!(
                 "DVT H^ = {} {} lengths x{} {what}: Omega^ {:.5} ({:+.2}%), R^ {:.5} ({:+.2}%), {:.2} sub-steps per step",
                 row.height, row.case, row.lengths, row.omega, 100.0 * row.d_omega, row.radius, 100.0 * row.d_radius, row.substeps
@@ -273,6 +332,44 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
         })?;
         seq_rows = r;
         shape = s;
+    }
+    let mut unstable = Vec::new();
+    if !a.no_sequence && failure.is_none() {
+        bar.0.set_message("DVT runs from the unstable coils");
+        let runs = validate::run_unstable(
+            &cfg,
+            &res,
+            &seq.heights,
+            &stitch::experiments::steady::compare::numerics(seq.steps[0], 1.0),
+            a.unstable_periods,
+            2.0,
+        )?;
+        write_unstable(&a.out, &runs)?;
+        for r in &runs {
+            let (first, last) = match (r.windows.first(), r.windows.last()) {
+                (Some(f), Some(l)) => (f.omega, *l),
+                _ => continue,
+            };
+            bar.println(&format!(
+                "DVT from the unstable coil at H^ = {} (Omega^ = {:.4}): Omega^ = {:.4} after 2 turns, {:.4} at t = {:.0} (stable coils: {})",
+                r.height,
+                r.omega_ref,
+                first,
+                last.omega,
+                last.time,
+                r.stable_omegas.iter().map(|w| format!("{w:.4}")).collect::<Vec<_>>().join(", ")
+            ));
+            unstable.push(UnstableSummary {
+                height: r.height,
+                omega_ref: r.omega_ref,
+                stable_omegas: r.stable_omegas.clone(),
+                first_window_omega: first,
+                last_window_omega: last.omega,
+                last_window_scatter: last.radius_scatter,
+                time: last.time,
+                failure: r.failure.clone(),
+            });
+        }
     }
     let mut shape_diff = None;
     if let Some(s) = &shape {
@@ -282,7 +379,12 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
         for (d, r) in s.dvt.iter().zip(&s.reference) {
             if d.r.is_finite() && r.r.is_finite() && r.r > 0.0 {
                 // The radius from the axis is compared with the coil radius as scale.
-                let rscale = s.reference.iter().filter(|p| p.r.is_finite()).map(|p| p.r).fold(0.0, f64::max);
+                let rscale = s
+                    .reference
+                    .iter()
+                    .filter(|p| p.r.is_finite())
+                    .map(|p| p.r)
+                    .fold(0.0, f64::max);
                 mr = mr.max((d.r - r.r).abs() / rscale);
                 ma = ma.max((d.a / r.a - 1.0).abs());
             }
@@ -294,12 +396,17 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
         provenance: Provenance::new("validate", &cfg),
         arguments: a,
         ramps: ramps_name,
-        folds: res.folds().iter().map(|p| (p.lambda, p.coil.omega)).collect(),
+        folds: res
+            .folds()
+            .iter()
+            .map(|p| (p.lambda, p.coil.omega))
+            .collect(),
         jumps: &jumps,
         ramp_stats: stats,
         sequence: (!a.no_sequence).then_some(&seq),
         extrapolated: seq_rows.iter().filter(|r| r.dt == 0.0).collect(),
         shape_max_rel_diff: shape_diff,
+        unstable: &unstable,
         continuation_failure: failure.clone(),
         wall_seconds: t0.elapsed().as_secs_f64(),
     };
@@ -321,14 +428,84 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
 
 fn write_ramp_table(dir: &std::path::Path, rows: &[RampComparison]) -> anyhow::Result<()> {
     let path = dir.join("ramps.csv");
-    let mut s = String::from("h,direction,omega_dvt,radius_dvt,part,omega_ref,radius_ref,d_omega,d_radius\n");
+    let mut s = String::from(
+        "h,direction,omega_dvt,radius_dvt,part,omega_ref,radius_ref,d_omega,d_radius\n",
+    );
     for r in rows {
         s.push_str(&format!(
             "{:.6},{},{:.7e},{:.7e},{},{:.7e},{:.7e},{:+.5e},{:+.5e}\n",
-            r.h, r.direction, r.omega_dvt, r.radius_dvt, r.part, r.omega_ref, r.radius_ref, r.d_omega, r.d_radius
+            r.h,
+            r.direction,
+            r.omega_dvt,
+            r.radius_dvt,
+            r.part,
+            r.omega_ref,
+            r.radius_ref,
+            r.d_omega,
+            r.d_radius
         ));
     }
     std::fs::write(&path, s).map_err(|e| stitch::StitchError::io(&path, e))?;
+    Ok(())
+}
+
+fn write_unstable(dir: &std::path::Path, runs: &[validate::UnstableRun]) -> anyhow::Result<()> {
+    let path = dir.join("unstable.csv");
+    let mut s = String::from("height,omega_ref,radius_ref,time,omega,radius,radius_scatter\n");
+    for r in runs {
+        for w in &r.windows {
+            s.push_str(&format!(
+                "{},{:.7e},{:.7e},{:.3},{:.7e},{:.7e},{:.4e}\n",
+                r.height, r.omega_ref, r.radius_ref, w.time, w.omega, w.radius, w.radius_scatter
+            ));
+        }
+    }
+    std::fs::write(&path, s).map_err(|e| stitch::StitchError::io(&path, e))?;
+    let Some(r) = runs.iter().find(|r| !r.windows.is_empty()) else {
+        return Ok(());
+    };
+    let t: Vec<f64> = r.windows.iter().map(|w| w.time).collect();
+    let w: Vec<f64> = r.windows.iter().map(|w| w.omega).collect();
+    let span = [0.0, t.last().copied().unwrap_or(1.0)];
+    let levels: Vec<[f64; 2]> = r.stable_omegas.iter().map(|&w| [w, w]).collect();
+    let unstable = [r.omega_ref, r.omega_ref];
+    let mut curves = vec![
+        Curve {
+            label: "DVT, coil over 2 turns",
+            x: &t,
+            y: &w,
+            color: RED,
+            style: Style::Points,
+        },
+        Curve {
+            label: "unstable steady coil (start)",
+            x: &span,
+            y: &unstable,
+            color: BLUE,
+            style: Style::Thin,
+        },
+    ];
+    for (k, l) in levels.iter().enumerate() {
+        curves.push(Curve {
+            label: if k == 0 { "stable steady coils" } else { "" },
+            x: &span,
+            y: l,
+            color: BLACK,
+            style: Style::Line,
+        });
+    }
+    panels(
+        &dir.join("unstable.png"),
+        &format!(
+            "DVT started on the unstable steady coil at H^ = {}",
+            r.height
+        ),
+        &[Panel {
+            xlabel: "time t^",
+            ylabel: "Omega^",
+            curves: &curves,
+        }],
+    )?;
     Ok(())
 }
 
@@ -336,7 +513,10 @@ fn write_shape(dir: &std::path::Path, s: &validate::ShapeComparison) -> anyhow::
     let path = dir.join("shape.csv");
     let mut t = String::from("z,r_dvt,a_dvt,r_ref,a_ref\n");
     for (d, r) in s.dvt.iter().zip(&s.reference) {
-        t.push_str(&format!("{:.6},{:.7e},{:.7e},{:.7e},{:.7e}\n", d.z, d.r, d.a, r.r, r.a));
+        t.push_str(&format!(
+            "{:.6},{:.7e},{:.7e},{:.7e},{:.7e}\n",
+            d.z, d.r, d.a, r.r, r.a
+        ));
     }
     std::fs::write(&path, t).map_err(|e| stitch::StitchError::io(&path, e))?;
     let z: Vec<f64> = s.reference.iter().map(|p| p.z).collect();
@@ -346,12 +526,36 @@ fn write_shape(dir: &std::path::Path, s: &validate::ShapeComparison) -> anyhow::
     let rd: Vec<f64> = s.dvt.iter().map(|p| p.r).collect();
     let ad: Vec<f64> = s.dvt.iter().map(|p| p.a).collect();
     let c1 = [
-        Curve { label: "continuation", x: &rr, y: &z, color: BLACK, style: Style::Line },
-        Curve { label: "DVT, time average", x: &rd, y: &zd, color: RED, style: Style::Points },
+        Curve {
+            label: "continuation",
+            x: &rr,
+            y: &z,
+            color: BLACK,
+            style: Style::Line,
+        },
+        Curve {
+            label: "DVT, time average",
+            x: &rd,
+            y: &zd,
+            color: RED,
+            style: Style::Points,
+        },
     ];
     let c2 = [
-        Curve { label: "continuation", x: &ar, y: &z, color: BLACK, style: Style::Line },
-        Curve { label: "DVT, time average", x: &ad, y: &zd, color: RED, style: Style::Points },
+        Curve {
+            label: "continuation",
+            x: &ar,
+            y: &z,
+            color: BLACK,
+            style: Style::Line,
+        },
+        Curve {
+            label: "DVT, time average",
+            x: &ad,
+            y: &zd,
+            color: RED,
+            style: Style::Points,
+        },
     ];
     panels(
         &dir.join("shape.png"),
@@ -360,8 +564,16 @@ fn write_shape(dir: &std::path::Path, s: &validate::ShapeComparison) -> anyhow::
             s.height, s.case, s.dt, s.lengths
         ),
         &[
-            Panel { xlabel: "distance from the axis r^", ylabel: "height z^", curves: &c1 },
-            Panel { xlabel: "thread radius a^", ylabel: "height z^", curves: &c2 },
+            Panel {
+                xlabel: "distance from the axis r^",
+                ylabel: "height z^",
+                curves: &c1,
+            },
+            Panel {
+                xlabel: "thread radius a^",
+                ylabel: "height z^",
+                curves: &c2,
+            },
         ],
     )?;
     Ok(())

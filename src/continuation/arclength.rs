@@ -316,12 +316,14 @@ pub fn run(
             sols.push((lam, d.clone()));
         }
     };
-    let fail = |points: Vec<Point>, solutions, d: Discrete, lambda: f64, e: ContinuationError| BranchResult {
-        points,
-        solutions,
-        last: d,
-        last_lambda: lambda,
-        failure: Some(e),
+    let fail = |points: Vec<Point>, solutions, d: Discrete, lambda: f64, e: ContinuationError| {
+        BranchResult {
+            points,
+            solutions,
+            last: d,
+            last_lambda: lambda,
+            failure: Some(e),
+        }
     };
     let mut t = match tangent(prob, &d, lambda, None, opts.direction) {
         Ok(t) => t,

@@ -110,7 +110,12 @@ pub fn thread_shape(th: &Thread, zs: &[f64]) -> Vec<ShapePoint> {
 }
 
 /// The shape of a steady solution at `levels` heights (same definition).
-pub fn solution_shape(sol: &Discrete, tab: &Tableau, setting: &Setting, n: usize) -> Vec<ShapePoint> {
+pub fn solution_shape(
+    sol: &Discrete,
+    tab: &Tableau,
+    setting: &Setting,
+    n: usize,
+) -> Vec<ShapePoint> {
     let q = setting.coefficients().flow_rate;
     let zs = levels(setting.height, n);
     // Sample the polynomials finely, then interpolate at the first crossings.
@@ -147,7 +152,12 @@ pub fn solution_shape(sol: &Discrete, tab: &Tableau, setting: &Setting, n: usize
 }
 
 /// Run the DVT from `sol` and measure its coil over the final window.
-pub fn run_dvt(sol: &Discrete, tab: &Tableau, setting: &Setting, opts: &DvtRunOptions) -> Result<DvtCoil> {
+pub fn run_dvt(
+    sol: &Discrete,
+    tab: &Tableau,
+    setting: &Setting,
+    opts: &DvtRunOptions,
+) -> Result<DvtCoil> {
     let t0 = std::time::Instant::now();
     let mut sim = cross::dvt_state(sol, tab, setting, &opts.numerics)?;
     let h = sim.numerics.h;

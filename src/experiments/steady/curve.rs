@@ -178,6 +178,17 @@ pub fn stable_solutions_at(
     res: &CurveResult,
     h: f64,
 ) -> Result<Vec<(f64, Discrete)>> {
+    solutions_at(cfg, res, h, true)
+}
+
+/// The same on the parts where `H^` decreases along the branch (`stable = false`:
+/// the unstable coils between folds).
+pub fn solutions_at(
+    cfg: &CurveConfig,
+    res: &CurveResult,
+    h: f64,
+    stable: bool,
+) -> Result<Vec<(f64, Discrete)>> {
     let tab = Tableau::gauss(cfg.stages);
     let setting = cfg.setting.with(Param::Height, h);
     let prob = Problem {
@@ -192,17 +203,27 @@ pub fn stable_solutions_at(
     for i in 0..pts.len().saturating_sub(1) {
         let (a, b) = (&pts[i], &pts[i + 1]);
         let same = a.branch == b.branch || a.fold || b.fold;
-        if !(same && flags[i] && flags[i + 1]) {
+        if !(same && flags[i] == stable && flags[i + 1] == stable) {
             continue;
         }
         let (lo, hi) = (a.lambda.min(b.lambda), a.lambda.max(b.lambda));
         if !(lo..=hi).contains(&h) || sols.len() <= i + 1 {
             continue;
         }
-        let k = if (a.lambda - h).abs() <= (b.lambda - h).abs() { i } else { i + 1 };
+        let k = if (a.lambda - h).abs() <= (b.lambda - h).abs() {
+            i
+        } else {
+            i + 1
+        };
         let mut d = sols[k].1.clone();
         let mut lam = sols[k].0;
-        newton::solve(&prob, &mut d, &mut lam, Extra::Fixed(h), &cfg.options.newton)?;
+        newton::solve(
+            &prob,
+            &mut d,
+            &mut lam,
+            Extra::Fixed(h),
+            &cfg.options.newton,
+        )?;
         if !out.iter().any(|(w, _)| (w / d.omega - 1.0).abs() < 1e-6) {
             out.push((d.omega, d));
         }

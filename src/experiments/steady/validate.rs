@@ -4,10 +4,12 @@
 //! sequence of time steps extrapolated to `h -> 0`.
 
 use super::compare::{self, DvtCoil, DvtRunOptions, ShapePoint};
-use super::curve::{CurveConfig, CurveResult, forward_flags, stable_solutions_at};
+use super::cross;
+use super::curve::{CurveConfig, CurveResult, forward_flags, solutions_at, stable_solutions_at};
 use crate::continuation::arclength::Point;
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::{Param, Tableau};
+use crate::scenario::NumericsSpec;
 use serde::Serialize;
 
 /// One row of a DVT coiling curve (`coiling.csv` of `stitch coil`).
@@ -141,7 +143,10 @@ pub fn compare_ramps(points: &[Point], ramps: &[RampPoint]) -> Vec<RampCompariso
                 .enumerate()
                 .filter_map(|(k, p)| p.at(r.h).map(|v| (k, v)))
                 .min_by(|a, b| {
-                    (a.1.0 / r.omega).ln().abs().total_cmp(&(b.1.0 / r.omega).ln().abs())
+                    (a.1.0 / r.omega)
+                        .ln()
+                        .abs()
+                        .total_cmp(&(b.1.0 / r.omega).ln().abs())
                 })?;
             let (k, (w, rad)) = best;
             Some(RampComparison {
@@ -185,13 +190,17 @@ pub fn jumps(points: &[Point], rows: &[RampComparison]) -> Vec<Jump> {
         let up = b.h > a.h;
         // The end of the part in the direction of travel, if it is a fold.
         let end = if up { p.first + p.h.len() - 1 } else { p.first };
-        let fold_h = points.get(end).filter(|q| q.fold).map(|q| q.lambda).or_else(|| {
-            // A part that starts at a fold (going down, its first point follows one).
-            end.checked_sub(1)
-                .and_then(|k| points.get(k))
-                .filter(|q| q.fold && !up)
-                .map(|q| q.lambda)
-        });
+        let fold_h = points
+            .get(end)
+            .filter(|q| q.fold)
+            .map(|q| q.lambda)
+            .or_else(|| {
+                // A part that starts at a fold (going down, its first point follows one).
+                end.checked_sub(1)
+                    .and_then(|k| points.get(k))
+                    .filter(|q| q.fold && !up)
+                    .map(|q| q.lambda)
+            });
         out.push(Jump {
             direction: a.direction.clone(),
             from_h: a.h,
@@ -209,7 +218,7 @@ pub fn jumps(points: &[Point], rows: &[RampComparison]) -> Vec<Jump> {
 pub struct SequenceConfig {
     /// Heights; at each, every stable steady coil is a case.
     pub heights: Vec<f64>,
-    /// Time steps (extrapolated from the two smallest).
+    /// Time steps (extrapolated in the effective step `h / substeps`).
     pub steps: Vec<f64>,
     /// Factors on every length of the DVT (1: defaults).
     pub lengths: Vec<f64>,
@@ -327,17 +336,28 @@ pub fn run_sequence(
                             dt,
                             lengths: lf,
                             dvt: r.shape.clone(),
-                            reference: compare::solution_shape(sol, &tab, &setting, cfg.shape_levels),
+                            reference: compare::solution_shape(
+                                sol,
+                                &tab,
+                                &setting,
+                                cfg.shape_levels,
+                            ),
                         });
                     }
                     by_dt.push((dt, r));
                 }
-                // Extrapolation from the two smallest steps (a halving pair).
-                by_dt.sort_by(|a, b| a.0.total_cmp(&b.0));
-                if by_dt.len() >= 2 {
-                    let (x1, x2) = (&by_dt[0].1, &by_dt[1].1);
-                    let k = by_dt[1].0 / by_dt[0].0;
-                    let ex = |a: f64, b: f64| a + (a - b) / (k - 1.0);
+                // Linear extrapolation in the effective step `h / substeps` (the
+                // halvings of the landing shrink the step where many vertices land,
+                // so that runs at different `h` can have the same effective step)
+                // from the two smallest effective steps, when they differ enough.
+                let mut eff: Vec<(f64, &DvtCoil)> = by_dt
+                    .iter()
+                    .map(|(dt, r)| (dt / r.substeps_per_step, r))
+                    .collect();
+                eff.sort_by(|a, b| a.0.total_cmp(&b.0));
+                if eff.len() >= 2 && eff[1].0 / eff[0].0 >= MIN_STEP_RATIO {
+                    let ((h1, x1), (h2, x2)) = (eff[0], eff[1]);
+                    let ex = |a: f64, b: f64| a - h1 * (b - a) / (h2 - h1);
                     let omega = ex(x1.omega, x2.omega);
                     let radius = ex(x1.radius, x2.radius);
                     let row = SequenceRow {
@@ -367,6 +387,10 @@ pub fn run_sequence(
     Ok((rows, shape))
 }
 
+/// Smallest ratio of the two smallest effective time steps of a sequence for which
+/// an extrapolation to `h -> 0` is made.
+pub const MIN_STEP_RATIO: f64 = 1.5;
+
 /// Header of `dvt_sequence.csv`.
 pub const SEQUENCE_HEADER: &str = "height,case,lengths,dt,omega,radius,a1,radius_scatter,\
 omega_ref,radius_ref,a_ref,d_omega,d_radius,substeps,mean_vertices,wall_seconds";
@@ -392,4 +416,60 @@ pub fn sequence_csv_row(r: &SequenceRow) -> String {
         r.mean_vertices,
         r.wall_seconds
     )
+}
+
+/// A DVT run started on an unstable steady coil (a part of the curve where `H^`
+/// decreases along the branch).
+#[derive(Clone, Debug, Serialize)]
+pub struct UnstableRun {
+    pub height: f64,
+    /// The unstable coil the run starts on.
+    pub omega_ref: f64,
+    pub radius_ref: f64,
+    /// `Omega` of the stable coils at this height, lowest first.
+    pub stable_omegas: Vec<f64>,
+    /// The coil over consecutive windows.
+    pub windows: Vec<cross::Window>,
+    /// Why the run stopped early, if it did.
+    pub failure: Option<String>,
+}
+
+/// Start the DVT (`numerics`) on every unstable coil at each of `heights` and follow
+/// it for `periods` turns of that coil, measured over windows of `window_periods`.
+pub fn run_unstable(
+    curve_cfg: &CurveConfig,
+    curve: &CurveResult,
+    heights: &[f64],
+    numerics: &NumericsSpec,
+    periods: f64,
+    window_periods: f64,
+) -> Result<Vec<UnstableRun>> {
+    let tab = Tableau::gauss(curve_cfg.stages);
+    let mut out = Vec::new();
+    for &h in heights {
+        let setting = curve_cfg.setting.with(Param::Height, h);
+        let stable: Vec<f64> = stable_solutions_at(curve_cfg, curve, h)?
+            .iter()
+            .map(|(w, _)| *w)
+            .collect();
+        for (w, sol) in solutions_at(curve_cfg, curve, h, false)? {
+            let c = crate::continuation::measure::coil(
+                &sol,
+                &tab,
+                &setting,
+                curve_cfg.options.contact_height,
+            );
+            let sim = cross::dvt_state(&sol, &tab, &setting, numerics)?;
+            let r = cross::run(sim, w, periods, window_periods);
+            out.push(UnstableRun {
+                height: h,
+                omega_ref: w,
+                radius_ref: c.radius_zc,
+                stable_omegas: stable.clone(),
+                windows: r.windows,
+                failure: r.failure,
+            });
+        }
+    }
+    Ok(out)
 }
