@@ -435,6 +435,40 @@ fn bad_arguments_are_one_line_errors() {
             ],
             "--from",
         ),
+        (
+            vec!["validate", "--pi3", "0.5", "--out", "/tmp/x"],
+            "--ramps",
+        ),
+        (
+            vec![
+                "validate", "--pi3", "0", "--out", "/tmp/x", "--steps", "0.1,0",
+            ],
+            "--steps",
+        ),
+        (
+            vec![
+                "validate", "--pi3", "0", "--out", "/tmp/x", "--window", "400",
+            ],
+            "--window",
+        ),
+        (
+            vec![
+                "validate",
+                "--pi3",
+                "0",
+                "--out",
+                "/tmp/x",
+                "--unstable-periods",
+                "-1",
+            ],
+            "--unstable-periods",
+        ),
+        (
+            vec![
+                "validate", "--pi3", "0", "--out", "/tmp/x", "--from", "2", "--to", "1",
+            ],
+            "to",
+        ),
     ] {
         let o = std::process::Command::new(env!("CARGO_BIN_EXE_stitch"))
             .args(&args)

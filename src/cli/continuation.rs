@@ -144,12 +144,15 @@ struct Summary<'a> {
     failure: Option<String>,
 }
 
-/// The curve figure: stable parts thick, unstable parts thin, folds ringed.
+/// The curve figure: stable parts thick, unstable parts thin, folds ringed, over
+/// the `extra` curves; with `diff` non-empty, a second panel of relative differences
+/// (in %) against `H^`.
 pub fn draw(
     path: &std::path::Path,
     title: &str,
     pts: &[Point],
     extra: &[Curve],
+    diff: &[Curve],
 ) -> anyhow::Result<()> {
     let flags = forward_flags(pts);
     let h: Vec<f64> = pts.iter().map(|p| p.lambda).collect();
@@ -160,7 +163,16 @@ pub fn draw(
         .filter(|p| p.fold)
         .map(|p| (p.lambda, p.coil.omega))
         .unzip();
-    let mut curves: Vec<Curve> = Vec::new();
+    let mut curves: Vec<Curve> = extra
+        .iter()
+        .map(|c| Curve {
+            label: c.label,
+            x: c.x,
+            y: c.y,
+            color: c.color,
+            style: c.style,
+        })
+        .collect();
     let (mut s_lab, mut u_lab) = (true, true);
     for (x, y, st) in &parts {
         let label = if *st && s_lab {
@@ -187,24 +199,19 @@ pub fn draw(
         color: RED,
         style: Style::Rings,
     });
-    for c in extra {
-        curves.push(Curve {
-            label: c.label,
-            x: c.x,
-            y: c.y,
-            color: c.color,
-            style: c.style,
+    let mut all = vec![Panel {
+        xlabel: "H^",
+        ylabel: "Omega^",
+        curves: &curves,
+    }];
+    if !diff.is_empty() {
+        all.push(Panel {
+            xlabel: "H^",
+            ylabel: "DVT / continuation - 1 (%)",
+            curves: diff,
         });
     }
-    panels(
-        path,
-        title,
-        &[Panel {
-            xlabel: "H^",
-            ylabel: "Omega^",
-            curves: &curves,
-        }],
-    )?;
+    panels(path, title, &all)?;
     Ok(())
 }
 
@@ -286,6 +293,7 @@ pub fn run(a: &ContinuationArgs) -> anyhow::Result<()> {
             a.pi1, a.pi2, a.pi3
         ),
         pts,
+        &[],
         &[],
     )?;
     if let Some(f) = failure {

@@ -276,6 +276,17 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
     };
     let (hu, wu) = pick("up");
     let (hd, wd) = pick("down");
+    let diff = |d: &str| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let (mut h, mut w, mut r) = (Vec::new(), Vec::new(), Vec::new());
+        for x in rows.iter().filter(|x| x.direction == d) {
+            h.push(x.h);
+            w.push(100.0 * x.d_omega);
+            r.push(100.0 * x.d_radius);
+        }
+        (h, w, r)
+    };
+    let (dhu, dwu, _) = diff("up");
+    let (dhd, dwd, _) = diff("down");
     draw(
         &a.out.join("validation.png"),
         &format!(
@@ -295,6 +306,22 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
                 label: "DVT, H^ decreasing",
                 x: &hd,
                 y: &wd,
+                color: BLUE,
+                style: Style::Points,
+            },
+        ],
+        &[
+            Curve {
+                label: "Omega^, H^ increasing",
+                x: &dhu,
+                y: &dwu,
+                color: RED,
+                style: Style::Points,
+            },
+            Curve {
+                label: "Omega^, H^ decreasing",
+                x: &dhd,
+                y: &dwd,
                 color: BLUE,
                 style: Style::Points,
             },
