@@ -480,3 +480,41 @@ fn bad_arguments_are_one_line_errors() {
         assert!(err.contains(what), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn the_shipped_continuation_curve_is_the_dvt_ramps_omega_c() {
+    // Read as a coiling curve, data/continuation_pi3_0.csv keeps its three stable
+    // parts; two coexist at H^ = 1.3. Every point of the DVT's ramps
+    // (data/coiling_pi3_0.csv, h = 0.1) between H^ = 0.7 and 2.9, away from the
+    // folds (0.03), lies above the nearest stable candidate by the DVT's first-order
+    // time-step error: measured +0.63% to +4.05% (docs/continuation.md).
+    use stitch::analysis::coiling::CoilingCurve;
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/data/");
+    let c = CoilingCurve::read_csv(format!("{dir}continuation_pi3_0.csv")).unwrap();
+    assert_eq!(c.branches.len(), 3);
+    let w = c.candidates(1.3);
+    assert_eq!(w.len(), 2, "{w:?}");
+    assert!((w[0] - 1.1322).abs() < 1e-3 && (w[1] - 2.0971).abs() < 1e-3, "{w:?}");
+    let text = std::fs::read_to_string(format!("{dir}coiling_pi3_0.csv")).unwrap();
+    let folds = [1.1654, 1.3665, 1.4741, 1.4845];
+    let (mut lo, mut hi, mut n) = (f64::INFINITY, f64::NEG_INFINITY, 0);
+    for line in text.lines().skip(1) {
+        let f: Vec<f64> = line.split(',').take(2).map(|v| v.parse().unwrap()).collect();
+        let (h, omega) = (f[0], f[1]);
+        if !(0.7..=2.9).contains(&h) || folds.iter().any(|x| (h - x).abs() < 0.03) {
+            continue;
+        }
+        let best = c
+            .candidates(h)
+            .into_iter()
+            .min_by(|a, b| (a / omega).ln().abs().total_cmp(&(b / omega).ln().abs()))
+            .unwrap();
+        let d = omega / best - 1.0;
+        lo = lo.min(d);
+        hi = hi.max(d);
+        n += 1;
+    }
+    println!("{n} ramp points: DVT / continuation - 1 in [{lo:+.4}, {hi:+.4}]");
+    assert!(n > 150, "{n}");
+    assert!(lo > 0.0 && hi < 0.05, "[{lo}, {hi}]");
+}
