@@ -494,12 +494,19 @@ fn the_shipped_continuation_curve_is_the_dvt_ramps_omega_c() {
     assert_eq!(c.branches.len(), 3);
     let w = c.candidates(1.3);
     assert_eq!(w.len(), 2, "{w:?}");
-    assert!((w[0] - 1.1322).abs() < 1e-3 && (w[1] - 2.0971).abs() < 1e-3, "{w:?}");
+    assert!(
+        (w[0] - 1.1322).abs() < 1e-3 && (w[1] - 2.0971).abs() < 1e-3,
+        "{w:?}"
+    );
     let text = std::fs::read_to_string(format!("{dir}coiling_pi3_0.csv")).unwrap();
     let folds = [1.1654, 1.3665, 1.4741, 1.4845];
     let (mut lo, mut hi, mut n) = (f64::INFINITY, f64::NEG_INFINITY, 0);
     for line in text.lines().skip(1) {
-        let f: Vec<f64> = line.split(',').take(2).map(|v| v.parse().unwrap()).collect();
+        let f: Vec<f64> = line
+            .split(',')
+            .take(2)
+            .map(|v| v.parse().unwrap())
+            .collect();
         let (h, omega) = (f[0], f[1]);
         if !(0.7..=2.9).contains(&h) || folds.iter().any(|x| (h - x).abs() < 0.03) {
             continue;
