@@ -164,16 +164,16 @@ fn bending_rate_matches_the_curvature_rate_to_second_order_in_the_turning_angle(
             0.99 * MISMATCH[k],
             1.01 * MISMATCH[k],
         );
-        if let Some(o) = order {
-            if phi <= 0.2 {
-                // MEASURED 1.986 .. 2.009.
-                between(
-                    &format!("bend-rate mismatch order at phi = {phi}"),
-                    o,
-                    1.97,
-                    2.03,
-                );
-            }
+        if let Some(o) = order
+            && phi <= 0.2
+        {
+            // MEASURED 1.986 .. 2.009.
+            between(
+                &format!("bend-rate mismatch order at phi = {phi}"),
+                o,
+                1.97,
+                2.03,
+            );
         }
         prev = Some(m);
     }

@@ -74,7 +74,9 @@ impl CoilingCurve {
     /// Parse from a reader; `name` is used in error messages.
     pub fn from_reader<R: BufRead>(reader: R, name: &str) -> Result<Self> {
         let perr = |line: usize, reason: String| crate::io::line_error(name, line, reason);
-        let mut cols: Option<(usize, usize, Option<usize>, Option<usize>, usize)> = None;
+        // Columns of `h`, `omega`, the grouping column, `stable`; number of fields.
+        type Columns = (usize, usize, Option<usize>, Option<usize>, usize);
+        let mut cols: Option<Columns> = None;
         let mut branches: Vec<Branch> = Vec::new();
         for item in crate::io::data_lines(reader, name) {
             let (lineno, line) = item?;

@@ -380,18 +380,18 @@ pub fn run(
         };
         // A fold between the two points?
         if t.scalars[S_LAMBDA] * tn.scalars[S_LAMBDA] < 0.0 {
-            if opts.refine_folds {
-                if let Some((fd, fl, ft, it)) = locate_fold(prob, &d, lambda, &t, ds, opts) {
-                    let mc = if opts.mesh_tol > 0.0 {
-                        mesh_change(prob, &fd, fl, &ft, opts).unwrap_or(f64::INFINITY)
-                    } else {
-                        0.0
-                    };
-                    let fp = make(&fd, fl, &ft, branch, true, it, mc);
-                    on_point(&fp);
-                    points.push(fp);
-                    keep(&mut solutions, &fd, fl);
-                }
+            if opts.refine_folds
+                && let Some((fd, fl, ft, it)) = locate_fold(prob, &d, lambda, &t, ds, opts)
+            {
+                let mc = if opts.mesh_tol > 0.0 {
+                    mesh_change(prob, &fd, fl, &ft, opts).unwrap_or(f64::INFINITY)
+                } else {
+                    0.0
+                };
+                let fp = make(&fd, fl, &ft, branch, true, it, mc);
+                on_point(&fp);
+                points.push(fp);
+                keep(&mut solutions, &fd, fl);
             }
             branch += 1;
         }
@@ -406,18 +406,18 @@ pub fn run(
                 let tf = remesh_tangent(prob, &g, &tn, &fine.mesh);
                 let mut h = fine.clone();
                 let mut hl = gl;
-                if correct(prob, &mut h, &mut hl, &fine, gl, &tf, &opts.newton).is_ok() {
-                    if let Ok(th) = tangent(prob, &h, hl, Some(&tf), opts.direction) {
-                        d = h;
-                        lambda = hl;
-                        t = th;
-                        mc = mesh_change(prob, &d, lambda, &t, opts).unwrap_or(f64::INFINITY);
-                        let p = make(&d, lambda, &t, branch, false, rep.iterations, mc);
-                        on_point(&p);
-                        points.push(p);
-                        keep(&mut solutions, &d, lambda);
-                        continue;
-                    }
+                if correct(prob, &mut h, &mut hl, &fine, gl, &tf, &opts.newton).is_ok()
+                    && let Ok(th) = tangent(prob, &h, hl, Some(&tf), opts.direction)
+                {
+                    d = h;
+                    lambda = hl;
+                    t = th;
+                    mc = mesh_change(prob, &d, lambda, &t, opts).unwrap_or(f64::INFINITY);
+                    let p = make(&d, lambda, &t, branch, false, rep.iterations, mc);
+                    on_point(&p);
+                    points.push(p);
+                    keep(&mut solutions, &d, lambda);
+                    continue;
                 }
             }
         }

@@ -313,9 +313,7 @@ pub fn bc_right<T: DualNum<Primitive = f64> + Copy>(
             }
         }
         ContactCondition::MomentFree => {
-            for i in 0..3 {
-                g[4 + i] = y[IM + i];
-            }
+            g[4..7].copy_from_slice(&y[IM..IM + 3]);
         }
     }
     g[7] = y[IX + 1];
