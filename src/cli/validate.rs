@@ -73,9 +73,29 @@ pub struct ValidateArgs {
     /// Largest continuation step.
     #[arg(long, default_value_t = 0.05)]
     pub max_step: f64,
+    /// The DVT's capillary surface area: `cylinders` (tension pi gamma a, the
+    /// continuation's) or `frustums` (the DVT's default, with the axial curvature).
+    #[arg(long, value_enum, default_value_t = AreaArg::Cylinders)]
+    pub capillary_area: AreaArg,
     /// Hide the progress report.
     #[arg(long)]
     pub quiet: bool,
+}
+
+/// `--capillary-area`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum, Serialize)]
+pub enum AreaArg {
+    Cylinders,
+    Frustums,
+}
+
+impl AreaArg {
+    fn area(self) -> stitch::model::CapillaryArea {
+        match self {
+            AreaArg::Cylinders => stitch::model::CapillaryArea::Cylinders,
+            AreaArg::Frustums => stitch::model::CapillaryArea::Frustums,
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -181,6 +201,7 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
         duration: a.duration,
         window: a.window,
         shape_levels: 120,
+        capillary_area: a.capillary_area.area(),
     };
     for (f, v) in [
         ("--duration", seq.duration),
@@ -367,7 +388,7 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
             &cfg,
             &res,
             &seq.heights,
-            &stitch::experiments::steady::compare::numerics(seq.steps[0], 1.0),
+            &stitch::experiments::steady::compare::numerics(seq.steps[0], 1.0, seq.capillary_area),
             a.unstable_periods,
             2.0,
         )?;

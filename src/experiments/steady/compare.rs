@@ -15,6 +15,7 @@ use crate::continuation::equations::{IW, IX};
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::{Discrete, Setting, Tableau};
 use crate::drive::runner::sample;
+use crate::model::CapillaryArea;
 use crate::scenario::NumericsSpec;
 use crate::thread::Thread;
 use serde::Serialize;
@@ -223,9 +224,11 @@ pub fn richardson(x_h: f64, x_half: f64) -> f64 {
     2.0 * x_half - x_h
 }
 
-/// The default numerics with time step `h` and every length (emission length,
-/// nominal edge lengths far from and at the belt) multiplied by `lengths`.
-pub fn numerics(h: f64, lengths: f64) -> NumericsSpec {
+/// The default numerics with time step `h`, every length (emission length,
+/// nominal edge lengths far from and at the belt) multiplied by `lengths`, and the
+/// surface area `area` (the continuation's capillary tension `pi gamma a` is that of
+/// [`CapillaryArea::Cylinders`], docs/model.md §17 Steady coiling).
+pub fn numerics(h: f64, lengths: f64, area: CapillaryArea) -> NumericsSpec {
     let d = NumericsSpec::default();
     let l_far = if d.l_far > 0.0 {
         d.l_far
@@ -237,6 +240,7 @@ pub fn numerics(h: f64, lengths: f64) -> NumericsSpec {
         emission_length: d.emission_length * lengths,
         l_far: l_far * lengths,
         l_near: d.l_near * lengths,
+        capillary_area: area,
         ..d
     }
 }

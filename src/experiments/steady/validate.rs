@@ -229,6 +229,8 @@ pub struct SequenceConfig {
     pub shape_height: Option<f64>,
     /// Heights sampled along the shape.
     pub shape_levels: usize,
+    /// The DVT's surface area (`cylinders`: the continuation's tension).
+    pub capillary_area: crate::model::CapillaryArea,
 }
 
 /// One DVT run of the sequence.
@@ -302,7 +304,7 @@ pub fn run_sequence(
                         && lf == l_min
                         && (ci + 1 == sols.len());
                     let o = DvtRunOptions {
-                        numerics: compare::numerics(dt, lf),
+                        numerics: compare::numerics(dt, lf, cfg.capillary_area),
                         duration: cfg.duration,
                         window: cfg.window,
                         shape_levels: if want_shape { cfg.shape_levels } else { 0 },
