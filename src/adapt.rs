@@ -131,7 +131,7 @@ pub fn split_edge(
     let u_new = combine(&wts, &us[..m]);
     // The two-step scheme's history: the same interpolation of the stencil's past
     // (the new vertex is a material point between material points), when every
-    // vertex of the stencil has one (docs/model.md §6).
+    // vertex of the stencil has one (docs/model.md, Time step).
     let past_new = if th.keeps_history() {
         let mut pp = [Vec3::ZERO; 4];
         let mut pu = [Vec3::ZERO; 4];
@@ -298,7 +298,7 @@ pub fn merge_edges(th: &mut Thread, j: usize, step: u64) {
             th.vel[i] += du;
             // The two-step scheme's history gets the same share of momentum, so
             // that the remeshing is read as little as possible as an acceleration
-            // (docs/model.md §6).
+            // (docs/model.md, Time step).
             if let Some(Some(p)) = th.prev.get_mut(i) {
                 p.vel += du;
             }

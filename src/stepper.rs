@@ -26,7 +26,7 @@ use crate::model::{ModeSplit, Model};
 use crate::thread::{DofMap, Geometry, Thread};
 
 /// Coefficients of a backward differentiation formula for one vertex,
-/// `a0 y^{n+1} + a1 y^n + a2 y^{n-1} = h f^{n+1}` (docs/model.md §6).
+/// `a0 y^{n+1} + a1 y^n + a2 y^{n-1} = h f^{n+1}` (docs/model.md, Time step).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bdf {
     pub a0: f64,
@@ -60,7 +60,7 @@ impl Bdf {
     }
 }
 
-/// What the two-step scheme adds to the assembly of one step (docs/model.md §6): the linearised BDF2 step
+/// What the two-step scheme adds to the assembly of one step (docs/model.md, Time step): the linearised BDF2 step
 ///
 /// ```text
 /// (a0 M/h + H(r~) + c K(r~)) q^{n+1} = (M/h)(-a1 u^n - a2 u^{n-1}) + F(r~) + K(r~) (r~ - r^)

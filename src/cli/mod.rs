@@ -5,6 +5,7 @@ pub mod accuracy;
 pub mod analyze;
 pub mod bench;
 pub mod coil;
+pub mod continuation;
 pub mod converge;
 pub mod draw;
 pub mod gallery;
@@ -14,6 +15,7 @@ pub mod phase_diagram;
 pub mod progress;
 pub mod run;
 pub mod sweep;
+pub mod validate;
 pub mod view;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
@@ -38,6 +40,10 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// Steady-coiling frequency against height: ramp H^ up and back down at V^ = 0.
     Coil(coil::CoilArgs),
+    /// Steady coils from the rotating-frame equations, followed through their folds.
+    Continuation(continuation::ContinuationArgs),
+    /// The DVT against the continuation: ramps over branches, folds, h -> 0, shape.
+    Validate(validate::ValidateArgs),
     /// Steady coiling at one height with h, edge lengths and emission length halved.
     Converge(converge::ConvergeArgs),
     /// Coiling frequency and radius against the time step, with the h -> 0 limit.
@@ -197,6 +203,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Coil(a) => coil::run(&a),
         Command::Converge(a) => converge::run(&a),
         Command::Accuracy(a) => accuracy::run(&a),
+        Command::Continuation(a) => continuation::run(&a),
+        Command::Validate(a) => validate::run(&a),
         Command::Analyze(a) => analyze::run(a),
         Command::Kinematic(a) => kinematic::run(a),
         Command::View(a) => view::run(&a),

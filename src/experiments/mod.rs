@@ -7,7 +7,9 @@
 //! * [`coil`] — the steady-coiling curve `Omega^_c(H^)`;
 //! * [`converge`] — steady coiling with the time step and the lengths halved;
 //! * [`accuracy`] — coiling against the time step, with its `h -> 0` limit;
-//! * [`line_ab`] — the paper's line AB.
+//! * [`line_ab`] — the paper's line AB;
+//! * [`steady`] — the steady-coiling reference: its DVT seed, the curve through its
+//!   folds, and the DVT against it.
 
 pub mod accuracy;
 pub mod coil;
@@ -15,3 +17,4 @@ pub mod converge;
 pub mod drawn;
 pub mod falling;
 pub mod line_ab;
+pub mod steady;

@@ -283,7 +283,7 @@ pub fn add_stiffness(
 /// `c K_j (x_j - x_{j+1})` on `r_j` and its opposite on `r_{j+1}`, and with `full`
 /// the axial coupling `c gamma d2E/dl_p dl_q (a_p (a_q . x) + a_q (a_p . x))` of
 /// neighbouring edges. The product of [`add_stiffness`]'s matrix, without forming it
-/// (the two-step scheme's right-hand side, docs/model.md §6).
+/// (the two-step scheme's right-hand side, docs/model.md, Time step).
 #[allow(clippy::too_many_arguments)]
 pub fn add_stiffness_product(
     gamma: f64,

@@ -36,6 +36,7 @@ pub mod lines;
 pub mod portrait;
 pub mod run;
 pub mod scale;
+pub mod steady;
 pub mod text;
 pub mod thread;
 pub mod tube;
