@@ -29,8 +29,11 @@ use crate::thread::{DofMap, Geometry, Thread};
 /// `a0 y^{n+1} + a1 y^n + a2 y^{n-1} = h f^{n+1}` (docs/model.md §6).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bdf {
+    /// Coefficient of `y^{n+1}`.
     pub a0: f64,
+    /// Coefficient of `y^n`.
     pub a1: f64,
+    /// Coefficient of `y^{n-1}` (0 for implicit Euler).
     pub a2: f64,
 }
 
@@ -87,10 +90,16 @@ pub struct TwoStep<'a> {
 /// built from the thread and its history.
 #[derive(Clone, Debug, Default)]
 pub struct TwoStepPlan {
+    /// `r~`, the positions extrapolated to the end of the sub-step, one per vertex.
     pub geom: Vec<Vec3>,
+    /// BDF coefficients, one per vertex.
     pub coef: Vec<Bdf>,
+    /// `u^{n-1}`, one per vertex.
     pub prev_vel: Vec<Vec3>,
+    /// `base` of each vertex's position (see [`Bdf::base`]).
     pub base: Vec<Vec3>,
+    /// `c = h / a0` of the common step, the factor of the implicit capillary
+    /// stiffness (docs/model.md, Time step).
     pub stiffness_factor: f64,
 }
 

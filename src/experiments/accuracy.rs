@@ -31,16 +31,21 @@ pub struct Accuracy {
 pub struct Row {
     /// Time step.
     pub h: f64,
-    /// Coiling frequency, coil radius and its relative scatter (last third).
+    /// Coiling frequency (rad per unit time) over the last third.
     pub omega: f64,
+    /// Mean coil radius over the last third.
     pub radius: f64,
+    /// Relative standard deviation of the coil radius over the last third.
     pub radius_scatter: f64,
-    /// Relative departures from the extrapolated limits (NaN without one).
+    /// `omega / omega_limit - 1`, against the extrapolated limit (NaN without one).
     pub omega_error: f64,
+    /// `radius / radius_limit - 1`, against the extrapolated limit (NaN without one).
     pub radius_error: f64,
-    /// Sub-steps and discarded solves per step, mean vertex count.
+    /// Sub-steps per step.
     pub substeps_per_step: f64,
+    /// Discarded solves (rollbacks) per step.
     pub rollbacks_per_step: f64,
+    /// Mean vertex count of the thread over the run.
     pub mean_vertices: f64,
     /// Fluid emitted minus fluid in the thread and on the belt, relative.
     pub mass_defect: f64,
@@ -54,12 +59,19 @@ pub struct Row {
 /// implicit Euler, 2 for BDF2) the two-point limit `f3 + (f3 - f2) / (2^p0 - 1)`.
 #[derive(Clone, Debug, Serialize)]
 pub struct Extrapolation {
+    /// Observed order `p` of the coiling frequency.
     pub omega_order: f64,
+    /// Limit of the coiling frequency at the observed order.
     pub omega_limit: f64,
+    /// Limit of the coiling frequency at the nominal order `p0`.
     pub omega_limit_nominal: f64,
+    /// Observed order `p` of the coil radius.
     pub radius_order: f64,
+    /// Limit of the coil radius at the observed order.
     pub radius_limit: f64,
+    /// Limit of the coil radius at the nominal order `p0`.
     pub radius_limit_nominal: f64,
+    /// The scheme's nominal order `p0` (1 for implicit Euler, 2 for BDF2).
     pub nominal_order: f64,
 }
 

@@ -38,10 +38,13 @@ use std::path::Path;
 /// `case.json`: what the case is and what made it.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CaseSpec {
+    /// Version of stitch that started the case.
     pub stitch_version: String,
+    /// The command that started it (`gallery`).
     pub command: String,
     /// Position in the gallery file.
     pub index: usize,
+    /// The case as given in the gallery file.
     pub case: Case,
     /// The gallery's base scenario (fluid, numerics, outputs).
     pub base: Scenario,
@@ -52,26 +55,36 @@ pub struct CaseSpec {
 /// Timings and counters of one phase.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PhaseResult {
+    /// The phase's name (its directory, [`Phase::dir`]).
     pub phase: String,
+    /// Steps taken (this invocation's, when resumed).
     pub steps: u64,
+    /// Wall time of the phase, in seconds (this invocation's, when resumed).
     pub wall_seconds: f64,
+    /// Mean vertex count of the thread.
     pub mean_vertices: f64,
+    /// Whether the phase was resumed from a checkpoint.
     pub resumed: bool,
+    /// `H^` at the end of the phase.
     pub end_h: f64,
+    /// `V^` at the end of the phase.
     pub end_v: f64,
 }
 
 /// `result.json` of a case.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CaseResult {
+    /// Position in the gallery file.
     pub index: usize,
     /// The case's directory name.
     pub dir: String,
+    /// The case as given in the gallery file.
     pub case: Case,
-    /// The label of the hold's record (the most frequent window label), its fraction
-    /// of the windows, and the windows per label.
+    /// The label of the hold's record (the most frequent window label).
     pub label: Label,
+    /// Fraction of the hold's windows classified as `label`.
     pub label_fraction: f64,
+    /// Number of windows per label name.
     pub label_counts: BTreeMap<String, usize>,
     /// Whether `label` is the case's label.
     pub matches: bool,
@@ -79,16 +92,20 @@ pub struct CaseResult {
     pub omega_c: Option<f64>,
     /// A failed step's message (the record up to it is analysed).
     pub failure: Option<String>,
+    /// Timings and counters of each phase run, in order.
     pub phases: Vec<PhaseResult>,
-    /// Steps and wall time of all phases (this invocation's, for resumed phases).
+    /// Steps of all phases (this invocation's, for resumed phases).
     pub steps: u64,
+    /// Wall time of all phases, in seconds (this invocation's, for resumed phases).
     pub wall_seconds: f64,
     /// Wall time of the pictures, the animation and the 3D page.
     pub picture_seconds: f64,
-    /// Time the case's thread spent on a CPU (run and pictures, this invocation's),
-    /// and waiting for one: on a busy machine the wall times overstate the cost
-    /// (Linux; null elsewhere).
+    /// Time the case's thread spent on a CPU, in seconds (run and pictures, this
+    /// invocation's): on a busy machine the wall times overstate the cost (Linux;
+    /// null elsewhere).
     pub cpu_seconds: Option<f64>,
+    /// Time the case's thread spent waiting for a CPU, in seconds (run and pictures,
+    /// this invocation's; Linux, null elsewhere).
     pub wait_seconds: Option<f64>,
     /// Frames of the animation.
     pub frames: usize,

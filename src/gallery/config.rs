@@ -79,8 +79,9 @@ pub struct Case {
     /// Title on the pages (default: the label in words, with the variant).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub title: Option<String>,
-    /// `H^` and `V^` of the hold and the film.
+    /// `H^` of the hold and the film.
     pub height: f64,
+    /// `V^` of the hold and the film.
     pub belt_speed: f64,
     /// Start point and approach ramp (default: the vertical start at the case's point).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -152,9 +153,14 @@ pub struct GalleryConfig {
     /// Snapshot period of the filmed part (default 0.5).
     #[serde(default = "default_frame_every")]
     pub frame_every: f64,
+    /// The scenario every case starts from (fluid, numerics, outputs); each phase
+    /// sets its own height, belt speed, duration and ramps.
     pub base: Scenario,
+    /// Parameters of the classification of the hold's record (default: the
+    /// defaults of [`AnalysisSpec`]).
     #[serde(default)]
     pub analysis: AnalysisSpec,
+    /// The cases, in order (their position numbers the directories).
     pub cases: Vec<Case>,
 }
 
@@ -292,9 +298,13 @@ impl GalleryConfig {
 /// The phases of a case, in order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Phase {
+    /// The vertical start, run for `settle` at the start point.
     Settle,
+    /// The ramp from the start point to the case's point (of length 0 without `start`).
     Approach,
+    /// The recorded and classified time at the case's point.
     Hold,
+    /// The filmed time after the hold (snapshots every `frame_every`).
     Film,
 }
 

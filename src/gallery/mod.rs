@@ -58,15 +58,19 @@ pub struct GalleryOptions<'a> {
 /// `summary.json` of a gallery.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct GallerySummary {
+    /// Version of stitch that wrote the summary.
     pub stitch_version: String,
+    /// The command that wrote it (`gallery`).
     pub command: String,
+    /// The gallery file as read.
     pub config: GalleryConfig,
     /// The finished cases, in file order.
     pub cases: Vec<CaseResult>,
     /// Cases not finished (interrupted), by number.
     pub missing: Vec<usize>,
-    /// Wall time of this invocation, and the machine's load average when it ended.
+    /// Wall time of this invocation, in seconds.
     pub wall_seconds: f64,
+    /// The machine's one-minute load average when the invocation ended (Linux; null elsewhere).
     pub load_average: Option<f64>,
     /// Cores used.
     pub jobs: usize,

@@ -37,8 +37,9 @@ use std::path::Path;
 pub struct AnimationOptions {
     /// Title drawn above the panels (default empty).
     pub title: String,
-    /// Size in pixels (default 960 x 400).
+    /// Width in pixels (default 960).
     pub width: u32,
+    /// Height in pixels (default 400).
     pub height: u32,
     /// Display time of a frame, in hundredths of a second (default 6).
     pub delay_cs: u16,
@@ -505,6 +506,7 @@ impl Palette {
     /// Index of the transparent entry.
     pub const TRANSPARENT: u8 = 255;
 
+    /// The fixed palette of the animation's colours, with its transparent entry.
     pub fn new() -> Self {
         let rgb = |c: RGBColor| [c.0, c.1, c.2];
         let mut colours = vec![

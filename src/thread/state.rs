@@ -138,7 +138,9 @@ pub struct Thread {
 /// A vertex's state one step back.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Past {
+    /// Position one step back.
     pub pos: Vec3,
+    /// Velocity one step back.
     pub vel: Vec3,
 }
 
