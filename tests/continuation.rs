@@ -330,8 +330,7 @@ fn the_steady_solution_stays_a_steady_coil_in_the_dvt() {
     // then stays put: over 20 periods, windows of 4 periods differ by < 0.5%.
     let (tab, d) = reference();
     let setting = Setting::paper(0.0, H);
-    let sim =
-        cross::dvt_state(d, tab, &setting, &stitch::sim::Numerics::default()).unwrap();
+    let sim = cross::dvt_state(d, tab, &setting, &stitch::sim::Numerics::default()).unwrap();
     let r = cross::run(sim, d.omega, 20.0, 4.0);
     assert!(r.failure.is_none(), "{:?}", r.failure);
     assert!(r.windows.len() >= 4, "{:?}", r.windows);
