@@ -364,6 +364,22 @@ const ACCEPTED_CHECKPOINTS: &[&str] = &[
     "zero thread.vel[5][1]",
     "zero thread.vel[5][2]",
     "zero time",
+    // The two-step scheme's history: none (or h_prev = 0) restarts with an Euler step.
+    "drop h_prev",
+    "drop numerics.landings_per_substep",
+    "drop numerics.max_substeps",
+    "drop numerics.scheme",
+    "drop thread.prev",
+    "empty thread.prev",
+    "zero h_prev",
+    "zero numerics.landings_per_substep",
+    "negative thread.prev[5].pos[2]",
+    "zero thread.prev[5].pos[0]",
+    "zero thread.prev[5].pos[1]",
+    "zero thread.prev[5].pos[2]",
+    "zero thread.prev[5].vel[0]",
+    "zero thread.prev[5].vel[1]",
+    "zero thread.prev[5].vel[2]",
 ];
 
 /// A real checkpoint: 10 steps of a thread falling onto the belt from H^ = 0.5.

@@ -47,6 +47,7 @@ pub fn check(sim: &mut Simulation) -> Result<(), String> {
     model(sim)?;
     nozzle_and_belt(sim)?;
     numerics(sim)?;
+    history(sim)?;
     if !(sim.time.is_finite() && sim.time >= 0.0) {
         return Err(format!("time must be finite and >= 0, got {}", sim.time));
     }
@@ -91,6 +92,30 @@ fn lengths(sim: &Simulation) -> Result<(), String> {
                 n - 1
             ));
         }
+    }
+    Ok(())
+}
+
+/// The two-step scheme's history (docs/model.md, Time step): `thread.prev` empty (no
+/// history: the next step is an implicit Euler step) or one entry per vertex with
+/// finite values, and `h_prev` finite and >= 0 (0: none).
+fn history(sim: &Simulation) -> Result<(), String> {
+    let th = &sim.thread;
+    let n = th.n_vertices();
+    if !th.prev.is_empty() && th.prev.len() != n {
+        return Err(format!(
+            "thread.prev has {} entries, expected {n} (one per vertex of thread.pos) or none",
+            th.prev.len()
+        ));
+    }
+    first_bad(
+        "prev",
+        &th.prev,
+        |p| p.as_ref().is_none_or(|p| p.pos.is_finite() && p.vel.is_finite()),
+        "is not finite",
+    )?;
+    if !(sim.h_prev.is_finite() && sim.h_prev >= 0.0) {
+        return Err(format!("h_prev must be finite and >= 0, got {}", sim.h_prev));
     }
     Ok(())
 }
