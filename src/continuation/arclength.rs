@@ -84,6 +84,7 @@ impl Default for Options {
 pub struct Point {
     /// The parameter.
     pub lambda: f64,
+    /// The coil measured on the solution.
     pub coil: Coil,
     /// Branch index: 0 until the first fold, then +1 at each fold.
     pub branch: usize,
@@ -102,11 +103,13 @@ pub struct Point {
 /// A branch, as far as it went.
 #[derive(Debug)]
 pub struct BranchResult {
+    /// The converged points, in order along the branch.
     pub points: Vec<Point>,
     /// The solution of every point, when kept (`(lambda, solution)`).
     pub solutions: Vec<(f64, Discrete)>,
     /// The last converged solution.
     pub last: Discrete,
+    /// The parameter of the last converged solution.
     pub last_lambda: f64,
     /// Why the run stopped early, if it did.
     pub failure: Option<ContinuationError>,

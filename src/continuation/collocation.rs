@@ -48,7 +48,9 @@ type D18 = DualSVec64<18>;
 /// The discrete problem at one value of the parameters.
 #[derive(Clone, Copy, Debug)]
 pub struct System<'a> {
+    /// The collocation scheme.
     pub tab: &'a Tableau,
+    /// The constitutive switches.
     pub law: Law,
     /// Coefficients of the equations.
     pub coeff: Coefficients,
@@ -59,18 +61,22 @@ pub struct System<'a> {
 /// The residual of the collocation equations.
 #[derive(Clone, Debug)]
 pub struct Residual {
+    /// Boundary conditions at the nozzle.
     pub left: [f64; NBC_LEFT],
     /// Stage equations, interval by interval.
     pub stage: Vec<[f64; NY]>,
     /// Continuity equations.
     pub cont: Vec<[f64; NY]>,
+    /// Boundary conditions at the contact point (with the phase condition).
     pub right: [f64; NBC_RIGHT],
 }
 
 /// A correction of every unknown.
 #[derive(Clone, Debug)]
 pub struct Correction {
+    /// Of the state at the mesh points.
     pub nodes: Vec<[f64; NY]>,
+    /// Of the state at the collocation points, interval by interval.
     pub stages: Vec<[f64; NY]>,
     /// `(dOmega, dl, dlambda)`.
     pub scalars: [f64; NS],

@@ -91,8 +91,11 @@ pub fn first_crossing(d: &Discrete, tab: &Tableau, z_c: f64) -> (f64, [f64; NY])
 pub struct ProfilePoint {
     /// Arclength from the nozzle.
     pub s: f64,
+    /// Position in the turning frame (the contact point on the `x` axis).
     pub x: f64,
+    /// Position in the turning frame.
     pub y: f64,
+    /// Height above the plate.
     pub z: f64,
     /// Distance from the axis.
     pub r: f64,

@@ -39,6 +39,7 @@ impl Default for NewtonOptions {
 /// What Newton's method did.
 #[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct NewtonReport {
+    /// Iterations done.
     pub iterations: usize,
     /// Last scaled correction.
     pub correction: f64,
@@ -51,8 +52,11 @@ pub struct NewtonReport {
 /// The discrete problem: scheme, setting, and the parameter `lambda` stands for.
 #[derive(Clone, Copy, Debug)]
 pub struct Problem<'a> {
+    /// The collocation scheme.
     pub tab: &'a Tableau,
+    /// The physical setting (its `param` is replaced by `lambda`).
     pub setting: Setting,
+    /// Which quantity `lambda` is.
     pub param: Param,
 }
 
@@ -63,8 +67,11 @@ pub enum Extra<'a> {
     Fixed(f64),
     /// `w . (z - z_pred) = 0` over the mesh values and the scalars, `w` a dense row.
     Arclength {
+        /// The weighted unit tangent `w`, over the condensed unknowns.
         row: &'a [f64],
+        /// The predicted solution `z_pred`.
         predictor: &'a Discrete,
+        /// The predicted parameter.
         lambda: f64,
     },
 }
