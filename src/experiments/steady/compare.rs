@@ -52,28 +52,37 @@ impl Default for DvtRunOptions {
 /// height `z`, where the thread followed from the nozzle first comes down to `z`.
 #[derive(Clone, Copy, Debug, Serialize, PartialEq)]
 pub struct ShapePoint {
+    /// Height above the plate.
     pub z: f64,
+    /// Distance of the centre-line from the axis.
     pub r: f64,
+    /// Thread radius.
     pub a: f64,
 }
 
 /// What a DVT comparison run measured.
 #[derive(Clone, Debug, Serialize)]
 pub struct DvtCoil {
+    /// Coiling frequency `Omega^` over the window (rad per unit time).
     pub omega: f64,
+    /// Mean coil radius `R^` over the window.
     pub radius: f64,
     /// Thread radius at the contact point (mean over the window).
     pub a1: f64,
+    /// Relative standard deviation of the coil radius over the window.
     pub radius_scatter: f64,
     /// Turns in the window.
     pub periods: f64,
     /// Time-averaged shape (empty unless asked for).
     pub shape: Vec<ShapePoint>,
+    /// Mean number of vertices over the run.
     pub mean_vertices: f64,
+    /// Time steps of the run.
     pub steps: u64,
     /// Sub-steps per step (the step is halved when many vertices land at once, so
     /// the effective time step is `h` divided by this, on average).
     pub substeps_per_step: f64,
+    /// Wall-clock time of the run (s).
     pub wall_seconds: f64,
 }
 

@@ -185,18 +185,24 @@ pub fn dvt_state(
 pub struct Window {
     /// Middle of the window.
     pub time: f64,
+    /// Coiling frequency over the window (rad per unit time).
     pub omega: f64,
+    /// Mean coil radius over the window.
     pub radius: f64,
+    /// Relative standard deviation of the coil radius over the window.
     pub radius_scatter: f64,
 }
 
 /// What the DVT did from the steady solution.
 #[derive(Debug)]
 pub struct CrossResult {
+    /// The contact point over the whole run.
     pub record: ContactRecord,
     /// Consecutive windows of `window_periods` turns.
     pub windows: Vec<Window>,
+    /// The simulation where it stopped.
     pub sim: Simulation,
+    /// The error that stopped the run early, if any.
     pub failure: Option<String>,
 }
 

@@ -103,7 +103,10 @@ pub enum Event<'a> {
     /// The DVT seed run has started.
     Seeding,
     /// The first steady solution (`Pi3 = 0`, seed height) has converged.
-    Seeded { omega: f64 },
+    Seeded {
+        /// Its coiling frequency `Omega^`.
+        omega: f64,
+    },
     /// Moving to the first height of the curve.
     Approaching,
     /// A point of the recorded curve.
@@ -113,6 +116,7 @@ pub enum Event<'a> {
 /// The recorded curve.
 #[derive(Debug)]
 pub struct CurveResult {
+    /// The branch followed over the heights of the curve.
     pub branch: BranchResult,
 }
 
