@@ -15,9 +15,13 @@ use serde::Serialize;
 /// One row of a DVT coiling curve (`coiling.csv` of `stitch coil`).
 #[derive(Clone, Debug, Serialize)]
 pub struct RampPoint {
+    /// Fall height `H^`.
     pub h: f64,
+    /// Coiling frequency `Omega^` (rad per unit time).
     pub omega: f64,
+    /// Coil radius `R^`.
     pub radius: f64,
+    /// `"up"` or `"down"`: the direction of the ramp (empty if the column is absent).
     pub direction: String,
 }
 
@@ -117,16 +121,23 @@ impl Part {
 /// A DVT ramp point against the nearest stable part of the curve.
 #[derive(Clone, Debug, Serialize)]
 pub struct RampComparison {
+    /// Fall height `H^`.
     pub h: f64,
+    /// Direction of the ramp, as in [`RampPoint::direction`].
     pub direction: String,
+    /// The DVT's coiling frequency `Omega^`.
     pub omega_dvt: f64,
+    /// The DVT's coil radius `R^`.
     pub radius_dvt: f64,
     /// Index of the stable part (0 = the lowest heights).
     pub part: usize,
+    /// The reference's coiling frequency `Omega^`.
     pub omega_ref: f64,
     /// The reference's radius at the DVT's contact height.
     pub radius_ref: f64,
+    /// Relative difference `omega_dvt / omega_ref - 1`.
     pub d_omega: f64,
+    /// Relative difference `radius_dvt / radius_ref - 1`.
     pub d_radius: f64,
 }
 
@@ -167,11 +178,15 @@ pub fn compare_ramps(points: &[Point], ramps: &[RampPoint]) -> Vec<RampCompariso
 /// Where a DVT ramp leaves a stable part, and the fold that ends it.
 #[derive(Clone, Debug, Serialize)]
 pub struct Jump {
+    /// Direction of the ramp, as in [`RampPoint::direction`].
     pub direction: String,
     /// Last height on the part and first on the next.
     pub from_h: f64,
+    /// First height on the next part.
     pub to_h: f64,
+    /// Index of the stable part left (as in [`RampComparison::part`]).
     pub from_part: usize,
+    /// Index of the stable part reached.
     pub to_part: usize,
     /// The fold ending the part the ramp left, in the direction of travel.
     pub fold_h: Option<f64>,
@@ -222,8 +237,9 @@ pub struct SequenceConfig {
     pub steps: Vec<f64>,
     /// Factors on every length of the DVT (1: defaults).
     pub lengths: Vec<f64>,
-    /// Simulated time per run, and the final window measured.
+    /// Simulated time per run.
     pub duration: f64,
+    /// Length of the final window measured (time units).
     pub window: f64,
     /// Height whose time-averaged shape is kept (from the finest run), if any.
     pub shape_height: Option<f64>,
@@ -236,35 +252,55 @@ pub struct SequenceConfig {
 /// One DVT run of the sequence.
 #[derive(Clone, Debug, Serialize)]
 pub struct SequenceRow {
+    /// Fall height `H^`.
     pub height: f64,
     /// `lower`, `upper`, or empty where one stable coil exists.
     pub case: String,
+    /// Factor on every length of the DVT.
     pub lengths: f64,
     /// Time step (0 for the extrapolated rows).
     pub dt: f64,
+    /// The DVT's coiling frequency `Omega^` (rad per unit time).
     pub omega: f64,
+    /// The DVT's mean coil radius `R^`.
     pub radius: f64,
+    /// The DVT's mean thread radius at the contact point.
     pub a1: f64,
+    /// Relative standard deviation of the DVT's coil radius (NaN for the
+    /// extrapolated rows).
     pub radius_scatter: f64,
+    /// The steady coil's frequency `Omega^`.
     pub omega_ref: f64,
+    /// The steady coil's radius at the DVT's contact height.
     pub radius_ref: f64,
+    /// The steady coil's thread radius at the DVT's contact height.
     pub a_ref: f64,
+    /// Relative difference `omega / omega_ref - 1`.
     pub d_omega: f64,
+    /// Relative difference `radius / radius_ref - 1`.
     pub d_radius: f64,
     /// Sub-steps per step of the DVT run (NaN for the extrapolated rows).
     pub substeps: f64,
+    /// Mean number of vertices of the DVT run (NaN for the extrapolated rows).
     pub mean_vertices: f64,
+    /// Wall-clock time of the DVT run (s; 0 for the extrapolated rows).
     pub wall_seconds: f64,
 }
 
 /// The shape comparison.
 #[derive(Clone, Debug, Serialize)]
 pub struct ShapeComparison {
+    /// Fall height `H^`.
     pub height: f64,
+    /// Which stable coil, as in [`SequenceRow::case`].
     pub case: String,
+    /// Time step of the DVT run.
     pub dt: f64,
+    /// Factor on every length of the DVT.
     pub lengths: f64,
+    /// The DVT's time-averaged shape.
     pub dvt: Vec<ShapePoint>,
+    /// The steady coil's shape at the same heights.
     pub reference: Vec<ShapePoint>,
 }
 
@@ -424,9 +460,11 @@ pub fn sequence_csv_row(r: &SequenceRow) -> String {
 /// decreases along the branch).
 #[derive(Clone, Debug, Serialize)]
 pub struct UnstableRun {
+    /// Fall height `H^`.
     pub height: f64,
     /// The unstable coil the run starts on.
     pub omega_ref: f64,
+    /// Its radius at the DVT's contact height.
     pub radius_ref: f64,
     /// `Omega` of the stable coils at this height, lowest first.
     pub stable_omegas: Vec<f64>,
