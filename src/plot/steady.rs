@@ -22,17 +22,25 @@ pub enum Style {
 
 /// One curve; an empty label puts no legend entry.
 pub struct Curve<'a> {
+    /// Legend entry (empty: none).
     pub label: &'a str,
+    /// Abscissae.
     pub x: &'a [f64],
+    /// Ordinates, one per abscissa.
     pub y: &'a [f64],
+    /// Colour.
     pub color: RGBColor,
+    /// How it is drawn.
     pub style: Style,
 }
 
 /// One panel: axes labels and curves.
 pub struct Panel<'a> {
+    /// Label of the horizontal axis.
     pub xlabel: &'a str,
+    /// Label of the vertical axis.
     pub ylabel: &'a str,
+    /// The curves, drawn in order.
     pub curves: &'a [Curve<'a>],
 }
 
