@@ -111,11 +111,17 @@ fn history(sim: &Simulation) -> Result<(), String> {
     first_bad(
         "prev",
         &th.prev,
-        |p| p.as_ref().is_none_or(|p| p.pos.is_finite() && p.vel.is_finite()),
+        |p| {
+            p.as_ref()
+                .is_none_or(|p| p.pos.is_finite() && p.vel.is_finite())
+        },
         "is not finite",
     )?;
     if !(sim.h_prev.is_finite() && sim.h_prev >= 0.0) {
-        return Err(format!("h_prev must be finite and >= 0, got {}", sim.h_prev));
+        return Err(format!(
+            "h_prev must be finite and >= 0, got {}",
+            sim.h_prev
+        ));
     }
     Ok(())
 }
