@@ -9,8 +9,8 @@
 //! about 10 s). The default fluid is Pi1 = 610, Pi2 = 0.37, Pi3 = 0 (the paper's
 //! Section III). Prints the contact point every 100 time units, then the coiling
 //! frequency and radius over the last third of the run (at the defaults
-//! Omega_c = 1.0048, radius 0.053: the steady-coiling table of docs/validation.md
-//! gives 1.0035 after 1500 time units).
+//! Omega_c = 0.9777, radius 0.052: the steady-coiling table of docs/validation.md
+//! gives 0.9765 after 1500 time units).
 //!
 //! The same run as a file: `stitch run` of a scenario with `[setup] height = 0.86`
 //! and `duration = 600` (docs/guide/scenarios.md).

@@ -66,13 +66,22 @@ pub enum StepCause {
 /// A time step failed at simulated time `time`: the start of the failing sub-step
 /// for a failed solve or a runaway vertex, its end for a bad state after it.
 #[derive(Debug, Error)]
-#[error("step failed at t = {time}")]
+#[error("step failed at t = {}", significant(*time))]
 pub struct StepError {
     /// Simulated time when the step failed.
     pub time: f64,
     /// What went wrong.
     #[source]
     pub cause: StepCause,
+}
+
+/// `x` rounded to 10 significant digits, for messages: a time reached by summing
+/// steps prints as `102.3`, not `102.29999999999848` (as the outputs write it).
+fn significant(x: f64) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{x:.9e}").parse().unwrap_or(x)
 }
 
 /// A configuration or argument value is out of range or inconsistent.
@@ -207,6 +216,23 @@ pub type Result<T> = std::result::Result<T, StitchError>;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_step_time_prints_without_float_noise() {
+        let at = |time: f64| {
+            StepError {
+                time,
+                cause: StepCause::BadState("x".into()),
+            }
+            .to_string()
+        };
+        // 1023 steps of 0.1 summed: 102.29999999999848.
+        let t: f64 = (0..1023).map(|_| 0.1).sum();
+        assert_ne!(t, 102.3);
+        assert_eq!(at(t), "step failed at t = 102.3");
+        assert_eq!(at(0.0), "step failed at t = 0");
+        assert_eq!(at(1.234567890123), "step failed at t = 1.23456789");
+    }
 
     #[test]
     fn a_failed_step_prints_its_time_and_every_cause_on_one_line() {

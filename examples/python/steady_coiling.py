@@ -3,7 +3,7 @@
     python examples/python/steady_coiling.py [--duration 600] [--out DIR]
 
 Runs the default fluid (Pi1 = 610, Pi2 = 0.37, Pi3 = 0) at H^ = 0.86 on a still
-belt, prints the coiling frequency over the last third of the run (about 1.00 with
+belt, prints the coiling frequency over the last third of the run (about 0.98 with
 the default h = 0.1; docs/validation.md, "Steady coiling convergence"), then
 analyses the paper's kinematic meanders at that frequency and prints the peaks of
 its spectrum. With matplotlib installed and --out, draws the contact point and the

@@ -84,7 +84,10 @@ def test_analysis_errors_are_the_clis(tmp_path, cli):
     run_cli(cli, "kinematic", "--pattern", "meanders", "--duration", "100", "--out", tmp_path)
     msg = cli_error(cli, "analyze", tmp_path, "--omega-c", "1")
     e = raised(stitch.analyze, rec, omega_c=1.0)
-    assert isinstance(e, stitch.InvalidInputError) and str(e) == msg
+    # A record too short for a window is named as its source is: the CLI's file, the
+    # Python record as "python"; the rest of the line is the same.
+    assert isinstance(e, stitch.ParseError), e
+    assert str(e).split(": ", 1)[1] == msg.split(": ", 1)[1], (str(e), msg)
     assert "fewer than one analysis window" in msg
     long = stitch.kinematic("meanders")
     msg = cli_error(cli, "analyze", tmp_path, "--omega-c", "1", "--hop", "0")

@@ -16,12 +16,13 @@ import pytest
 from conftest import ROOT
 
 EXAMPLES = ROOT / "examples" / "python"
-# Omega_c at H^ = 0.86 with the default numerics (h = 0.1): 1.0035 over 1500 time units
-# (docs/validation.md, "Steady coiling convergence"); the examples measure it over the
-# last third of 600 time units (1.0048). The margin, 0.01, is a third of the distance
-# to the h -> 0 value (0.975): a change of numerics that moves it more shows here.
-OMEGA_C = 1.0035
-MARGIN = 0.01
+# Omega_c at H^ = 0.86 with the default numerics (BDF2, h = 0.1): 0.9765 over 1500
+# time units (docs/validation.md, "Time stepping and landing"; h -> 0: 0.9758); the
+# examples measure it over the last third of 600 time units (0.9777). The margin,
+# 0.005, is 4x the difference of the two durations and a sixth of the distance to
+# 0.2's implicit Euler value (1.0035): a change of numerics that moves it shows here.
+OMEGA_C = 0.9765
+MARGIN = 0.005
 
 
 def omega_in(text: str) -> float:

@@ -733,7 +733,8 @@ mod tests {
         let line = chain(&e);
         assert!(
             line.starts_with(&format!(
-                "step failed at t = {t}: Cholesky factorisation failed at w^1 (edge 1: l = "
+                "step failed at t = {}: Cholesky factorisation failed at w^1 (edge 1: l = ",
+                crate::io::round_param(t)
             )) && line.ends_with(&format!("at row {row}")),
             "{line}"
         );
