@@ -18,7 +18,7 @@ def test_the_main_thread_runs_during_a_run():
     stamps = []
     with ThreadPoolExecutor(1) as ex:
         t0 = time.monotonic()
-        fut = ex.submit(stitch.run, {"setup": {"height": 0.86, "duration": 100.0},
+        fut = ex.submit(stitch.run, {"setup": {"height": 0.86, "duration": 400.0},
                                      "output": {"snapshot_every": 0.0}})
         while not fut.done():
             stamps.append(time.monotonic())
