@@ -734,7 +734,8 @@ mod tests {
         assert!(
             line.starts_with(&format!(
                 "step failed at t = {}: Cholesky factorisation failed at w^1 (edge 1: l = ",
-                crate::io::round_param(t)
+                // Messages print times to 10 significant digits.
+                format!("{t:.9e}").parse::<f64>().unwrap()
             )) && line.ends_with(&format!("at row {row}")),
             "{line}"
         );
