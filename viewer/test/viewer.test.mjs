@@ -43,6 +43,8 @@ checkpoint_every = 0.0
 const scenario = (checkpoint) => `
 [setup]
 checkpoint = "${checkpoint}"
+height = 0.86
+belt_speed = 0.02
 duration = 50.0
 [output]
 snapshot_every = 2.0
