@@ -18,6 +18,7 @@
 //! pixel that did not change since the previous frame is transparent, so that a
 //! frame costs only what moved.
 
+use super::camera::Camera;
 use super::scale::{Bounds, bounds, with_min_span};
 use super::text::{H_HAT, Txt, V_HAT};
 use super::tube::draw_tube;
@@ -78,26 +79,6 @@ type DrawResult = std::result::Result<
     (),
     plotters::drawing::DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>,
 >;
-
-/// Orthographic camera of the near-belt panel.
-struct Camera {
-    right: Vec3,
-    up: Vec3,
-    toward: Vec3,
-}
-
-impl Camera {
-    fn new(az_deg: f64, el_deg: f64) -> Self {
-        let (az, el) = (az_deg.to_radians(), el_deg.to_radians());
-        let toward = Vec3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
-        let right = Vec3::EZ.cross(toward).normalized();
-        let up = toward.cross(right);
-        Camera { right, up, toward }
-    }
-    fn project(&self, p: Vec3) -> (f64, f64) {
-        (p.dot(self.right), p.dot(self.up))
-    }
-}
 
 fn point(f: &Frame, i: usize) -> Vec3 {
     Vec3::new(f.points[3 * i], f.points[3 * i + 1], f.points[3 * i + 2])

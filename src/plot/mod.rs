@@ -5,6 +5,7 @@
 
 pub mod analysis;
 pub mod animation;
+mod camera;
 pub mod diagram;
 pub mod figure;
 

@@ -15,6 +15,7 @@
 //! drawn on the belt plane z = 0, shown as a gridded parallelogram. The side view
 //! (x-z) is seen from −y, the top view (x-y) from above.
 
+use super::camera::Camera;
 use super::figure::{self, Mark};
 use super::scale::{bounds, equal_aspect, nice_step, tick_formatter, viridis, with_min_span};
 use super::text::Txt;
@@ -35,26 +36,6 @@ pub const AZIMUTH_DEG: f64 = -60.0;
 pub const ELEVATION_DEG: f64 = 20.0;
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
-
-/// Orthographic camera: screen axes `right`, `up`, and `toward` (towards the viewer).
-struct Camera {
-    right: Vec3,
-    up: Vec3,
-    toward: Vec3,
-}
-
-impl Camera {
-    fn new(az_deg: f64, el_deg: f64) -> Self {
-        let (az, el) = (az_deg.to_radians(), el_deg.to_radians());
-        let toward = Vec3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
-        let right = Vec3::EZ.cross(toward).normalized();
-        let up = toward.cross(right);
-        Camera { right, up, toward }
-    }
-    fn project(&self, p: Vec3) -> (f64, f64) {
-        (p.dot(self.right), p.dot(self.up))
-    }
-}
 
 /// Per-edge radii and their range (for colours).
 fn edge_radii(th: &Thread) -> (Vec<f64>, f64, f64) {
