@@ -177,10 +177,10 @@ pub fn draw(
     for (x, y, st) in &parts {
         let label = if *st && s_lab {
             s_lab = false;
-            "continuation, H^ increasing along the branch"
+            "continuation, H\u{302} increasing along the branch"
         } else if !*st && u_lab {
             u_lab = false;
-            "continuation, H^ decreasing (unstable)"
+            "continuation, H\u{302} decreasing (unstable)"
         } else {
             ""
         };
@@ -200,14 +200,14 @@ pub fn draw(
         style: Style::Rings,
     });
     let mut all = vec![Panel {
-        xlabel: "H^",
-        ylabel: "Omega^",
+        xlabel: "H\u{302}",
+        ylabel: "\u{3A9}\u{302}",
         curves: &curves,
     }];
     if !diff.is_empty() {
         all.push(Panel {
-            xlabel: "H^",
-            ylabel: "DVT / continuation - 1 (%)",
+            xlabel: "H\u{302}",
+            ylabel: "DVT / continuation \u{2212} 1 (%)",
             curves: diff,
         });
     }
@@ -289,7 +289,7 @@ pub fn run(a: &ContinuationArgs) -> anyhow::Result<()> {
     draw(
         &a.out.join("continuation.png"),
         &format!(
-            "Steady coiling (continuation), Pi1 = {}, Pi2 = {}, Pi3 = {}",
+            "Steady coiling (continuation), \u{3A0}_{{1}} = {}, \u{3A0}_{{2}} = {}, \u{3A0}_{{3}} = {}",
             a.pi1, a.pi2, a.pi3
         ),
         pts,

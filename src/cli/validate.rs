@@ -311,20 +311,20 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
     draw(
         &a.out.join("validation.png"),
         &format!(
-            "Steady coiling: DVT ramps and continuation, Pi1 = {}, Pi2 = {}, Pi3 = {}",
+            "Steady coiling: DVT ramps and continuation, \u{3A0}_{{1}} = {}, \u{3A0}_{{2}} = {}, \u{3A0}_{{3}} = {}",
             a.pi1, a.pi2, a.pi3
         ),
         pts,
         &[
             Curve {
-                label: "DVT, H^ increasing",
+                label: "DVT, H\u{302} increasing",
                 x: &hu,
                 y: &wu,
                 color: RED,
                 style: Style::Points,
             },
             Curve {
-                label: "DVT, H^ decreasing",
+                label: "DVT, H\u{302} decreasing",
                 x: &hd,
                 y: &wd,
                 color: BLUE,
@@ -333,14 +333,14 @@ pub fn run(a: &ValidateArgs) -> anyhow::Result<()> {
         ],
         &[
             Curve {
-                label: "Omega^, H^ increasing",
+                label: "\u{3A9}\u{302}, H\u{302} increasing",
                 x: &dhu,
                 y: &dwu,
                 color: RED,
                 style: Style::Points,
             },
             Curve {
-                label: "Omega^, H^ decreasing",
+                label: "\u{3A9}\u{302}, H\u{302} decreasing",
                 x: &dhd,
                 y: &dwd,
                 color: BLUE,
@@ -549,8 +549,8 @@ fn write_unstable(dir: &std::path::Path, runs: &[validate::UnstableRun]) -> anyh
             r.height
         ),
         &[Panel {
-            xlabel: "time t^",
-            ylabel: "Omega^",
+            xlabel: "time t\u{302}",
+            ylabel: "\u{3A9}\u{302}",
             curves: &curves,
         }],
     )?;
@@ -613,13 +613,13 @@ fn write_shape(dir: &std::path::Path, s: &validate::ShapeComparison) -> anyhow::
         ),
         &[
             Panel {
-                xlabel: "distance from the axis r^",
-                ylabel: "height z^",
+                xlabel: "distance from the axis r\u{302}",
+                ylabel: "height z\u{302}",
                 curves: &c1,
             },
             Panel {
-                xlabel: "thread radius a^",
-                ylabel: "height z^",
+                xlabel: "thread radius a\u{302}",
+                ylabel: "height z\u{302}",
                 curves: &c2,
             },
         ],

@@ -2,6 +2,8 @@
 //! unstable parts, folds) with the DVT's ramps, and profiles along the thread, in
 //! one or several panels side by side.
 
+use super::figure::{self, Mark, X_AREA, Y_AREA};
+use super::scale::tick_formatter;
 use super::{ensure_font, plot_err};
 use crate::error::Result;
 use plotters::prelude::*;
@@ -57,33 +59,37 @@ fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Draw `panels` side by side (each 900 x 640 px) under `title`.
+/// Draw `panels` side by side (each 900 x 680 px) under `title`, with the
+/// dimensionless note. Title, axis labels and legend entries take [`super::text`]
+/// markup (`"H\u{302}"` for Ĥ).
 pub fn panels(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
     ensure_font();
+    let e = |err| plot_err(path, err);
     let w = 900 * panels.len().max(1) as u32;
-    let root = BitMapBackend::new(path, (w, 680)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
-    let root = root
-        .titled(title, ("sans-serif", 26))
-        .map_err(|e| plot_err(path, e))?;
-    let areas = root.split_evenly((1, panels.len().max(1)));
+    let root = BitMapBackend::new(path, (w, 720)).into_drawing_area();
+    root.fill(&WHITE).map_err(e)?;
+    let body = figure::title(&root, title).map_err(e)?;
+    let areas = body.split_evenly((1, panels.len().max(1)));
     for (area, p) in areas.iter().zip(panels) {
         let (x0, x1) = range(p.curves.iter().flat_map(|c| c.x.iter().copied()));
         let (y0, y1) = range(p.curves.iter().flat_map(|c| c.y.iter().copied()));
+        let (fx, fy) = (tick_formatter(&(x0..x1)), tick_formatter(&(y0..y1)));
         let mut chart = ChartBuilder::on(area)
             .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(75)
+            .margin_bottom(28)
+            .x_label_area_size(X_AREA)
+            .y_label_area_size(Y_AREA)
             .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| plot_err(path, e))?;
+            .map_err(e)?;
         chart
             .configure_mesh()
-            .x_desc(p.xlabel)
-            .y_desc(p.ylabel)
-            .label_style(("sans-serif", 16))
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy)
+            .light_line_style(RGBColor(238, 238, 238))
+            .label_style(("sans-serif", figure::TICK))
             .draw()
-            .map_err(|e| plot_err(path, e))?;
-        let mut any_label = false;
+            .map_err(e)?;
+        let mut entries = Vec::new();
         for c in p.curves {
             let col = c.color;
             let pts: Vec<(f64, f64)> =
@@ -92,48 +98,40 @@ pub fn panels(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
                     .zip(c.y.iter().copied())
                     .filter(|(a, b)| a.is_finite() && b.is_finite())
                     .collect();
-            let anno = match c.style {
+            let mark = match c.style {
                 Style::Line | Style::Thin => {
                     let wd = if c.style == Style::Line { 2 } else { 1 };
                     chart
                         .draw_series(LineSeries::new(pts, col.stroke_width(wd)))
-                        .map_err(|e| plot_err(path, e))?
+                        .map_err(e)?;
+                    Mark::Line(col, wd)
                 }
-                Style::Points => chart
-                    .draw_series(pts.into_iter().map(|q| Circle::new(q, 3, col.filled())))
-                    .map_err(|e| plot_err(path, e))?,
-                Style::Rings => chart
-                    .draw_series(
-                        pts.into_iter()
-                            .map(|q| Circle::new(q, 6, col.stroke_width(2))),
-                    )
-                    .map_err(|e| plot_err(path, e))?,
+                Style::Points => {
+                    chart
+                        .draw_series(pts.into_iter().map(|q| Circle::new(q, 3, col.filled())))
+                        .map_err(e)?;
+                    Mark::Dot(col, 4)
+                }
+                Style::Rings => {
+                    chart
+                        .draw_series(
+                            pts.into_iter()
+                                .map(|q| Circle::new(q, 6, col.stroke_width(2))),
+                        )
+                        .map_err(e)?;
+                    Mark::Ring(col, 6)
+                }
             };
             if !c.label.is_empty() {
-                any_label = true;
-                let style = c.style;
-                anno.label(c.label).legend(move |(x, y)| match style {
-                    Style::Line | Style::Thin => {
-                        let wd = if style == Style::Line { 2 } else { 1 };
-                        PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(wd)).into_dyn()
-                    }
-                    Style::Points => Circle::new((x + 10, y), 4, col.filled()).into_dyn(),
-                    Style::Rings => Circle::new((x + 10, y), 6, col.stroke_width(2)).into_dyn(),
-                });
+                entries.push((mark, c.label.to_string()));
             }
         }
-        if any_label {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 15))
-                .draw()
-                .map_err(|e| plot_err(path, e))?;
-        }
+        let plot = figure::relative(area, chart.plotting_area().get_pixel_range());
+        figure::describe_axes(area, &plot, (X_AREA, Y_AREA), p.xlabel, p.ylabel).map_err(e)?;
+        figure::legend(area, (plot.0.start + 12, plot.1.start + 12), &entries).map_err(e)?;
     }
-    root.present().map_err(|e| plot_err(path, e))
+    figure::note(&root).map_err(e)?;
+    root.present().map_err(e)
 }
 
 /// Split a branch into runs of consecutive points with the same flag (stable or
