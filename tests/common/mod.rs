@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 mod measure;
+pub mod mutate;
 #[allow(unused_imports)]
 pub use measure::*;
 
