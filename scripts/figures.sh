@@ -18,6 +18,7 @@ cd "$(dirname "$0")/.."
 TARGETS=(
   "curve0|data/coiling_pi3_0.csv data/coiling_pi3_0.png|~12 min"
   "curve184|data/coiling_pi3_184.csv data/coiling_pi3_184.png|~30 min"
+  "validation|docs/figures/validation_pi3_0.png docs/figures/validation_pi3_184.png|~4 min"
   "pi3_0|docs/figures/phase_diagram_pi3_0.png docs/figures/trace_*.png|~25 min"
   "pi3_184|docs/figures/phase_diagram_pi3_184.png|~1 min"
   "line_ab|docs/figures/line_ab_portrait.png|~30 s"
@@ -82,6 +83,16 @@ fig_curve184() {
   run "$STITCH" coil --pi3 1.84 --from 0.35 --to 2.5 --out "$d"
   place "$d/coiling.csv" data/coiling_pi3_184.csv
   place "$d/coiling.png" data/coiling_pi3_184.png
+}
+
+fig_validation() {
+  local d; d=$(fresh validation)
+  # The ramps of data/ against the continuation (the figure does not depend on the
+  # DVT sequence, which --no-sequence skips).
+  run "$STITCH" validate --pi3 0 --no-sequence --quiet --out "$d/pi3_0"
+  place "$d/pi3_0/validation.png" docs/figures/validation_pi3_0.png
+  run "$STITCH" validate --pi3 1.84 --no-sequence --quiet --out "$d/pi3_184"
+  place "$d/pi3_184/validation.png" docs/figures/validation_pi3_184.png
 }
 
 fig_pi3_0() {
