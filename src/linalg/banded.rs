@@ -38,6 +38,15 @@ pub const FAST_BANDWIDTH: usize = 10;
 /// stretching block of `thread::DofMap::EDGE_STENCIL` unknowns).
 pub const FAST_EDGE_BLOCK: usize = 7;
 
+/// Where entry `(a, b)`, `b <= a`, of a dense block added at rows `start ..` sits
+/// in [`SymBanded::block_rows_mut`] at half-bandwidth [`FAST_BANDWIDTH`]: row
+/// `start + a` begins `(FAST_BANDWIDTH + 1) a` entries in and holds column
+/// `start + b` at offset `FAST_BANDWIDTH - a + b`, so `FAST_BANDWIDTH (a + 1) + b`.
+#[inline(always)]
+pub const fn block_slot(a: usize, b: usize) -> usize {
+    FAST_BANDWIDTH * (a + 1) + b
+}
+
 /// A symmetric banded matrix (lower band stored), factorable in place.
 #[derive(Clone, Debug)]
 pub struct SymBanded {
@@ -74,6 +83,40 @@ impl SymBanded {
         self.data.clear();
         self.data.resize(n * (self.w + 1), 0.0);
         self.factored = false;
+    }
+
+    /// Resize to order `n` (keeping the bandwidth) *without* zeroing: the entries
+    /// are left as they were (stale values of an earlier matrix, zeros where the
+    /// storage grew) until [`zero_rows`](Self::zero_rows) clears them. For an
+    /// assembler that clears each row just before it first adds into it, so that
+    /// the band is written once instead of zeroed then written.
+    pub fn resize_stale(&mut self, n: usize) {
+        self.n = n;
+        self.data.resize(n * (self.w + 1), 0.0);
+        self.factored = false;
+    }
+
+    /// Zero every stored entry of the rows `rows` (their whole band, the entries
+    /// left of column 0 included).
+    #[inline]
+    pub fn zero_rows(&mut self, rows: std::ops::Range<usize>) {
+        let s = self.w + 1;
+        self.data[rows.start * s..rows.end * s].fill(0.0);
+    }
+
+    /// The storage of the `M` rows `start .. start + M` at half-bandwidth
+    /// [`FAST_BANDWIDTH`] (`L = (FAST_BANDWIDTH + 1) M` entries): entry
+    /// `A[start + a, start + b]`, `b <= a < M`, is element
+    /// `FAST_BANDWIDTH (a + 1) + b` ([`block_slot`]). The kernels that add a dense
+    /// element block write there directly.
+    #[inline]
+    pub fn block_rows_mut<const L: usize>(&mut self, start: usize) -> &mut [f64; L] {
+        assert!(
+            self.w == FAST_BANDWIDTH && L % (FAST_BANDWIDTH + 1) == 0,
+            "block rows need half-bandwidth FAST_BANDWIDTH"
+        );
+        let s = start * (FAST_BANDWIDTH + 1);
+        (&mut self.data[s..s + L]).try_into().unwrap()
     }
 
     #[inline]
@@ -143,14 +186,11 @@ impl SymBanded {
         start: usize,
         blk: &[f64],
     ) {
-        const S: usize = FAST_BANDWIDTH + 1;
-        let reg: &mut [f64; L] = (&mut self.data[start * S..start * S + L])
-            .try_into()
-            .unwrap();
+        let reg: &mut [f64; L] = self.block_rows_mut(start);
         let blk: &[f64; B] = blk.try_into().unwrap();
         for a in 0..M {
             for b in 0..=a {
-                reg[a * S + FAST_BANDWIDTH - a + b] += blk[a * M + b];
+                reg[block_slot(a, b)] += blk[a * M + b];
             }
         }
     }
@@ -475,120 +515,5 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use rand::{Rng, SeedableRng};
-    use rand_chacha::ChaCha8Rng;
-
-    /// Random banded SPD matrix: random band plus a dominant diagonal.
-    fn random_spd(n: usize, w: usize, seed: u64) -> SymBanded {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let mut a = SymBanded::new(n, w);
-        for i in 0..n {
-            for j in i.saturating_sub(w)..i {
-                a.add(i, j, rng.random_range(-1.0..1.0));
-            }
-        }
-        for i in 0..n {
-            // Gershgorin: row sum of |off-diagonals| is below 2w.
-            a.add(i, i, 2.0 * w as f64 + rng.random_range(0.1..1.0));
-        }
-        a
-    }
-
-    #[test]
-    fn matches_dense_solver_for_many_sizes() {
-        for (s, &n) in [10usize, 37, 200, 1000, 2000].iter().enumerate() {
-            let w = 10;
-            let a = random_spd(n, w, 7 + s as u64);
-            let mut rng = ChaCha8Rng::seed_from_u64(99 + s as u64);
-            let b: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
-            let mut x = b.clone();
-            let mut f = a.clone();
-            f.factor().unwrap();
-            f.solve_in_place(&mut x);
-            // Residual of our solution.
-            let mut ax = vec![0.0; n];
-            a.mul_vec(&x, &mut ax);
-            let res: f64 = ax
-                .iter()
-                .zip(&b)
-                .map(|(p, q)| (p - q).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            let bn: f64 = b.iter().map(|v| v * v).sum::<f64>().sqrt();
-            assert!(res / bn < 1e-10, "n={n}: residual {}", res / bn);
-            // Against nalgebra's dense Cholesky.
-            if n <= 1000 {
-                let dense = nalgebra::DMatrix::from_fn(n, n, |i, j| a.get(i, j));
-                let chol = dense.cholesky().expect("dense SPD");
-                let xd = chol.solve(&nalgebra::DVector::from_vec(b.clone()));
-                let err: f64 = xd
-                    .iter()
-                    .zip(&x)
-                    .map(|(p, q)| (p - q).powi(2))
-                    .sum::<f64>()
-                    .sqrt();
-                let xn: f64 = xd.iter().map(|v| v * v).sum::<f64>().sqrt();
-                assert!(
-                    err / xn < 1e-10,
-                    "n={n}: differs from dense by {}",
-                    err / xn
-                );
-            }
-        }
-    }
-
-    #[test]
-    fn partial_refactorisation_is_bit_identical() {
-        let n = 300;
-        let a = random_spd(n, 10, 3);
-        let mut full = a.clone();
-        full.factor().unwrap();
-        let mut rows = a.clone();
-        rows.factor_from(0).unwrap();
-        assert_eq!(full.data, rows.data);
-        // Change the lower rows (prescribe an unknown there), refactor only those.
-        let (p, r) = (270, 270);
-        let mut b = a.clone();
-        let mut rhs = vec![0.0; n];
-        b.prescribe(p, 0.0, &mut rhs);
-        let mut fb = b.clone();
-        fb.factor().unwrap();
-        let mut part = full.clone();
-        part.copy_rows_from(&a, r);
-        part.prescribe_rows(p, r);
-        part.factor_from(r).unwrap();
-        assert_eq!(fb.data, part.data);
-    }
-
-    #[test]
-    fn non_positive_pivot_is_a_typed_error() {
-        let mut a = SymBanded::new(5, 2);
-        for i in 0..5 {
-            a.add(i, i, 1.0);
-        }
-        a.add(3, 3, -2.0);
-        match a.factor() {
-            Err(LinalgError::NonPositivePivot { row, .. }) => assert_eq!(row, 3),
-            other => panic!("expected NonPositivePivot, got {other:?}"),
-        }
-    }
-
-    #[test]
-    fn prescribe_imposes_value_and_keeps_symmetry() {
-        let a0 = random_spd(30, 4, 3);
-        let mut a = a0.clone();
-        let mut b = vec![1.0; 30];
-        a.prescribe(12, 0.5, &mut b);
-        a.factor().unwrap();
-        a.solve_in_place(&mut b);
-        assert!((b[12] - 0.5).abs() < 1e-14);
-        // The other rows of the original system hold.
-        let mut ax = vec![0.0; 30];
-        a0.mul_vec(&b, &mut ax);
-        for i in (0..30).filter(|&i| i != 12) {
-            assert!((ax[i] - 1.0).abs() < 1e-10, "row {i}");
-        }
-    }
-}
+#[path = "banded_tests.rs"]
+mod tests;

@@ -16,8 +16,9 @@
 
 use super::rates::bend_twist_rates;
 use crate::linalg::SymBanded;
+use crate::linalg::banded::block_slot;
 use crate::math::{Vec3, skew};
-use crate::thread::{DofMap, Geometry, Thread};
+use crate::thread::{Geometry, Thread};
 
 /// `(D_bending, D_twisting)` from the rates.
 pub fn dissipation(mu: f64, ct: f64, eps: f64, th: &Thread, g: &Geometry, q: &[f64]) -> (f64, f64) {
@@ -61,50 +62,68 @@ pub fn density(
     }
 }
 
-/// Add the bending/twisting matrix into `band`.
-///
-/// The block `J^T K J` is formed in closed form: with `K = cb + (ctw - cb) tau tau^T`
-/// it is `cb J^T J + (ctw - cb) r r^T`, `r = J^T tau`, and the 3x3 blocks of
-/// `J^T J` follow from `skew(a)^T skew(b) = (a.b) 1 - b a^T` (so that
-/// `S_a^T S_a = (1 - t_a t_a^T) / l_a^2`, `S_a^T S_b = (c 1 - t_b t_a^T) / (l_a l_b)`,
-/// `c = t_a.t_b`) and `skew(t)^T v = v x t` (so that `S_a^T t_a = 0`,
-/// `S_b^T t_a = (t_a x t_b) / l_b`). [`block_from_jacobian`] is the direct product,
-/// the test oracle.
+/// Add the bending/twisting matrix into `band`: per interior vertex, the block
+/// `J^T K J` of [`add_vertex_block`].
 pub fn assemble(mu: f64, ct: f64, eps: f64, th: &Thread, g: &Geometry, band: &mut SymBanded) {
-    let d = th.dofs();
-    let mut blk = [0.0f64; DofMap::STENCIL * DofMap::STENCIL];
     for i in 1..th.n_vertices().saturating_sub(1) {
-        let tau = g.vtan[i];
-        let ib = g.ibar(i);
-        let cb = 3.0 * mu * ib / g.vor[i];
-        let ctw = 2.0 * mu * ct * ib / g.vor[i];
-        closed_form_block(
-            g.tan[i - 1],
-            g.tan[i],
-            g.len[i - 1],
-            g.len[i],
-            tau,
-            cb,
-            ctw,
-            &mut blk,
-        );
-        band.add_block(d.stencil(i), DofMap::STENCIL, &blk);
-        if eps != 0.0 {
-            let c = eps * 2.0 * mu * ib / g.vor[i];
-            let (wa, wb) = (d.w(i - 1), d.w(i));
-            band.add(wa, wa, c);
-            band.add(wb, wb, c);
-            band.add(wb, wa, -c);
-        }
+        add_vertex(mu, ct, eps, th, g, i, band);
     }
 }
 
-/// The lower triangle of the 11x11 block `J^T K J` of one interior vertex (row-major
-/// into `blk`), in closed form (see [`assemble`]): `t_a, t_b` the tangents of the
-/// edges before and after it, `l_a, l_b` their lengths, `tau` the vertex tangent,
-/// `K = cb (1 - tau tau^T) + ctw tau tau^T`. Entries above the diagonal are
-/// scratch.
-pub fn closed_form_block(
+/// Add the block of interior vertex `i` (and its spin regulariser) into `band`:
+/// `cb = 3 mu Ibar_i / lbar_i`, `ctw = 2 mu c_t Ibar_i / lbar_i` in
+/// [`add_vertex_block`], `eps 2 mu Ibar_i / lbar_i` on `(w^i - w^{i-1})^2`.
+#[inline]
+pub fn add_vertex(
+    mu: f64,
+    ct: f64,
+    eps: f64,
+    th: &Thread,
+    g: &Geometry,
+    i: usize,
+    band: &mut SymBanded,
+) {
+    let d = th.dofs();
+    let ib = g.ibar(i);
+    let cb = 3.0 * mu * ib / g.vor[i];
+    let ctw = 2.0 * mu * ct * ib / g.vor[i];
+    add_vertex_block(
+        g.tan[i - 1],
+        g.tan[i],
+        g.len[i - 1],
+        g.len[i],
+        g.vtan[i],
+        cb,
+        ctw,
+        band.block_rows_mut(d.stencil(i)),
+    );
+    if eps != 0.0 {
+        let c = eps * 2.0 * mu * ib / g.vor[i];
+        let (wa, wb) = (d.w(i - 1), d.w(i));
+        band.add(wa, wa, c);
+        band.add(wb, wb, c);
+        band.add(wb, wa, -c);
+    }
+}
+
+/// Add the lower triangle of the 11x11 block `J^T K J` of one interior vertex into
+/// the band rows `reg` of its stencil ([`SymBanded::block_rows_mut`]; entry
+/// `(a, b)` at [`block_slot`]`(a, b)`), in closed form: `t_a, t_b` the tangents of
+/// the edges before and after it, `l_a, l_b` their lengths, `tau` the vertex
+/// tangent, `K = cb (1 - tau tau^T) + ctw tau tau^T`.
+///
+/// With `K = cb + (ctw - cb) tau tau^T` the block is `cb J^T J + (ctw - cb) r r^T`,
+/// `r = J^T tau`, and the 3x3 blocks of `J^T J` follow from
+/// `skew(a)^T skew(b) = (a.b) 1 - b a^T` (so that `S_a^T S_a = (1 - t_a t_a^T) / l_a^2`,
+/// `S_a^T S_b = (c 1 - t_b t_a^T) / (l_a l_b)`, `c = t_a.t_b`) and
+/// `skew(t)^T v = v x t` (so that `S_a^T t_a = 0`, `S_b^T t_a = (t_a x t_b) / l_b`).
+/// The blocks (rows, columns) of `u_{i-1}, w^{i-1}, u_i, w^i, u_{i+1}` are `0..3`,
+/// `3`, `4..7`, `7`, `8..11`; `J^T J` vanishes on `w^{i-1}` against `u_{i-1}` and
+/// on `u_{i+1}` against `w^i`. Each of the 66 entries is added once, as
+/// `(ctw - cb) r_a r_b + cb (J^T J)_ab` ([`block_from_jacobian`] is the direct
+/// product, the test oracle).
+#[inline]
+pub fn add_vertex_block(
     ta: Vec3,
     tb: Vec3,
     la: f64,
@@ -112,7 +131,7 @@ pub fn closed_form_block(
     tau: Vec3,
     cb: f64,
     ctw: f64,
-    blk: &mut [f64; 121],
+    reg: &mut [f64; 121],
 ) {
     let (ila, ilb) = (1.0 / la, 1.0 / lb);
     let c = ta.dot(tb);
@@ -143,38 +162,76 @@ pub fn closed_form_block(
     rv[7] = tb.dot(tau);
     let xa = x * ila;
     let xb = x * ilb;
-    // The rank-one part over the whole square (fixed bounds: vectorised), then
-    // `cb G`, `G = J^T J`, added on its non-zero lower entries. The blocks (rows,
-    // columns) of u_{i-1}, w^{i-1}, u_i, w^i, u_{i+1} are 0..3, 3, 4..7, 7, 8..11;
-    // rows 3 (w^{i-1}) against u_{i-1} and 8..11 against 7 (w^i) vanish.
     let k = ctw - cb;
-    for a in 0..11 {
-        let ka = k * rv[a];
-        for b in 0..11 {
-            blk[a * 11 + b] = ka * rv[b];
-        }
-    }
+    let rk = rv.map(|v| k * v);
+    let at = block_slot;
+    // Rows of u_{i-1} and w^{i-1}.
     for r in 0..3 {
-        for s in 0..3 {
-            // ab[s][r] = (S_b^T S_a)[r][s].
-            let ba = ab[s][r];
-            if s <= r {
-                blk[r * 11 + s] += cb * aa[r][s];
-                blk[(4 + r) * 11 + 4 + s] += cb * (aa[r][s] + ab[r][s] + ba + bb[r][s]);
-                blk[(8 + r) * 11 + 8 + s] += cb * bb[r][s];
-            }
-            blk[(4 + r) * 11 + s] += cb * (-aa[r][s] - ba);
-            blk[(8 + r) * 11 + s] += cb * ba;
-            blk[(8 + r) * 11 + 4 + s] += cb * (-ba - bb[r][s]);
+        for s in 0..=r {
+            reg[at(r, s)] += rk[r] * rv[s] + cb * aa[r][s];
         }
-        blk[(4 + r) * 11 + 3] += cb * xb.0[r];
-        blk[7 * 11 + r] += cb * -xa.0[r];
-        blk[7 * 11 + 4 + r] += cb * xa.0[r];
-        blk[(8 + r) * 11 + 3] += cb * -xb.0[r];
     }
-    blk[3 * 11 + 3] += cb;
-    blk[7 * 11 + 3] += cb * -c;
-    blk[7 * 11 + 7] += cb;
+    for s in 0..3 {
+        reg[at(3, s)] += rk[3] * rv[s];
+    }
+    reg[at(3, 3)] += rk[3] * rv[3] + cb;
+    // Rows of u_i (`ab[s][r]` is `(S_b^T S_a)[r][s]`).
+    for r in 0..3 {
+        let a = 4 + r;
+        for s in 0..3 {
+            reg[at(a, s)] += rk[a] * rv[s] + cb * (-aa[r][s] - ab[s][r]);
+        }
+        reg[at(a, 3)] += rk[a] * rv[3] + cb * xb.0[r];
+        for s in 0..=r {
+            reg[at(a, 4 + s)] +=
+                rk[a] * rv[4 + s] + cb * (aa[r][s] + ab[r][s] + ab[s][r] + bb[r][s]);
+        }
+    }
+    // Row of w^i.
+    for s in 0..3 {
+        reg[at(7, s)] += rk[7] * rv[s] + cb * -xa.0[s];
+    }
+    reg[at(7, 3)] += rk[7] * rv[3] + cb * -c;
+    for s in 0..3 {
+        reg[at(7, 4 + s)] += rk[7] * rv[4 + s] + cb * xa.0[s];
+    }
+    reg[at(7, 7)] += rk[7] * rv[7] + cb;
+    // Rows of u_{i+1}.
+    for r in 0..3 {
+        let a = 8 + r;
+        for s in 0..3 {
+            reg[at(a, s)] += rk[a] * rv[s] + cb * ab[s][r];
+        }
+        reg[at(a, 3)] += rk[a] * rv[3] + cb * -xb.0[r];
+        for s in 0..3 {
+            reg[at(a, 4 + s)] += rk[a] * rv[4 + s] + cb * (-ab[s][r] - bb[r][s]);
+        }
+        reg[at(a, 7)] += rk[a] * rv[7];
+        for s in 0..=r {
+            reg[at(a, 8 + s)] += rk[a] * rv[8 + s] + cb * bb[r][s];
+        }
+    }
+}
+
+/// The lower triangle of the block of [`add_vertex_block`] as a dense row-major
+/// 11x11 array (entries above the diagonal zero).
+pub fn closed_form_block(
+    ta: Vec3,
+    tb: Vec3,
+    la: f64,
+    lb: f64,
+    tau: Vec3,
+    cb: f64,
+    ctw: f64,
+    blk: &mut [f64; 121],
+) {
+    let mut reg = [0.0; 121];
+    add_vertex_block(ta, tb, la, lb, tau, cb, ctw, &mut reg);
+    for a in 0..11 {
+        for b in 0..11 {
+            blk[a * 11 + b] = if b <= a { reg[block_slot(a, b)] } else { 0.0 };
+        }
+    }
 }
 
 /// The lower triangle of `J^T K J` by direct products of the 3x11 Jacobian of the

@@ -5,6 +5,7 @@
 
 use super::rates::stretch_rate;
 use crate::linalg::SymBanded;
+use crate::linalg::banded::block_slot;
 use crate::thread::{DofMap, Geometry, Thread};
 
 /// `D_s(q)` from the stretching rates.
@@ -30,24 +31,33 @@ pub fn density(mu: f64, th: &Thread, g: &Geometry, q: &[f64], out: &mut Vec<f64>
 
 /// Add the stretching matrix into `band`.
 pub fn assemble(mu: f64, th: &Thread, g: &Geometry, band: &mut SymBanded) {
+    for j in 0..th.n_edges() {
+        add_edge(mu, th, g, j, band);
+    }
+}
+
+/// Add the block `3 mu V^j a_j a_j^T` of edge `j` into `band`, straight into the
+/// band rows of its stencil ([`SymBanded::block_rows_mut`]). `a_j` is zero on the
+/// spin `w^j` (slot 3 of the stencil), whose row and column are skipped; each other
+/// entry is `(c a_r) a_s`, `c = 3 mu V^j`.
+#[inline]
+pub fn add_edge(mu: f64, th: &Thread, g: &Geometry, j: usize, band: &mut SymBanded) {
     const M: usize = DofMap::EDGE_STENCIL;
     let d = th.dofs();
+    let t = g.tan[j];
+    let il = 1.0 / g.len[j];
     let mut a = [0.0; M];
-    let mut blk = [0.0; M * M];
-    for j in 0..th.n_edges() {
-        let t = g.tan[j];
-        let il = 1.0 / g.len[j];
-        for k in 0..3 {
-            a[DofMap::local_u(0, k)] = -t.0[k] * il;
-            a[DofMap::local_u(1, k)] = t.0[k] * il;
+    for k in 0..3 {
+        a[DofMap::local_u(0, k)] = -t.0[k] * il;
+        a[DofMap::local_u(1, k)] = t.0[k] * il;
+    }
+    let c = 3.0 * mu * th.vol[j];
+    let reg: &mut [f64; (DofMap::BANDWIDTH + 1) * M] = band.block_rows_mut(d.u(j, 0));
+    const SPIN: usize = DofMap::local_w(0);
+    for r in (0..M).filter(|&r| r != SPIN) {
+        let ca = c * a[r];
+        for s in (0..=r).filter(|&s| s != SPIN) {
+            reg[block_slot(r, s)] += ca * a[s];
         }
-        a[DofMap::local_w(0)] = 0.0;
-        let c = 3.0 * mu * th.vol[j];
-        for r in 0..M {
-            for s in 0..=r {
-                blk[r * M + s] = c * a[r] * a[s];
-            }
-        }
-        band.add_block(d.u(j, 0), M, &blk);
     }
 }
