@@ -330,10 +330,8 @@ impl Stepper {
     /// constraint; [`solve_assembled`](Self::solve_assembled) can then be called
     /// several times with different constraints (roll-back) without re-assembling.
     pub fn assemble(&mut self, model: &Model, th: &Thread, h: f64, inertia: bool) {
-        let n = th.dofs().len();
         self.geom.update(th);
-        self.band_visc.reset(n);
-        model.assemble_viscous(th, &self.geom, &mut self.band_visc);
+        model.write_viscous(th, &self.geom, &mut self.band_visc);
         self.assemble_step(model, th, h, inertia);
     }
 
@@ -358,8 +356,7 @@ impl Stepper {
         // The viscous matrix goes straight into the step matrix: a two-step sub-step
         // is never re-assembled for another `h` at the same state.
         self.band_visc.reset(0);
-        self.band_free.reset(n);
-        model.assemble_viscous(th, &self.geom, &mut self.band_free);
+        model.write_viscous(th, &self.geom, &mut self.band_free);
         self.h = h;
         self.inertia = inertia;
         self.factor_valid = false;

@@ -122,6 +122,38 @@ impl Model {
         bend_twist::assemble(self.mu, self.twist_factor, self.spin_penalty, th, g, band);
     }
 
+    /// Write the viscous matrix `H` into `band`, resized to the thread's order: the
+    /// same matrix, bit for bit, as [`SymBanded::reset`] then
+    /// [`assemble_viscous`](Self::assemble_viscous), without zeroing the whole band
+    /// first. One pass over the edges `j` adds the stretching block of edge `j`, then
+    /// the bending block of vertex `j - 1`, after zeroing the rows of vertex `j + 1`
+    /// (which no earlier block reaches). Every entry receives its terms in the
+    /// order of `assemble_viscous` (the stretching blocks of the edges at a vertex
+    /// all come before the bending blocks that reach it), so the sums are the same.
+    pub fn write_viscous(&self, th: &Thread, g: &Geometry, band: &mut SymBanded) {
+        let n = th.dofs().len();
+        let (nv, ne) = (th.n_vertices(), th.n_edges());
+        band.resize_stale(n);
+        const B: usize = crate::thread::DofMap::BLOCK;
+        let rows = |i: usize| (B * i).min(n)..(B * i + B).min(n);
+        if ne == 0 {
+            band.zero_rows(0..n);
+            return;
+        }
+        let (mu, ct, eps) = (self.mu, self.twist_factor, self.spin_penalty);
+        band.zero_rows(rows(0));
+        for j in 0..ne {
+            band.zero_rows(rows(j + 1));
+            stretch::add_edge(mu, th, g, j, band);
+            if j >= 2 {
+                bend_twist::add_vertex(mu, ct, eps, th, g, j - 1, band);
+            }
+        }
+        if nv >= 3 {
+            bend_twist::add_vertex(mu, ct, eps, th, g, nv - 2, band);
+        }
+    }
+
     /// `D(q)` split by mode, evaluated from the strain rates.
     pub fn dissipation(&self, th: &Thread, g: &Geometry, q: &[f64]) -> ModeSplit {
         let s = stretch::dissipation(self.mu, th, g, q);
@@ -215,5 +247,80 @@ impl Model {
     /// Lumped vertex masses `m_i = rho (V^{i-1} + V^i) / 2`.
     pub fn masses(&self, th: &Thread, out: &mut Vec<f64>) {
         gravity::masses(self.rho, th, out);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::thread::DofMap;
+
+    /// A wavy thread of `nv` vertices with uneven edges and volumes.
+    fn wavy(nv: usize) -> Thread {
+        let pos = (0..nv)
+            .map(|k| {
+                let s = k as f64;
+                Vec3::new(
+                    0.1 * (1.3 * s).sin(),
+                    0.05 * s + 0.02 * (2.1 * s).cos(),
+                    -0.3 * s,
+                )
+            })
+            .collect();
+        let mut th = Thread::from_polyline(pos, 0.01);
+        for (j, v) in th.vol.iter_mut().enumerate() {
+            *v *= 1.0 + 0.3 * (0.7 * j as f64).sin();
+        }
+        th
+    }
+
+    /// `write_viscous` into a band holding garbage (a larger stale matrix) is `reset`
+    /// then `assemble_viscous`, bit for bit, with and without the spin regulariser,
+    /// down to threads without an interior vertex.
+    #[test]
+    fn writing_the_viscous_matrix_equals_zeroing_then_adding() {
+        for eps in [0.0, 1e-3] {
+            let model = Model {
+                spin_penalty: eps,
+                twist_factor: if eps == 0.0 { 1.0 } else { 0.0 },
+                ..Model::default()
+            };
+            for nv in [1, 2, 3, 4, 5, 40] {
+                let th = wavy(nv);
+                let g = Geometry::new(&th);
+                let n = th.dofs().len();
+                let mut added = SymBanded::new(n, DofMap::BANDWIDTH);
+                model.assemble_viscous(&th, &g, &mut added);
+                let mut written = SymBanded::new(4 * 60, DofMap::BANDWIDTH);
+                for i in 0..4 * 60usize {
+                    for j in i.saturating_sub(DofMap::BANDWIDTH)..=i {
+                        written.add(i, j, 1.0 + (i * 31 + j) as f64);
+                    }
+                }
+                model.write_viscous(&th, &g, &mut written);
+                assert_eq!(written.order(), n);
+                for i in 0..n {
+                    for j in i.saturating_sub(DofMap::BANDWIDTH)..=i {
+                        assert_eq!(
+                            written.get(i, j).to_bits(),
+                            added.get(i, j).to_bits(),
+                            "N = {nv}, eps = {eps}: entry ({i}, {j})"
+                        );
+                    }
+                }
+                // The entries left of column 0 are zero too: the factors agree.
+                for b in [&mut added, &mut written] {
+                    for i in 0..n {
+                        b.add(i, i, 1e3);
+                    }
+                    b.factor().unwrap();
+                }
+                let (mut x, mut y) = (vec![1.0; n], vec![1.0; n]);
+                added.solve_in_place(&mut x);
+                written.solve_in_place(&mut y);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&x), bits(&y), "N = {nv}, eps = {eps}: solutions");
+            }
+        }
     }
 }
