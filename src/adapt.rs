@@ -232,6 +232,10 @@ impl RefineProfile {
 
     /// Nominal length at height `z` above the belt.
     pub fn nominal(&self, z: f64) -> f64 {
+        if self.l_far == self.l_near {
+            // Uniform (the default): `l_near + 0 (1 - e)` is `l_near` exactly.
+            return self.l_near;
+        }
         let z = z.max(0.0);
         self.l_near + (self.l_far - self.l_near) * (1.0 - (-z / self.decay).exp())
     }
@@ -248,16 +252,14 @@ pub fn refine(
     step: u64,
 ) -> usize {
     let mut count = 0;
-    let len: Vec<f64> = (0..th.n_edges())
-        .map(|j| (th.pos[j + 1] - th.pos[j]).norm())
-        .collect();
-    // Descending order keeps the indices of the edges still to visit valid.
+    // Descending order keeps the indices of the edges still to visit valid (and
+    // their lengths: a split only moves the edges below it).
     for j in edges.rev() {
         if j >= th.n_edges() || th.born[j] + 2 > step || th.vol[j] < profile.min_volume {
             continue;
         }
         let zmid = 0.5 * (th.pos[j].z() + th.pos[j + 1].z()) - z_belt;
-        if len[j] > profile.nominal(zmid) {
+        if (th.pos[j + 1] - th.pos[j]).norm() > profile.nominal(zmid) {
             let k = central_area_slope(th, j);
             split_edge(th, j, 0.5, k, &[], step);
             count += 1;
