@@ -47,6 +47,29 @@ pub const fn block_slot(a: usize, b: usize) -> usize {
     FAST_BANDWIDTH * (a + 1) + b
 }
 
+/// Entries `L[j + D, j]` and `L[j + D + 1, j]` of the factor at half-bandwidth
+/// [`FAST_BANDWIDTH`] (`S = FAST_BANDWIDTH + 1`), from rows `j + 1 ..` (`tail`)
+/// and the finished row `j`: the two sums of [`SymBanded::factor`],
+/// `A[i, j] - sum_o row_i[o] row_j[o + i - j]` over increasing `o`, run side by
+/// side (two independent chains the compiler can pack into one vector register;
+/// the first has one term more, subtracted last). Each sum keeps its own order of
+/// operations: the result is bit-identical to the one-by-one loop.
+#[inline(always)]
+fn column_pair<const S: usize, const D: usize>(tail: &mut [f64], row_j: &[f64; S], inv: f64) {
+    const W: usize = FAST_BANDWIDTH;
+    let (ra, rb) = tail[(D - 1) * S..(D + 1) * S].split_at_mut(S);
+    let ra: &mut [f64; S] = ra.try_into().unwrap();
+    let rb: &mut [f64; S] = rb.try_into().unwrap();
+    let mut v = [ra[W - D], rb[W - D - 1]];
+    for o in 0..W - D - 1 {
+        v[0] -= ra[o] * row_j[o + D];
+        v[1] -= rb[o] * row_j[o + D + 1];
+    }
+    v[0] -= ra[W - D - 1] * row_j[W - 1];
+    ra[W - D] = v[0] * inv;
+    rb[W - D - 1] = v[1] * inv;
+}
+
 /// A symmetric banded matrix (lower band stored), factorable in place.
 #[derive(Clone, Debug)]
 pub struct SymBanded {
@@ -315,6 +338,17 @@ impl SymBanded {
             row_j[W] = djj;
             let inv = 1.0 / djj;
             let row_j: &[f64; S] = row_j;
+            if W == FAST_BANDWIDTH && j + W < n {
+                // A full column: the entries two by two (the same sums, see
+                // `column_pair`).
+                let tail: &mut [f64] = &mut tail[..W * S];
+                column_pair::<S, 1>(tail, row_j, inv);
+                column_pair::<S, 3>(tail, row_j, inv);
+                column_pair::<S, 5>(tail, row_j, inv);
+                column_pair::<S, 7>(tail, row_j, inv);
+                column_pair::<S, 9>(tail, row_j, inv);
+                continue;
+            }
             for d in 1..=W {
                 let i = j + d;
                 if i >= n {
