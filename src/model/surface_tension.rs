@@ -43,7 +43,8 @@
 //!   forces: Surface tension).
 
 use crate::linalg::SymBanded;
-use crate::thread::{Geometry, Thread};
+use crate::linalg::banded::block_slot;
+use crate::thread::{DofMap, Geometry, Thread};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -233,15 +234,17 @@ pub fn add_stiffness(
                 k[r][c] = h * (axial * tt + (tj / l) * (id - tt));
             }
         }
+        // Straight into the band rows of the edge's stencil (u_j, w^j, u_{j+1}).
+        let reg: &mut [f64; (DofMap::BANDWIDTH + 1) * DofMap::EDGE_STENCIL] =
+            band.block_rows_mut(d.u(j, 0));
+        let (u, v) = (DofMap::local_u(0, 0), DofMap::local_u(1, 0));
         for r in 0..3 {
             for c in 0..3 {
-                let (ur, uc) = (d.u(j, r), d.u(j, c));
-                let (vr, vc) = (d.u(j + 1, r), d.u(j + 1, c));
-                if ur >= uc {
-                    band.add(ur, uc, k[r][c]);
-                    band.add(vr, vc, k[r][c]);
+                if r >= c {
+                    reg[block_slot(u + r, u + c)] += k[r][c];
+                    reg[block_slot(v + r, v + c)] += k[r][c];
                 }
-                band.add(vr, uc, -k[r][c]);
+                reg[block_slot(v + r, u + c)] += -k[r][c];
             }
         }
     }
