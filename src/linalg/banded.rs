@@ -135,7 +135,7 @@ impl SymBanded {
     #[inline]
     pub fn block_rows_mut<const L: usize>(&mut self, start: usize) -> &mut [f64; L] {
         assert!(
-            self.w == FAST_BANDWIDTH && L % (FAST_BANDWIDTH + 1) == 0,
+            self.w == FAST_BANDWIDTH && L.is_multiple_of(FAST_BANDWIDTH + 1),
             "block rows need half-bandwidth FAST_BANDWIDTH"
         );
         let s = start * (FAST_BANDWIDTH + 1);
