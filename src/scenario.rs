@@ -22,7 +22,7 @@ use crate::error::{
 use crate::model::Model;
 pub use crate::model::Twist;
 use crate::sim::start::{self, VerticalStart};
-use crate::sim::{Numerics, Simulation};
+use crate::sim::{Numerics, Preset, Simulation};
 use crate::units::{Dimensionless, Groups, Physical};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -179,6 +179,24 @@ pub const DEFERRED_GAMMA_START: f64 = 500.0;
 /// ... over 300 time units.
 pub const DEFERRED_GAMMA_SPAN: f64 = 300.0;
 
+/// TOML `text` (already read without error) with `preset = "NAME"` written in the
+/// table at `path` (e.g. `["base", "numerics"]`), created if absent.
+pub fn with_preset(text: &str, path: &[&str], preset: Preset) -> Result<String> {
+    let mut root: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| StitchError::parse("preset", e.message().to_string()))?;
+    let mut t = &mut root;
+    for key in path {
+        t = t
+            .entry(key.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+            .as_table_mut()
+            .ok_or_else(|| StitchError::invalid(path.join("."), "must be a table"))?;
+    }
+    t.insert("preset".into(), toml::Value::String(preset.name().into()));
+    toml::to_string(&root).map_err(|e| StitchError::parse("preset", e.to_string()))
+}
+
 /// A complete scenario.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -187,7 +205,9 @@ pub struct Scenario {
     pub fluid: FluidSpec,
     /// `[setup]`: height, belt speed, duration, the start or a checkpoint.
     pub setup: Setup,
-    /// `[numerics]`.
+    /// `[numerics]`: its `preset` (default `default`), then the fields it writes
+    /// ([`Numerics::from_table`]).
+    #[serde(deserialize_with = "crate::sim::deserialize_with_preset")]
     pub numerics: Numerics,
     /// `[output]`: sampling, snapshots, checkpoints.
     pub output: OutputSpec,
@@ -202,11 +222,22 @@ impl Scenario {
         Self::from_toml(&text, &path.display().to_string())
     }
 
+    /// Read and validate a scenario file as [`Scenario::from_file`] does, with the
+    /// numerics preset `preset` in place of the one the file names (if any): the
+    /// fields its `[numerics]` writes still override the preset's values.
+    pub fn from_file_with_preset(path: &Path, preset: Option<Preset>) -> Result<Self> {
+        let sc = Self::from_file(path)?;
+        let Some(p) = preset else { return Ok(sc) };
+        let text = std::fs::read_to_string(path).map_err(|e| StitchError::io(path, e))?;
+        let text = with_preset(&text, &["numerics"], p)?;
+        Self::from_toml(&text, &path.display().to_string())
+    }
+
     /// Parse and validate TOML text (`name` is used in error messages). Without a
     /// checkpoint, an absent `[setup.start]` becomes the default start, so that the
     /// scenario written back records it.
     pub fn from_toml(text: &str, name: &str) -> Result<Self> {
-        let mut sc: Scenario = toml::from_str(text).map_err(|e| {
+        let mut sc: Scenario = crate::sim::parse_toml(text).map_err(|e| {
             StitchError::parse(name, e.to_string().replace('\n', " ").trim().to_string())
         })?;
         if sc.setup.checkpoint.is_none() && sc.setup.start.is_none() {

@@ -7,6 +7,7 @@ use plotters::style::{BLUE, RED};
 use std::path::PathBuf;
 use stitch::experiments::coil::{CoilingCurve, branch};
 use stitch::plot::lines::{Series, xy_plot};
+use stitch::sim::Preset;
 
 /// Ramp H^ from A up to B and back at V^ = 0, measuring the coil along the way.
 #[derive(Debug, Args)]
@@ -38,9 +39,12 @@ pub struct CoilArgs {
     /// Spacing in H^ of the measurements.
     #[arg(long, default_value_t = CoilingCurve::default().spacing)]
     pub spacing: f64,
-    /// Time step.
+    /// Time step (both presets': 0.1).
     #[arg(long, default_value_t = CoilingCurve::default().h)]
     pub h: f64,
+    /// Numerics preset (`default` or `paper`; --h overrides its time step).
+    #[arg(long, default_value_t = Preset::Default)]
+    pub preset: Preset,
     /// With --pi3 > 0: settle without surface tension and switch it on between
     /// t = 500 and 800 (the deferred start) instead of starting vertical with it.
     #[arg(long)]
@@ -61,6 +65,7 @@ pub fn run(a: &CoilArgs) -> anyhow::Result<()> {
         settle: a.settle,
         spacing: a.spacing,
         h: a.h,
+        preset: a.preset,
         defer_gamma: a.defer_gamma,
         ..CoilingCurve::default()
     };

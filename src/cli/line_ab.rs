@@ -11,6 +11,7 @@ use stitch::drive::runner::{self, RunOptions};
 use stitch::experiments::line_ab::{BELT_SPEED, H_A, H_B, LineAb};
 use stitch::io::ensure_dir;
 use stitch::scenario::Scenario;
+use stitch::sim::Preset;
 
 /// Run the AB traversal and its analysis.
 #[derive(Debug, Args)]
@@ -18,6 +19,9 @@ pub struct LineAbArgs {
     /// Output directory (`settle/` and `ramp/` inside).
     #[arg(long)]
     pub out: PathBuf,
+    /// Pi1 (viscous-gravity group; the paper's diagrams quote 670).
+    #[arg(long, default_value_t = LineAb::default().pi1)]
+    pub pi1: f64,
     /// Pi3 (surface tension group).
     #[arg(long, default_value_t = LineAb::default().pi3)]
     pub pi3: f64,
@@ -31,6 +35,10 @@ pub struct LineAbArgs {
     /// the jitter is --jitter's).
     #[arg(long)]
     pub numerics: Option<PathBuf>,
+    /// Numerics preset (`default` or `paper`); with --numerics, in place of the
+    /// preset the file names, its [numerics] fields still overriding it.
+    #[arg(long)]
+    pub preset: Option<Preset>,
     /// With --pi3 > 0: settle without surface tension and switch it on between
     /// t = 500 and 800 (the deferred start) instead of starting vertical with it.
     #[arg(long)]
@@ -68,15 +76,16 @@ fn phase(sc: &Scenario, dir: &std::path::Path, phase: &str, bar: &Bar) -> anyhow
 }
 
 pub fn run(a: &LineAbArgs) -> anyhow::Result<()> {
+    let numerics = match (&a.numerics, a.preset) {
+        (Some(f), p) => Some(Scenario::from_file_with_preset(f, p)?.numerics),
+        (None, Some(p)) => Some(p.numerics()),
+        (None, None) => None,
+    };
     let ab = LineAb {
+        pi1: a.pi1,
         pi3: a.pi3,
         jitter: a.jitter,
-        numerics: a
-            .numerics
-            .as_deref()
-            .map(Scenario::from_file)
-            .transpose()?
-            .map(|s| s.numerics),
+        numerics,
         defer_gamma: a.defer_gamma,
     };
     let settle = ab.settle_scenario()?;

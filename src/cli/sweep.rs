@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use stitch::analysis::Analysis;
 use stitch::analysis::coiling::OmegaC;
 use stitch::analysis::report::format_counts;
+use stitch::sim::Preset;
 use stitch::sweep::{
     self, Job, JobResult, Shard, SweepConfig, SweepObserver, SweepOptions, SweepSummary,
 };
@@ -76,6 +77,10 @@ pub struct SweepArgs {
     /// Jobs run at once (default: all cores).
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
+    /// Numerics preset (`default` or `paper`) in place of the one the sweep file's
+    /// `[base.numerics]` names; the fields that table writes still override it.
+    #[arg(long)]
+    pub preset: Option<Preset>,
     /// Override the seeded nozzle jitter of the sweep file (`base.numerics.jitter`);
     /// recorded in the outputs' config.
     #[arg(long)]
@@ -100,7 +105,7 @@ pub struct MergeArgs {
 }
 
 pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
-    let mut cfg = SweepConfig::from_file(&a.config)?;
+    let mut cfg = SweepConfig::from_file_with_preset(&a.config, a.preset)?;
     if let Some(j) = a.jitter {
         cfg.base.numerics.jitter = j;
         cfg.validate()?;

@@ -48,8 +48,10 @@ pub struct CoilingCurve {
     pub spacing: f64,
     /// Turns per measurement window (default 5).
     pub periods: f64,
-    /// Time step (default 0.1).
+    /// Time step (default 0.1, both presets'), in place of the preset's.
     pub h: f64,
+    /// The numerics preset (default `default`; [`crate::sim::Preset`]).
+    pub preset: crate::sim::Preset,
     /// With `pi3 > 0`: the deferred start (settle without surface tension, switch it
     /// on from t = 500 to 800) instead of a vertical start with it (default false).
     pub defer_gamma: bool,
@@ -68,6 +70,7 @@ impl Default for CoilingCurve {
             spacing: 0.02,
             periods: 5.0,
             h: 0.1,
+            preset: crate::sim::Preset::Default,
             defer_gamma: false,
         }
     }
@@ -110,6 +113,7 @@ impl CoilingCurve {
             },
             ..Scenario::default()
         };
+        sc.numerics = self.preset.numerics();
         sc.numerics.h = self.h;
         sc.validate()?;
         let settle_gamma = if self.pi3 > 0.0 && self.defer_gamma {

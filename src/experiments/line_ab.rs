@@ -27,7 +27,10 @@ pub const SETTLE: f64 = 1500.0;
 /// Parameters of line AB (the defaults are those of `stitch line-ab`).
 #[derive(Clone, Debug, Serialize)]
 pub struct LineAb {
-    /// Surface-tension group Pi3 (default 0; Pi1 = 610, Pi2 = 0.37).
+    /// Viscous-gravity group Pi1 (default 610, Morris 2008; the paper's diagram
+    /// captions quote 670).
+    pub pi1: f64,
+    /// Surface-tension group Pi3 (default 0; Pi2 = 0.37).
     pub pi3: f64,
     /// Seeded nozzle jitter (default 1e-6: keeps the planar catenary from sticking).
     pub jitter: f64,
@@ -41,6 +44,7 @@ pub struct LineAb {
 impl Default for LineAb {
     fn default() -> Self {
         LineAb {
+            pi1: 610.0,
             pi3: 0.0,
             jitter: 1e-6,
             numerics: None,
@@ -53,7 +57,7 @@ impl LineAb {
     /// The settling phase at A: no snapshots, a checkpoint every 500 time units.
     pub fn settle_scenario(&self) -> Result<Scenario> {
         let mut settle = Scenario {
-            fluid: FluidSpec::from_groups(610.0, 0.37, self.pi3),
+            fluid: FluidSpec::from_groups(self.pi1, 0.37, self.pi3),
             setup: Setup {
                 height: H_A,
                 belt_speed: BELT_SPEED,

@@ -35,7 +35,9 @@ pub mod contact;
 pub mod numerics;
 pub mod start;
 
-pub use numerics::{Capture, Landing, Numerics, Scheme};
+pub use numerics::{
+    Capture, Landing, Numerics, Preset, Scheme, deserialize_with_preset, parse_toml,
+};
 
 use crate::adapt;
 use crate::bc::{Belt, Nozzle};

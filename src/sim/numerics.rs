@@ -3,12 +3,75 @@
 //! (and its checkpoints) with its derived defaults resolved
 //! ([`Numerics::resolve`]). Each field's default is written in its doc; the library
 //! and the scenario files share them ([`Numerics::default`]).
+//!
+//! A table may name a [`Preset`] (`preset = "paper"`): the preset gives every field,
+//! and each field written in the same table overrides the preset's value
+//! ([`Numerics::from_table`]; docs/validation.md, The paper preset).
 
 use crate::adapt::RefineProfile;
 use crate::bc::Nozzle;
 use crate::error::{Result, StitchError, require_non_negative, require_positive};
 use crate::model::{CapillaryArea, CapillaryMode, Model, Twist};
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// A named set of numerical choices, the starting point of a `[numerics]` table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Preset {
+    /// The converged defaults ([`Numerics::default`]).
+    #[default]
+    Default,
+    /// The seed paper's numerics as far as it describes them: implicit Euler at
+    /// h = 0.1, emission length 0.005 (0.86/172) with the inflow edge split in two
+    /// equal halves, greedy roll-back with step halvings and no sub-steps, a nominal
+    /// length of twice the emission length high up falling exponentially to 0.005 at
+    /// the belt, no coarsening ([`Numerics::paper`]; each choice and the sentence of
+    /// the seed it comes from: docs/validation.md, The paper preset).
+    Paper,
+}
+
+impl Preset {
+    /// Every preset's name, as written in files and on the command line.
+    pub const NAMES: [&'static str; 2] = ["default", "paper"];
+
+    /// The numerics this preset gives (its `preset` field set to it).
+    pub fn numerics(self) -> Numerics {
+        match self {
+            Preset::Default => Numerics::default(),
+            Preset::Paper => Numerics::paper(),
+        }
+    }
+
+    /// The preset's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Default => "default",
+            Preset::Paper => "paper",
+        }
+    }
+}
+
+impl fmt::Display for Preset {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Preset {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "default" => Ok(Preset::Default),
+            "paper" => Ok(Preset::Paper),
+            _ => Err(format!(
+                "unknown numerics preset `{s}` (the presets are {})",
+                Preset::NAMES.join(", ")
+            )),
+        }
+    }
+}
 
 /// How vertices are captured by the belt.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -94,6 +157,10 @@ pub const DEFAULT_SPIN_PENALTY: f64 = 1e-3;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Numerics {
+    /// The preset the other fields start from (default `default`: the values written
+    /// in these docs; `paper`: [`Numerics::paper`]). A field written in the same
+    /// table overrides the preset's value.
+    pub preset: Preset,
     /// Time step `h` (default 0.1; with `bdf2` keep h <= 0.1: at h = 0.2 the thread
     /// at H^ = 0.86 does not coil).
     pub h: f64,
@@ -177,6 +244,7 @@ pub struct Numerics {
 impl Default for Numerics {
     fn default() -> Self {
         Numerics {
+            preset: Preset::Default,
             h: 0.1,
             scheme: Scheme::Bdf2,
             emission_length: 0.0025,
@@ -206,7 +274,88 @@ impl Default for Numerics {
     }
 }
 
+thread_local! {
+    /// Set while [`parse_toml`] checks a text: `[numerics]` tables are then read by
+    /// the derived deserializer, whose errors point at the offending key's line.
+    static PLAIN: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Read a `[numerics]` table through [`Numerics::from_table`] (the preset first,
+/// then the table's fields): the `deserialize_with` of the scenario's table.
+pub fn deserialize_with_preset<'de, D: Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Numerics, D::Error> {
+    if PLAIN.with(|p| p.get()) {
+        return Numerics::deserialize(d);
+    }
+    let table = toml::Table::deserialize(d)?;
+    Numerics::from_table(table).map_err(serde::de::Error::custom)
+}
+
+/// Parse TOML text holding `[numerics]` tables (a scenario, a sweep file) with
+/// their presets applied. The text is read twice: first with every `[numerics]`
+/// table read as it is written, so that an unknown key or a bad value is reported
+/// at its own line, then with the presets (whose merge would report errors at the
+/// table's header).
+pub fn parse_toml<T: serde::de::DeserializeOwned>(
+    text: &str,
+) -> std::result::Result<T, toml::de::Error> {
+    struct Plain;
+    impl Drop for Plain {
+        fn drop(&mut self) {
+            PLAIN.with(|p| p.set(false));
+        }
+    }
+    {
+        PLAIN.with(|p| p.set(true));
+        let _reset = Plain;
+        toml::from_str::<T>(text)?;
+    }
+    toml::from_str(text)
+}
+
 impl Numerics {
+    /// The seed paper's numerics ([`Preset::Paper`]; docs/validation.md, The paper
+    /// preset): `scheme = "euler"`, `h = 0.1`, `emission_length = 0.005`,
+    /// `top_fraction = 1`, `landing = "roll_back_greedy"` (`capture = "exact"`, at
+    /// most 3 captures per step before it is halved, up to 5 times),
+    /// `landings_per_substep = 0`, `l_far = 0` (twice the emission length, 0.01),
+    /// `l_near = 0.005`, `decay = 0.1`, `merge_fraction = 0`; the other fields are
+    /// the defaults'.
+    pub fn paper() -> Self {
+        Numerics {
+            preset: Preset::Paper,
+            h: 0.1,
+            scheme: Scheme::Euler,
+            emission_length: 0.005,
+            top_fraction: 1.0,
+            landing: Landing::RollBackGreedy,
+            capture: Capture::Exact,
+            max_captures: 3,
+            max_halvings: 5,
+            landings_per_substep: 0.0,
+            l_far: 0.0,
+            l_near: 0.005,
+            decay: 0.1,
+            merge_fraction: 0.0,
+            ..Numerics::default()
+        }
+    }
+
+    /// The numerics of a `[numerics]` table: those of its `preset` (default
+    /// `default`), with every other field the table writes overriding the preset's
+    /// value. Unknown keys and bad values are errors naming the key.
+    pub fn from_table(table: toml::Table) -> std::result::Result<Self, toml::de::Error> {
+        let preset: Preset = match table.get("preset") {
+            Some(v) => v.clone().try_into()?,
+            None => Preset::Default,
+        };
+        let mut merged = toml::Table::try_from(preset.numerics())
+            .expect("a preset's numerics serialise to a TOML table");
+        merged.extend(table);
+        merged.try_into()
+    }
+
     /// Check every value; errors name the field as `numerics.FIELD`. Options that
     /// would do nothing are refused: `capture`, `max_captures` and `max_halvings`
     /// other than their defaults with `landing = "project"`, `decay` other than its
@@ -260,8 +409,11 @@ impl Numerics {
                 ),
             ));
         }
+        // "Has no effect" is judged against the preset's values: a preset may set a
+        // field that a later override makes idle without the user having written it.
+        let base = self.preset.numerics();
         if self.landing == Landing::Project {
-            let d = Numerics::default();
+            let d = &base;
             for (field, set) in [
                 ("capture", self.capture != d.capture),
                 ("max_captures", self.max_captures != d.max_captures),
@@ -275,7 +427,7 @@ impl Numerics {
                 }
             }
         }
-        if self.l_near == self.resolved_l_far() && self.decay != Numerics::default().decay {
+        if self.l_near == self.resolved_l_far() && self.decay != base.decay {
             return Err(StitchError::invalid(
                 f("decay"),
                 format!(
@@ -466,5 +618,93 @@ mod tests {
         assert_eq!((m.twist_factor, m.spin_penalty), (0.0, 2e-3));
         let paper = Model::twist_free(2e-3);
         assert_eq!((paper.twist_factor, paper.spin_penalty), (0.0, 2e-3));
+    }
+
+    fn table(text: &str) -> std::result::Result<Numerics, toml::de::Error> {
+        Numerics::from_table(text.parse().unwrap())
+    }
+
+    #[test]
+    fn the_paper_preset_resolves_to_the_values_of_its_docs() {
+        let n = table("preset = \"paper\"").unwrap();
+        assert_eq!(n, Numerics::paper());
+        n.validate().unwrap();
+        assert_eq!(n.preset, Preset::Paper);
+        assert_eq!((n.h, n.scheme), (0.1, Scheme::Euler));
+        assert_eq!((n.emission_length, n.top_fraction), (0.005, 1.0));
+        assert_eq!(
+            (n.landing, n.capture, n.max_captures, n.max_halvings),
+            (Landing::RollBackGreedy, Capture::Exact, 3, 5)
+        );
+        assert_eq!(n.landings_per_substep, 0.0);
+        assert_eq!((n.l_near, n.decay, n.merge_fraction), (0.005, 0.1, 0.0));
+        assert_eq!(n.resolved_l_far(), 0.01, "twice the emission length");
+        // The rest is the defaults'.
+        let d = Numerics::default();
+        assert_eq!(
+            (n.contact_height, n.jitter, n.twist),
+            (d.contact_height, d.jitter, d.twist)
+        );
+        assert_eq!(
+            (n.capillary, n.capillary_area),
+            (d.capillary, d.capillary_area)
+        );
+        // No preset, or the default one, is the defaults.
+        assert_eq!(table("").unwrap(), d);
+        assert_eq!(table("preset = \"default\"").unwrap(), d);
+    }
+
+    #[test]
+    fn a_field_written_with_a_preset_overrides_its_value() {
+        let n = table("preset = \"paper\"\nh = 0.05\nemission_length = 0.004").unwrap();
+        assert_eq!((n.h, n.emission_length), (0.05, 0.004));
+        assert_eq!(
+            (n.scheme, n.landing),
+            (Scheme::Euler, Landing::RollBackGreedy)
+        );
+        assert_eq!(
+            n.resolved_l_far(),
+            0.008,
+            "l_far follows the emission length"
+        );
+        // In any order of the keys.
+        let m = table("emission_length = 0.004\nh = 0.05\npreset = \"paper\"").unwrap();
+        assert_eq!(m, n);
+        // Back to a default value by writing it.
+        let b = table("preset = \"paper\"\nscheme = \"bdf2\"\nlanding = \"project\"").unwrap();
+        assert_eq!(
+            (b.scheme, b.landing, b.emission_length),
+            (Scheme::Bdf2, Landing::Project, 0.005)
+        );
+        b.validate().unwrap();
+        // A uniform nominal length made by an override does not make the preset's
+        // decay an idle option.
+        let u = table("preset = \"paper\"\nl_near = 0.01").unwrap();
+        u.validate().unwrap();
+        let idle = table("preset = \"paper\"\nl_near = 0.01\ndecay = 0.2").unwrap();
+        let e = idle.validate().unwrap_err().to_string();
+        assert!(e.contains("numerics.decay"), "{e}");
+    }
+
+    #[test]
+    fn a_bad_preset_or_field_is_an_error_naming_it() {
+        let e = table("preset = \"papr\"").unwrap_err().to_string();
+        assert!(
+            e.contains("unknown variant `papr`") && e.contains("paper"),
+            "{e}"
+        );
+        let e = table("preset = \"paper\"\nhh = 0.1")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown field `hh`"), "{e}");
+        let e = "papr".parse::<Preset>().unwrap_err();
+        assert_eq!(
+            e,
+            "unknown numerics preset `papr` (the presets are default, paper)"
+        );
+        for name in Preset::NAMES {
+            let p: Preset = name.parse().unwrap();
+            assert_eq!((p.name(), p.numerics().preset), (name, p));
+        }
     }
 }

@@ -29,6 +29,7 @@ use crate::analysis::AnalysisParams;
 use crate::analysis::portrait::Control;
 use crate::error::{Result, StitchError, require_non_negative, require_positive};
 use crate::scenario::Scenario;
+use crate::sim::Preset;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -201,6 +202,19 @@ impl SweepConfig {
         Ok(c)
     }
 
+    /// Read and validate a sweep file as [`SweepConfig::from_file`] does, with the
+    /// numerics preset `preset` in place of the one `[base.numerics]` names (if
+    /// any): the fields that table writes still override the preset's values.
+    pub fn from_file_with_preset(path: &Path, preset: Option<Preset>) -> Result<Self> {
+        let c = Self::from_file(path)?;
+        let Some(p) = preset else { return Ok(c) };
+        let text = std::fs::read_to_string(path).map_err(|e| StitchError::io(path, e))?;
+        let text = crate::scenario::with_preset(&text, &["base", "numerics"], p)?;
+        let mut c2 = Self::from_toml(&text, &path.display().to_string())?;
+        c2.coiling = c.coiling;
+        Ok(c2)
+    }
+
     /// Parse and validate TOML text (`name` is used in error messages). The base
     /// scenario's `setup.height`, `setup.belt_speed`, `setup.duration` and `[ramp]`
     /// are each job's (its start point, `settle` and its ramp): giving them is an error
@@ -235,7 +249,7 @@ impl SweepConfig {
                 ));
             }
         }
-        let c: SweepConfig = toml::from_str(text).map_err(|e| {
+        let c: SweepConfig = crate::sim::parse_toml(text).map_err(|e| {
             StitchError::parse(
                 name.to_string(),
                 e.to_string().replace('\n', " ").trim().to_string(),
