@@ -303,7 +303,8 @@ fn checkpoint_mutations(cp: &Value) -> Vec<(String, String)> {
 
 /// Mutations after which the checkpoint is still valid and `stitch run` continues it
 /// to exit code 0: fields with a default (`thread.landed` and `thread.id`, rebuilt;
-/// `nozzle.top_fraction`, `model.capillary_area`; every `numerics` field), the
+/// `nozzle.top_fraction`, `model.capillary_area`; every `numerics` field, `preset`
+/// included: a checkpoint records the numerics resolved), the
 /// numerics the load takes from the nozzle and the model (`emission_length`,
 /// `top_fraction`, `twist`, `capillary`: any value), signed quantities made negative
 /// or zero (positions, velocities, spins, the Lagrangian label, lateral gravity, the
@@ -332,6 +333,7 @@ const ACCEPTED_CHECKPOINTS: &[&str] = &[
     "drop numerics.max_speed",
     "drop numerics.merge_fraction",
     "drop numerics.min_volume",
+    "drop numerics.preset",
     "drop numerics.seed",
     "drop numerics.top_fraction",
     "drop numerics.twist",
