@@ -31,6 +31,32 @@ fn three_shards_merge_to_the_single_process_table() {
     );
     let whole = table(&single);
     assert!(whole.lines().count() > 6, "{whole}");
+    // Each job's CPU time is recorded, at most its wall time; the longest-first
+    // schedule of them on 2 cores lies between the longest job and their sum.
+    let sum: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(single.join("summary.json")).unwrap())
+            .unwrap();
+    let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap();
+    let cpus: Vec<f64> = sum["jobs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| {
+            let cpu = f(j, "ramp_cpu_seconds") + f(j, "settle_cpu_seconds");
+            let wall = f(j, "ramp_wall_seconds") + f(j, "settle_wall_seconds");
+            assert!(cpu > 0.0 && cpu <= wall * 1.01 + 0.01, "{cpu} {wall}");
+            cpu
+        })
+        .collect();
+    let total = f(&sum, "cpu_seconds");
+    assert!((total - cpus.iter().sum::<f64>()).abs() < 1e-9, "{total}");
+    let sched = f(&sum, "scheduled_seconds");
+    let longest = cpus.iter().cloned().fold(0.0, f64::max);
+    assert!(
+        sched >= longest && sched < total,
+        "{sched} {longest} {total}"
+    );
+    assert_eq!(sum["threads"], 2);
     let mut shards = Vec::new();
     for k in 1..=3 {
         let d = tmp(&format!("shard{k}"));

@@ -123,6 +123,16 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
         s.wall_seconds,
         format_counts(&s.label_counts, " ")
     );
+    println!(
+        "  job CPU time {:.1} s; longest first on {} free cores: {:.1} s{}",
+        s.cpu_seconds,
+        s.threads,
+        s.scheduled_seconds,
+        s.load_average.map_or(String::new(), |l| format!(
+            "; load average {:.2} {:.2} {:.2}",
+            l[0], l[1], l[2]
+        ))
+    );
     let failed: Vec<usize> = s
         .jobs
         .iter()

@@ -47,6 +47,11 @@ pub struct RunStats {
     pub wall_seconds: f64,
     /// Wall-clock time per step (µs).
     pub us_per_step: f64,
+    /// CPU time of the run's thread (s; 0 where the platform does not report it, and
+    /// in files written before 0.3): unlike the wall-clock time, not inflated by
+    /// other processes sharing the cores.
+    #[serde(default)]
+    pub cpu_seconds: f64,
     /// Fluid emitted minus fluid in the thread and on the belt (relative to emitted).
     pub mass_defect: f64,
     /// Set when a step failed: its message.
@@ -171,6 +176,7 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
         checkpoint::save(sim, cp)
     };
     let t0 = std::time::Instant::now();
+    let cpu = super::cpu::ThreadTimer::start();
     let mut next_cp = sim.time + sc.output.checkpoint_every;
     let mut nsum = 0.0;
     let mut reported = 0u64;
@@ -257,6 +263,7 @@ pub fn run_with(mut sim: Simulation, sc: &Scenario, opts: RunOptions) -> Result<
         Progress::Hidden => {}
     }
     stats.wall_seconds = t0.elapsed().as_secs_f64();
+    stats.cpu_seconds = cpu.seconds();
     stats.us_per_step = stats.wall_seconds * 1e6 / stats.steps.max(1) as f64;
     stats.mean_vertices = nsum / stats.steps.max(1) as f64;
     let accounted = sim.fluid_accounted() - initial;

@@ -219,6 +219,8 @@ mod tests {
                 ramp_steps: 0,
                 ramp_wall_seconds: 0.0,
                 settle_wall_seconds: 0.0,
+                ramp_cpu_seconds: 0.0,
+                settle_cpu_seconds: 0.0,
                 mean_vertices: 0.0,
                 resumed: false,
                 end_h: 1.0,

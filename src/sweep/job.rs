@@ -54,6 +54,14 @@ pub struct JobResult {
     pub ramp_wall_seconds: f64,
     /// Wall-clock time of the settling phase (this invocation, s).
     pub settle_wall_seconds: f64,
+    /// CPU time of the ramp phase's thread (this invocation, s; 0 where the platform
+    /// does not report it, or in a result written before 0.3): the job's cost, not
+    /// inflated by other processes sharing the cores.
+    #[serde(default)]
+    pub ramp_cpu_seconds: f64,
+    /// CPU time of the settling phase (this invocation, s; as `ramp_cpu_seconds`).
+    #[serde(default)]
+    pub settle_cpu_seconds: f64,
     /// Mean vertex count of the ramp phase (this invocation).
     pub mean_vertices: f64,
     /// Whether a phase was resumed from a checkpoint.
@@ -66,6 +74,18 @@ pub struct JobResult {
     pub windows: usize,
     /// Windows per label.
     pub label_counts: BTreeMap<String, usize>,
+}
+
+impl JobResult {
+    /// Wall-clock time of both phases (this invocation, s).
+    pub fn wall_seconds(&self) -> f64 {
+        self.ramp_wall_seconds + self.settle_wall_seconds
+    }
+
+    /// CPU time of both phases (this invocation, s).
+    pub fn cpu_seconds(&self) -> f64 {
+        self.ramp_cpu_seconds + self.settle_cpu_seconds
+    }
 }
 
 #[derive(Serialize, Deserialize)]
@@ -226,6 +246,8 @@ pub fn run_job(
         ramp_steps: 0,
         ramp_wall_seconds: 0.0,
         settle_wall_seconds: sdone.stats.wall_seconds,
+        ramp_cpu_seconds: 0.0,
+        settle_cpu_seconds: sdone.stats.cpu_seconds,
         mean_vertices: sdone.stats.mean_vertices,
         resumed: sdone.resumed,
         end_h: sdone.end_h,
@@ -253,6 +275,7 @@ pub fn run_job(
     )?;
     result.ramp_steps = rdone.stats.steps;
     result.ramp_wall_seconds = rdone.stats.wall_seconds;
+    result.ramp_cpu_seconds = rdone.stats.cpu_seconds;
     result.mean_vertices = rdone.stats.mean_vertices;
     result.resumed |= rdone.resumed;
     result.end_h = rdone.end_h;

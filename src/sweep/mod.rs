@@ -10,13 +10,15 @@
 //! ```
 //!
 //! `--shard K/N` runs the jobs whose number is `K - 1` modulo `N`; [`merge`] combines
-//! shard directories into the table a single process would have written.
+//! shard directories into the table a single process would have written. Jobs start
+//! longest first ([`schedule`]); the order changes no result.
 
 pub mod config;
 pub mod diagram;
 pub mod job;
 pub mod patterns;
 pub mod report;
+pub mod schedule;
 
 pub use config::{Job, Shard, SweepConfig, Vary};
 pub use job::{JobResult, Status};
@@ -28,7 +30,6 @@ use crate::analysis::report::{OmegaCInfo, format_counts};
 use crate::drive::{Progress, ProgressSink};
 use crate::error::{Result, StitchError};
 use crate::io::{ensure_dir, write_json};
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -64,6 +65,24 @@ pub struct SweepSummary {
     /// Wall-clock time of this invocation of `sweep` (s; not of earlier ones it
     /// resumed), or the sum over the merged directories for `merge`.
     pub wall_seconds: f64,
+    /// CPU time of the jobs present (s), summed, each job's from the invocation that
+    /// ran it (0 in files written before 0.3): the sweep's cost, which the load of a
+    /// shared machine does not inflate.
+    #[serde(default)]
+    pub cpu_seconds: f64,
+    /// Wall time that running the jobs present longest first on `threads` free cores
+    /// would take, from their CPU times (s; 0 for a merge; see
+    /// [`schedule::longest_first_makespan`]); compare with `wall_seconds` to see what
+    /// the load cost.
+    #[serde(default)]
+    pub scheduled_seconds: f64,
+    /// Jobs run at once (`--jobs`, or the cores; 0 for a merge).
+    #[serde(default)]
+    pub threads: usize,
+    /// The machine's load averages over 1, 5 and 15 minutes when the sweep ended
+    /// (`/proc/loadavg`; absent where it cannot be read).
+    #[serde(default)]
+    pub load_average: Option<[f64; 3]>,
     /// Ramp steps summed over the jobs present.
     pub steps: u64,
     /// Windows per label over every job.
@@ -250,24 +269,43 @@ pub fn run_sweep(cfg: &SweepConfig, out: &Path, opts: &SweepOptions) -> Result<S
         .num_threads(threads)
         .build()
         .map_err(|e| StitchError::invalid("--jobs", e.to_string()))?;
-    let results: Vec<(Job, Result<JobOutcome>)> = pool.install(|| {
-        mine.par_iter()
-            .map(|j| {
-                let dir = out.join("jobs").join(j.dir_name());
-                let r = match job::finished(&dir) {
-                    Ok(Some(done)) => Ok(done),
-                    Ok(None) => {
-                        job::run_job(cfg, j, &dir, &oc, progress, opts.observer, opts.step_budget)
-                    }
-                    Err(e) => Err(e),
-                };
-                if let (Ok((res, _)), Some(o)) = (&r, opts.observer) {
-                    o.job_done(res);
+    // Longest first, each job taken by the first thread to fall free.
+    let order = schedule::longest_first(cfg, &mine);
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let slots: Vec<std::sync::Mutex<Option<Result<JobOutcome>>>> =
+        mine.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    let run_one = |j: &Job| -> Result<JobOutcome> {
+        let dir = out.join("jobs").join(j.dir_name());
+        let r = match job::finished(&dir) {
+            Ok(Some(done)) => Ok(done),
+            Ok(None) => job::run_job(cfg, j, &dir, &oc, progress, opts.observer, opts.step_budget),
+            Err(e) => Err(e),
+        };
+        if let (Ok((res, _)), Some(o)) = (&r, opts.observer) {
+            o.job_done(res);
+        }
+        r
+    };
+    pool.scope(|s| {
+        for _ in 0..threads.min(mine.len()) {
+            s.spawn(|_| {
+                loop {
+                    let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(&i) = order.get(k) else { break };
+                    let r = run_one(&mine[i]);
+                    *slots[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(r);
                 }
-                (*j, r)
-            })
-            .collect()
+            });
+        }
     });
+    let results: Vec<(Job, Result<JobOutcome>)> = mine
+        .iter()
+        .zip(slots)
+        .map(|(j, slot)| {
+            let r = slot.into_inner().unwrap_or_else(|e| e.into_inner());
+            (*j, r.expect("every job was run"))
+        })
+        .collect();
     if let Some(p) = opts.progress {
         p.finish();
     }
@@ -291,7 +329,7 @@ pub fn run_sweep(cfg: &SweepConfig, out: &Path, opts: &SweepOptions) -> Result<S
             }
         }
     }
-    let summary = summarize(
+    let mut summary = summarize(
         cfg,
         "sweep",
         opts.shard,
@@ -300,12 +338,27 @@ pub fn run_sweep(cfg: &SweepConfig, out: &Path, opts: &SweepOptions) -> Result<S
         missing,
         t0.elapsed().as_secs_f64(),
     );
+    let costs: Vec<f64> = summary
+        .jobs
+        .iter()
+        .map(|e| e.result.cpu_seconds())
+        .collect();
+    summary.scheduled_seconds = schedule::longest_first_makespan(&costs, threads);
+    summary.threads = threads;
+    summary.load_average = load_average();
     patterns::write_rows(&out.join("patterns.csv"), &rows)?;
     write_json(&out.join("summary.json"), &summary)?;
     if !errors.is_empty() {
         return Err(StitchError::invalid("sweep", errors.join("; ")));
     }
     Ok(summary)
+}
+
+/// The load averages of `/proc/loadavg` (1, 5 and 15 minutes), where it can be read.
+pub fn load_average() -> Option<[f64; 3]> {
+    let text = std::fs::read_to_string("/proc/loadavg").ok()?;
+    let mut f = text.split_whitespace().map(|w| w.parse::<f64>().ok());
+    Some([f.next()??, f.next()??, f.next()??])
 }
 
 /// One line about a finished job.
@@ -322,10 +375,11 @@ pub fn describe(r: &JobResult) -> String {
         (s, _) => format!("{s:?}").to_lowercase(),
     };
     format!(
-        "job {} ({what}): {status}; {} steps in {:.1} s; {}",
+        "job {} ({what}): {status}; {} steps in {:.1} s ({:.1} s CPU); {}",
         j.index,
         r.ramp_steps,
-        r.ramp_wall_seconds + r.settle_wall_seconds,
+        r.wall_seconds(),
+        r.cpu_seconds(),
         format_counts(&r.label_counts, " ")
     )
 }
@@ -353,6 +407,10 @@ fn summarize(
         config: cfg.clone(),
         shard,
         total_jobs: total,
+        cpu_seconds: jobs.iter().map(|e| e.result.cpu_seconds()).sum(),
+        scheduled_seconds: 0.0,
+        threads: 0,
+        load_average: None,
         steps: jobs.iter().map(|e| e.result.ramp_steps).sum(),
         jobs,
         missing,
