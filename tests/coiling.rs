@@ -314,8 +314,22 @@ fn coil_ramp_writes_both_directions() {
     let out = std::env::temp_dir().join(format!("stitch-coil-{}", std::process::id()));
     let o = out.to_str().unwrap();
     let args = [
-        "coil", "--pi3", "0", "--from", "0.45", "--to", "0.5", "--rate", "1e-3", "--settle", "300",
-        "--out", o, "--quiet",
+        "coil",
+        "--pi3",
+        "0",
+        "--from",
+        "0.45",
+        "--to",
+        "0.5",
+        "--rate",
+        "1e-3",
+        "--settle",
+        "300",
+        "--out",
+        o,
+        "--quiet",
+        "--branches",
+        "sequential",
     ];
     assert_eq!(common::stitch(args), 0);
     let csv = std::fs::read_to_string(out.join("coiling.csv")).unwrap();
@@ -345,6 +359,54 @@ fn coil_ramp_writes_both_directions() {
     ];
     assert_eq!(common::stitch(bad), 2);
     std::fs::remove_dir_all(&out).ok();
+}
+
+#[test]
+fn parallel_branches_keep_the_up_ramp_and_do_not_depend_on_the_threads() {
+    let base = std::env::temp_dir().join(format!("stitch-coil-par-{}", std::process::id()));
+    let csv = |tag: &str, extra: &[&str]| {
+        let out = base.join(tag);
+        let o = out.to_str().unwrap();
+        let mut args = vec![
+            "coil", "--pi3", "0", "--from", "0.45", "--to", "0.5", "--rate", "1e-3", "--settle",
+            "300", "--out", o, "--quiet",
+        ];
+        args.extend_from_slice(extra);
+        assert_eq!(common::stitch(args), 0, "{tag}");
+        std::fs::read_to_string(out.join("coiling.csv")).unwrap()
+    };
+    let seq = csv("seq", &["--branches", "sequential"]);
+    let one = csv("one", &["--jobs", "1"]);
+    let two = csv("two", &["--jobs", "2"]);
+    assert_eq!(one, two, "the threads change the curve");
+    let rows = |t: &str, dir: &str| -> Vec<String> {
+        t.lines()
+            .filter(|l| l.ends_with(&format!(",{dir}")))
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(rows(&seq, "up"), rows(&two, "up"), "the up ramp changed");
+    let (ds, dp) = (rows(&seq, "down"), rows(&two, "down"));
+    assert!(!dp.is_empty() && dp.len() == ds.len(), "{seq}\n{two}");
+    // The down ramps start from different states at the top: the end of this fast
+    // up ramp (1e-3 per time unit), which lags the coil, or the pass up held 200 time
+    // units, which settles it. The first parallel row is then the steady coil at
+    // H^ = 0.5 (0.3735, a held run; docs/validation.md, Steady-coiling curve):
+    // MEASURED 0.3707 (-0.75%; the sequential ramp's 0.2979), bracket 1.5%.
+    let w = |l: &str| l.split(',').nth(1).unwrap().parse::<f64>().unwrap();
+    let first = w(&dp[0]);
+    assert!((first / 0.3735 - 1.0).abs() < 0.015, "{}", dp[0]);
+    assert!(w(&ds[0]) < 0.9 * first, "{}", ds[0]);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(base.join("two/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(s["branches"], "parallel");
+    assert_eq!(s["threads"], 2);
+    assert!(s["pass_steps"].as_u64().unwrap() > 2000 && s["cpu_seconds"].as_f64().unwrap() > 0.0);
+    assert!(
+        base.join("two/contact_down.npy").exists() && !base.join("seq/contact_down.npy").exists()
+    );
+    std::fs::remove_dir_all(&base).ok();
 }
 
 #[test]

@@ -5,7 +5,17 @@ use super::progress::Bar;
 use clap::Args;
 use plotters::style::{BLUE, RED};
 use std::path::PathBuf;
+use stitch::drive::ramp::{Branches, FastPass};
 use stitch::experiments::coil::{CoilingCurve, branch};
+
+/// How the down ramp starts (`--branches`).
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum BranchesArg {
+    /// From a pass of its own (settled at the top), beside the up ramp.
+    Parallel,
+    /// Continuing the up ramp (0.2's curve), one thread.
+    Sequential,
+}
 use stitch::plot::lines::{Series, xy_plot};
 
 /// Ramp H^ from A up to B and back at V^ = 0, measuring the coil along the way.
@@ -45,6 +55,20 @@ pub struct CoilArgs {
     /// t = 500 and 800 (the deferred start) instead of starting vertical with it.
     #[arg(long)]
     pub defer_gamma: bool,
+    /// How the down ramp starts: `parallel` runs it beside the up ramp from a pass of
+    /// its own (up --fast-factor times faster, held --hold at the top); `sequential`
+    /// continues the up ramp, as 0.2 did (the up rows are the same either way).
+    #[arg(long, value_enum, default_value_t = BranchesArg::Parallel)]
+    pub branches: BranchesArg,
+    /// Parallel branches: rate of the down ramp's pass up over --rate.
+    #[arg(long, default_value_t = FastPass::default().factor)]
+    pub fast_factor: f64,
+    /// Parallel branches: time the down ramp's pass holds at the top.
+    #[arg(long, default_value_t = FastPass::default().hold)]
+    pub hold: f64,
+    /// Threads for the two branches (1: one after the other, the same results).
+    #[arg(long, default_value_t = 2)]
+    pub jobs: usize,
     /// Hide the progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -62,6 +86,15 @@ pub fn run(a: &CoilArgs) -> anyhow::Result<()> {
         spacing: a.spacing,
         h: a.h,
         defer_gamma: a.defer_gamma,
+        branches: match a.branches {
+            BranchesArg::Parallel => Branches::Parallel,
+            BranchesArg::Sequential => Branches::Sequential,
+        },
+        fast_pass: FastPass {
+            factor: a.fast_factor,
+            hold: a.hold,
+        },
+        threads: a.jobs,
         ..CoilingCurve::default()
     };
     let bar = Bar::steps(a.quiet);

@@ -3,6 +3,11 @@
 //! coil (frequency, radius, thread radius at the contact) every `spacing` in `H^`, each
 //! time over the last `periods` turns of the contact point. Hysteresis and jumps
 //! between branches then show as differences between the `up` and `down` rows.
+//!
+//! The down ramp either continues the up ramp ([`Branches::Sequential`], one thread)
+//! or starts from a pass of its own, settled at the top, and runs beside the up ramp
+//! on a second thread ([`Branches::Parallel`], the default: half the wall time on two
+//! cores).
 
 use super::progress::ProgressSink;
 use super::runner::sample;
@@ -11,8 +16,9 @@ use crate::error::{Result, StitchError};
 use crate::math::Vec3;
 use crate::scenario::step_gamma;
 use crate::sim::Simulation;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Parameters of a ramp.
 #[derive(Clone, Debug, Serialize)]
@@ -141,67 +147,314 @@ fn measure_tail(
     })
 }
 
-/// Run the ramp on `sim` (already built at height `from`), calling `on_point` with
-/// every new measurement (so that a caller can write results as they come).
-pub fn run(
-    sim: &mut Simulation,
-    ramp: &CoilRamp,
-    progress: &dyn ProgressSink,
-    on_point: &mut dyn FnMut(&CoilPoint) -> Result<()>,
-) -> Result<RampResult> {
-    ramp.validate()?;
-    let mut res = RampResult::default();
-    let h = sim.numerics.h;
-    let push = |sim: &Simulation, res: &mut RampResult| {
-        if sample(sim, &mut res.record) {
-            res.a1.push(sim.contact().map_or(f64::NAN, |c| c.radius));
+/// How the down ramp starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Branches {
+    /// The down ramp starts from a pass of its own, run beside the up ramp (on a
+    /// second thread when there is one): from the settled coil at `from` the nozzle
+    /// rises `fast_factor` times faster to `to`, holds there for `hold`, and the
+    /// down ramp starts from that state. The up ramp is the sequential one's, bit for
+    /// bit; the down ramp starts from a coil settled at `to` rather than from the end
+    /// of the slow up ramp.
+    #[default]
+    Parallel,
+    /// The down ramp continues the up ramp (0.2's curve): one thread.
+    Sequential,
+}
+
+/// The down ramp's own pass up in [`Branches::Parallel`]: how much faster than the
+/// ramp it rises (default [`FAST_FACTOR`]) and how long it holds at the top (default
+/// [`HOLD`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FastPass {
+    /// Rate of the pass up over the ramp's rate.
+    pub factor: f64,
+    /// Time held at the top before the down ramp starts.
+    pub hold: f64,
+}
+
+/// Default [`FastPass::factor`]: the pass up costs an eighth of the up ramp.
+pub const FAST_FACTOR: f64 = 8.0;
+/// Default [`FastPass::hold`]: hundreds of the fall's transit times at the top
+/// (a coil period is 0.4 time units at `H^` = 3), 2000 steps of h = 0.1.
+pub const HOLD: f64 = 200.0;
+
+impl Default for FastPass {
+    fn default() -> Self {
+        FastPass {
+            factor: FAST_FACTOR,
+            hold: HOLD,
         }
+    }
+}
+
+impl FastPass {
+    /// Check that the factor is at least 1 and the hold non-negative (errors name
+    /// `fast_factor` and `hold`).
+    pub fn validate(&self) -> Result<()> {
+        if !(self.factor.is_finite() && self.factor >= 1.0) {
+            return Err(StitchError::invalid(
+                "fast_factor",
+                format!("must be at least 1, got {}", self.factor),
+            ));
+        }
+        if !(self.hold.is_finite() && self.hold >= 0.0) {
+            return Err(StitchError::invalid(
+                "hold",
+                format!("must be non-negative, got {}", self.hold),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Steps of the whole run (settling, the branches and, in parallel, the down ramp's
+/// pass up), for a progress report.
+pub fn total_steps(ramp: &CoilRamp, branches: Branches, fast: FastPass, h: f64) -> u64 {
+    let one = (ramp.to - ramp.from).abs() / ramp.rate;
+    let pass = match branches {
+        Branches::Sequential => 0.0,
+        Branches::Parallel => one / fast.factor + fast.hold,
     };
-    // Settle.
+    ((ramp.settle + 2.0 * one + pass) / h).round() as u64
+}
+
+/// Counts the steps of both branches for one progress report.
+struct Steps<'a> {
+    progress: &'a dyn ProgressSink,
+    done: AtomicU64,
+}
+
+impl Steps<'_> {
+    fn add(&self, n: u64) -> u64 {
+        self.done.fetch_add(n, Ordering::Relaxed) + n
+    }
+}
+
+fn push(sim: &Simulation, res: &mut RampResult) {
+    if sample(sim, &mut res.record) {
+        res.a1.push(sim.contact().map_or(f64::NAN, |c| c.radius));
+    }
+}
+
+/// One step of `sim`, recorded in `res`; `false` (with `res.failure` set) when it
+/// failed.
+fn step(sim: &mut Simulation, res: &mut RampResult) -> bool {
+    if let Err(e) = sim.step() {
+        res.failure = Some(crate::error::chain(&e));
+        return false;
+    }
+    res.steps += 1;
+    push(sim, res);
+    true
+}
+
+/// Settle `sim` at its height for `ramp.settle`; `false` when a step failed.
+fn settle(sim: &mut Simulation, ramp: &CoilRamp, steps: &Steps, res: &mut RampResult) -> bool {
+    let h = sim.numerics.h;
     sim.nozzle.velocity = Vec3::ZERO;
     let settle_steps = (ramp.settle / h).round() as u64;
     for k in 0..settle_steps {
         if let Some((start, rate, max)) = ramp.settle_gamma {
             sim.model.gamma = step_gamma(sim.model.gamma, sim.time, h, start, rate, max);
         }
-        if let Err(e) = sim.step() {
-            res.failure = Some(crate::error::chain(&e));
-            return Ok(res);
+        if !step(sim, res) {
+            return false;
         }
-        res.steps += 1;
-        push(sim, &mut res);
         if k % 500 == 0 {
-            progress.message(&format!("settling, t = {:.0}", sim.time));
+            steps
+                .progress
+                .message(&format!("settling, t = {:.0}", sim.time));
+            steps
+                .progress
+                .set_position(steps.add(500.min(settle_steps - k)));
         }
     }
     let rec = &res.record;
     res.settled_steady = coil::steady(&rec.t, &rec.x, &rec.y, 5.0, 0.01).is_some();
-    for (dir, sign) in [("up", 1.0), ("down", -1.0)] {
-        sim.nozzle.velocity = Vec3::EZ * (sign * ramp.rate);
-        let target = if sign > 0.0 { ramp.to } else { ramp.from };
-        let mut next = sim.height();
-        loop {
-            let hh = sim.height();
-            if (sign > 0.0 && hh >= target) || (sign < 0.0 && hh <= target) {
-                break;
+    true
+}
+
+/// Move the nozzle of `sim` at `rate` (signed) until the height passes `target`,
+/// measuring every `spacing` as direction `dir` when `dir` is given; `false` when a
+/// step failed.
+fn branch(
+    sim: &mut Simulation,
+    ramp: &CoilRamp,
+    rate: f64,
+    target: f64,
+    dir: Option<&'static str>,
+    steps: &Steps,
+    res: &mut RampResult,
+    on_point: &(dyn Fn(&CoilPoint) -> Result<()> + Sync),
+) -> Result<bool> {
+    let up = rate > 0.0;
+    sim.nozzle.velocity = Vec3::EZ * rate;
+    let mut next = sim.height();
+    let mut counted = res.steps;
+    loop {
+        let hh = sim.height();
+        if (up && hh >= target) || (!up && hh <= target) {
+            break;
+        }
+        if (up && hh >= next) || (!up && hh <= next) {
+            if let Some(dir) = dir
+                && let Some(p) = measure_tail(res, ramp.periods, hh, dir, sim.time)
+            {
+                on_point(&p)?;
+                res.points.push(p);
             }
-            if (sign > 0.0 && hh >= next) || (sign < 0.0 && hh <= next) {
-                if let Some(p) = measure_tail(&res, ramp.periods, hh, dir, sim.time) {
-                    on_point(&p)?;
-                    res.points.push(p);
-                }
-                next += sign * ramp.spacing;
-                progress.message(&format!("{dir}, H = {hh:.3}"));
-                progress.set_position(res.steps);
-            }
-            if let Err(e) = sim.step() {
-                res.failure = Some(crate::error::chain(&e));
-                return Ok(res);
-            }
-            res.steps += 1;
-            push(sim, &mut res);
+            next += rate.signum() * ramp.spacing;
+            steps.progress.message(&format!(
+                "{}, H = {hh:.3}",
+                dir.unwrap_or(if up { "pass up" } else { "pass down" })
+            ));
+            steps.progress.set_position(steps.add(res.steps - counted));
+            counted = res.steps;
+        }
+        if !step(sim, res) {
+            return Ok(false);
         }
     }
+    steps.add(res.steps - counted);
+    Ok(true)
+}
+
+/// Hold `sim` at its height for `time`; `false` when a step failed.
+fn hold(sim: &mut Simulation, time: f64, steps: &Steps, res: &mut RampResult) -> bool {
     sim.nozzle.velocity = Vec3::ZERO;
-    Ok(res)
+    let n = (time / sim.numerics.h).round() as u64;
+    for _ in 0..n {
+        if !step(sim, res) {
+            return false;
+        }
+    }
+    steps.progress.set_position(steps.add(n));
+    true
+}
+
+/// The result of the down ramp's own pass in [`Branches::Parallel`].
+#[derive(Debug, Default)]
+pub struct DownPass {
+    /// The contact record from the end of the settling: the pass up, the hold and
+    /// the down ramp.
+    pub record: ContactRecord,
+    /// Thread radius at the contact point, per record sample.
+    pub a1: Vec<f64>,
+    /// Steps of the pass up and the hold (the down ramp's are in
+    /// [`RampResult::steps`]).
+    pub pass_steps: u64,
+}
+
+/// Run the ramp on `sim` (already built at height `from`) as `branches` says, on up
+/// to `threads` threads, calling `on_point` with every measurement as it comes (from
+/// either branch). The result holds the points up then down, the record of the
+/// settling and the up ramp (sequential: and the down ramp), and the steps of every
+/// phase; in parallel, the down ramp's own record comes second. `sim` ends where the
+/// up ramp ends (parallel) or at `from` (sequential). Both results are independent of
+/// `threads`.
+pub fn run(
+    sim: &mut Simulation,
+    ramp: &CoilRamp,
+    branches: Branches,
+    fast: FastPass,
+    threads: usize,
+    progress: &dyn ProgressSink,
+    on_point: &(dyn Fn(&CoilPoint) -> Result<()> + Sync),
+) -> Result<(RampResult, Option<DownPass>)> {
+    ramp.validate()?;
+    fast.validate()?;
+    let steps = Steps {
+        progress,
+        done: AtomicU64::new(0),
+    };
+    let mut res = RampResult::default();
+    if !settle(sim, ramp, &steps, &mut res) {
+        return Ok((res, None));
+    }
+    match branches {
+        Branches::Sequential => {
+            for (dir, sign) in [("up", 1.0), ("down", -1.0)] {
+                let target = if sign > 0.0 { ramp.to } else { ramp.from };
+                if !branch(
+                    sim,
+                    ramp,
+                    sign * ramp.rate,
+                    target,
+                    Some(dir),
+                    &steps,
+                    &mut res,
+                    on_point,
+                )? {
+                    return Ok((res, None));
+                }
+            }
+            sim.nozzle.velocity = Vec3::ZERO;
+            Ok((res, None))
+        }
+        Branches::Parallel => {
+            let mut down_sim = sim.clone();
+            // The down ramp measures over the record of its own pass.
+            let mut down = RampResult::default();
+            let up_run = |sim: &mut Simulation, res: &mut RampResult| {
+                branch(
+                    sim,
+                    ramp,
+                    ramp.rate,
+                    ramp.to,
+                    Some("up"),
+                    &steps,
+                    res,
+                    on_point,
+                )
+            };
+            // Returns the steps of the pass up and the hold.
+            let down_run = |sim: &mut Simulation, down: &mut RampResult| -> Result<u64> {
+                let fast_rate = ramp.rate * fast.factor;
+                if !branch(sim, ramp, fast_rate, ramp.to, None, &steps, down, on_point)?
+                    || !hold(sim, fast.hold, &steps, down)
+                {
+                    return Ok(down.steps);
+                }
+                let pass = down.steps;
+                branch(
+                    sim,
+                    ramp,
+                    -ramp.rate,
+                    ramp.from,
+                    Some("down"),
+                    &steps,
+                    down,
+                    on_point,
+                )?;
+                Ok(pass)
+            };
+            let (a, b) = if threads >= 2 {
+                rayon::join(
+                    || up_run(sim, &mut res),
+                    || down_run(&mut down_sim, &mut down),
+                )
+            } else {
+                let a = up_run(sim, &mut res);
+                (a, down_run(&mut down_sim, &mut down))
+            };
+            a?;
+            let pass_steps = b?;
+            sim.nozzle.velocity = Vec3::ZERO;
+            res.steps += down.steps;
+            res.points.append(&mut down.points);
+            if res.failure.is_none() {
+                res.failure = down.failure.take().map(|f| format!("down branch: {f}"));
+            }
+            Ok((
+                res,
+                Some(DownPass {
+                    record: down.record,
+                    a1: down.a1,
+                    pass_steps,
+                }),
+            ))
+        }
+    }
 }

@@ -8,12 +8,18 @@
 //! [`Scenario::defer_surface_tension`]), and the settling must last at least
 //! [`MIN_SETTLE_WITH_SURFACE_TENSION`].
 //!
+//! The down ramp runs beside the up ramp from a pass of its own by default
+//! ([`Branches::Parallel`]; [`Branches::Sequential`] continues the up ramp, as 0.2
+//! did).
+//!
 //! Outputs in the output directory: `coiling.csv` (`h,omega,radius,a1,direction`,
-//! written as the ramp goes, so an interrupted ramp loses nothing), `scatter.csv`,
-//! `contact.npy` and `summary.json` ([`Summary`]).
+//! written as the ramps go, so an interrupted ramp loses nothing, and rewritten at the
+//! end up rows first, then down), `scatter.csv`, `contact.npy` (settling and up ramp;
+//! sequential: and the down ramp), `contact_down.npy` (parallel: the down ramp's pass
+//! up, hold and ramp, from the end of the settling) and `summary.json` ([`Summary`]).
 
 use crate::drive::ProgressSink;
-use crate::drive::ramp::{self, CoilPoint, CoilRamp, RampResult};
+use crate::drive::ramp::{self, Branches, CoilPoint, CoilRamp, FastPass, RampResult};
 use crate::error::{Result, StitchError};
 use crate::io::{Provenance, ensure_dir, npy, write_csv, write_json};
 use crate::scenario::{DEFERRED_GAMMA_SPAN, DEFERRED_GAMMA_START, FluidSpec, Scenario, Setup};
@@ -53,6 +59,14 @@ pub struct CoilingCurve {
     /// With `pi3 > 0`: the deferred start (settle without surface tension, switch it
     /// on from t = 500 to 800) instead of a vertical start with it (default false).
     pub defer_gamma: bool,
+    /// How the down ramp starts (default [`Branches::Parallel`]).
+    pub branches: Branches,
+    /// The down ramp's own pass up, with [`Branches::Parallel`] (default
+    /// [`FastPass::default`]).
+    pub fast_pass: FastPass,
+    /// Threads (1 runs the branches one after the other, with the same results;
+    /// default 2).
+    pub threads: usize,
 }
 
 impl Default for CoilingCurve {
@@ -69,6 +83,9 @@ impl Default for CoilingCurve {
             periods: 5.0,
             h: 0.1,
             defer_gamma: false,
+            branches: Branches::default(),
+            fast_pass: FastPass::default(),
+            threads: 2,
         }
     }
 }
@@ -82,10 +99,21 @@ pub struct Summary<'a> {
     pub provenance: Provenance<'a, Scenario>,
     /// The ramp.
     pub ramp: &'a CoilRamp,
+    /// How the down ramp started.
+    pub branches: Branches,
+    /// The down ramp's own pass up (parallel branches).
+    pub fast_pass: Option<FastPass>,
+    /// Threads the branches ran on.
+    pub threads: usize,
     /// Measurements taken.
     pub points: usize,
-    /// Steps run.
+    /// Steps run (every branch and pass).
     pub steps: u64,
+    /// Steps of the down ramp's pass up and hold (parallel branches; in `steps`).
+    pub pass_steps: u64,
+    /// CPU time of the run, every thread (s; 0 where the platform does not report
+    /// it).
+    pub cpu_seconds: f64,
     /// Whether the coil was steady when the ramp started.
     pub settled_steady: bool,
     /// Wall-clock time of the ramp (s).
@@ -142,9 +170,13 @@ impl CoilingCurve {
         Ok((sc, ramp))
     }
 
-    /// Steps of the whole run (settling, up and down), for a progress report.
+    /// Steps of the whole run (settling, up and down, and the down ramp's pass up with
+    /// parallel branches), for a progress report.
     pub fn total_steps(&self) -> u64 {
-        ((self.settle + 2.0 * (self.to - self.from) / self.rate) / self.h) as u64
+        match self.plan() {
+            Ok((_, ramp)) => ramp::total_steps(&ramp, self.branches, self.fast_pass, self.h),
+            Err(_) => 0,
+        }
     }
 
     /// Run the curve, writing its outputs into `out` (see the module doc). A failed
@@ -155,30 +187,67 @@ impl CoilingCurve {
         ensure_dir(out)?;
         let mut sim = sc.build()?;
         sc.fluid.pi3 = self.pi3; // recorded; the settling ramp brings gamma up to it
+        self.fast_pass.validate()?;
+        if self.threads == 0 {
+            return Err(StitchError::invalid("jobs", "must be at least 1"));
+        }
         progress.begin(self.total_steps());
         let t0 = std::time::Instant::now();
+        let cpu0 = crate::drive::cpu::process_seconds();
         let csv_path = out.join("coiling.csv");
         let io = |e| StitchError::io(&csv_path, e);
-        let mut csv = std::io::BufWriter::new(std::fs::File::create(&csv_path).map_err(io)?);
-        writeln!(csv, "h,omega,radius,a1,direction").map_err(io)?;
-        let mut on_point = |p: &CoilPoint| -> Result<()> {
-            writeln!(
-                csv,
+        let header = "h,omega,radius,a1,direction";
+        let line = |p: &CoilPoint| {
+            format!(
                 "{:.6},{:.6e},{:.6e},{:.6e},{}",
                 p.h, p.omega, p.radius, p.a1, p.direction
             )
-            .and_then(|_| csv.flush())
-            .map_err(io)
         };
-        let res = ramp::run(&mut sim, &ramp, progress, &mut on_point)?;
+        let mut csv = std::io::BufWriter::new(std::fs::File::create(&csv_path).map_err(io)?);
+        writeln!(csv, "{header}").map_err(io)?;
+        let csv = std::sync::Mutex::new(csv);
+        let on_point = |p: &CoilPoint| -> Result<()> {
+            let mut w = csv.lock().unwrap_or_else(|e| e.into_inner());
+            writeln!(w, "{}", line(p))
+                .and_then(|_| w.flush())
+                .map_err(io)
+        };
+        let (res, down) = ramp::run(
+            &mut sim,
+            &ramp,
+            self.branches,
+            self.fast_pass,
+            self.threads,
+            progress,
+            &on_point,
+        )?;
         progress.finish();
+        drop(csv);
+        // In order (up rows, then down), whichever branch measured first.
+        let mut text = format!("{header}\n");
+        for p in &res.points {
+            text.push_str(&line(p));
+            text.push('\n');
+        }
+        std::fs::write(&csv_path, text).map_err(io)?;
         let wall = t0.elapsed().as_secs_f64();
+        let cpu = match (cpu0, crate::drive::cpu::process_seconds()) {
+            (Some(a), Some(b)) => b - a,
+            _ => 0.0,
+        };
         let col = |f: fn(&CoilPoint) -> f64| res.points.iter().map(f).collect::<Vec<f64>>();
         let rec = &res.record;
         npy::write_columns(
             &out.join("contact.npy"),
             &[&rec.t, &rec.x, &rec.y, &rec.h, &rec.v],
         )?;
+        let down_npy = out.join("contact_down.npy");
+        if let Some(d) = &down {
+            let r = &d.record;
+            npy::write_columns(&down_npy, &[&r.t, &r.x, &r.y, &r.h, &r.v])?;
+        } else if down_npy.exists() {
+            std::fs::remove_file(&down_npy).map_err(|e| StitchError::io(&down_npy, e))?;
+        }
         write_csv(
             &out.join("scatter.csv"),
             &["h", "radius_scatter"],
@@ -187,8 +256,13 @@ impl CoilingCurve {
         let s = Summary {
             provenance: Provenance::new("coil", &sc),
             ramp: &ramp,
+            branches: self.branches,
+            fast_pass: (self.branches == Branches::Parallel).then_some(self.fast_pass),
+            threads: self.threads,
             points: res.points.len(),
             steps: res.steps,
+            pass_steps: down.as_ref().map_or(0, |d| d.pass_steps),
+            cpu_seconds: cpu,
             settled_steady: res.settled_steady,
             wall_seconds: wall,
             us_per_step: wall * 1e6 / res.steps.max(1) as f64,
@@ -268,14 +342,21 @@ mod tests {
         let pts = [p(0.5, "up"), p(0.6, "up"), p(0.55, "down")];
         assert_eq!(branch(&pts, "up"), (vec![0.5, 0.6], vec![1.0, 1.2]));
         assert_eq!(branch(&pts, "down"), (vec![0.55], vec![1.1]));
-        let steps = CoilingCurve {
+        let short = CoilingCurve {
             settle: 100.0,
             from: 0.5,
             to: 0.6,
             rate: 1e-3,
             ..CoilingCurve::default()
+        };
+        let steps = CoilingCurve {
+            branches: Branches::Sequential,
+            ..short.clone()
         }
         .total_steps();
         assert!((2999..=3000).contains(&steps), "{steps}");
+        // In parallel, the down ramp's pass up (100 steps at 8x) and hold (2000).
+        let steps = short.total_steps();
+        assert!((5124..=5125).contains(&steps), "{steps}");
     }
 }
