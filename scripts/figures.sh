@@ -16,7 +16,7 @@ cd "$(dirname "$0")/.."
 
 # name | made files | approximate time on the 2-core machine
 TARGETS=(
-  "curve0|data/coiling_pi3_0.csv data/coiling_pi3_0.png|~12 min"
+  "curve0|data/coiling_pi3_0.csv data/coiling_pi3_0.png|~7 min"
   "curve184|data/coiling_pi3_184.csv data/coiling_pi3_184.png|~30 min"
   "pi3_0|docs/figures/phase_diagram_pi3_0.png docs/figures/trace_*.png|~25 min"
   "pi3_184|docs/figures/phase_diagram_pi3_184.png|~1 min"
@@ -72,7 +72,7 @@ run() {
 
 fig_curve0() {
   local d; d=$(fresh curve0)
-  run "$STITCH" coil --pi3 0 --from 0.3 --to 3.0 --out "$d"
+  run "$STITCH" coil --pi3 0 --from 0.3 --to 3.0 --branches sequential --out "$d"
   place "$d/coiling.csv" data/coiling_pi3_0.csv
   place "$d/coiling.png" data/coiling_pi3_0.png
 }

@@ -483,10 +483,14 @@ fn bad_arguments_are_one_line_errors() {
 #[test]
 fn the_shipped_continuation_curve_is_the_dvt_ramps_omega_c() {
     // Read as a coiling curve, data/continuation_pi3_0.csv keeps its three stable
-    // parts; two coexist at H^ = 1.3. Every point of the DVT's ramps
-    // (data/coiling_pi3_0.csv, h = 0.1) between H^ = 0.7 and 2.9, away from the
-    // folds (0.03), lies above the nearest stable candidate by the DVT's first-order
-    // time-step error: measured +0.63% to +4.05% (docs/continuation.md).
+    // parts; two coexist at H^ = 1.3. The DVT's ramps (data/coiling_pi3_0.csv,
+    // BDF2, h = 0.1), away from the folds (0.03), against the nearest stable
+    // candidate: between H^ = 0.85 and 2.7 MEASURED -0.32% to +1.11% (median
+    // +0.18%: the second-order step's error, ~0.1% at h = 0.1, and the ramp's lag),
+    // bracket -0.5% to +1.3%; between 0.7 and 2.9 -1.27% to +2.11% (the slow coil
+    // lags the ramp up at 0.7-0.8, the ramps disagree by up to 4% above 2.7),
+    // bracket -1.5% to +2.4% (docs/validation.md, Steady coiling against the
+    // continuation). The first-order curve of 0.2 lay +0.63% to +4.05% above.
     use stitch::analysis::coiling::CoilingCurve;
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/data/");
     let c = CoilingCurve::read_csv(format!("{dir}continuation_pi3_0.csv")).unwrap();
@@ -499,7 +503,8 @@ fn the_shipped_continuation_curve_is_the_dvt_ramps_omega_c() {
     );
     let text = std::fs::read_to_string(format!("{dir}coiling_pi3_0.csv")).unwrap();
     let folds = [1.1654, 1.3665, 1.4741, 1.4845];
-    let (mut lo, mut hi, mut n) = (f64::INFINITY, f64::NEG_INFINITY, 0);
+    // (H^, DVT / continuation - 1) of every ramp point away from the folds.
+    let mut d: Vec<(f64, f64)> = Vec::new();
     for line in text.lines().skip(1) {
         let f: Vec<f64> = line
             .split(',')
@@ -515,12 +520,29 @@ fn the_shipped_continuation_curve_is_the_dvt_ramps_omega_c() {
             .into_iter()
             .min_by(|a, b| (a / omega).ln().abs().total_cmp(&(b / omega).ln().abs()))
             .unwrap();
-        let d = omega / best - 1.0;
-        lo = lo.min(d);
-        hi = hi.max(d);
-        n += 1;
+        d.push((h, omega / best - 1.0));
     }
-    println!("{n} ramp points: DVT / continuation - 1 in [{lo:+.4}, {hi:+.4}]");
-    assert!(n > 150, "{n}");
-    assert!(lo > 0.0 && hi < 0.05, "[{lo}, {hi}]");
+    let band = |lo_h: f64, hi_h: f64| {
+        let mut x: Vec<f64> = d
+            .iter()
+            .filter(|(h, _)| (lo_h..=hi_h).contains(h))
+            .map(|p| p.1)
+            .collect();
+        x.sort_by(f64::total_cmp);
+        println!(
+            "{} ramp points in [{lo_h}, {hi_h}]: DVT / continuation - 1 in [{:+.4}, {:+.4}], median {:+.4}",
+            x.len(),
+            x[0],
+            x[x.len() - 1],
+            x[x.len() / 2]
+        );
+        (x.len(), x[0], x[x.len() - 1], x[x.len() / 2])
+    };
+    let (n, lo, hi, median) = band(0.85, 2.7);
+    assert!(n > 140, "{n}");
+    assert!(lo > -0.005 && hi < 0.013, "[{lo}, {hi}]");
+    assert!((0.0..0.004).contains(&median), "{median}");
+    let (n, lo, hi, _) = band(0.7, 2.9);
+    assert!(n > 180, "{n}");
+    assert!(lo > -0.015 && hi < 0.024, "[{lo}, {hi}]");
 }
