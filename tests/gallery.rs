@@ -262,8 +262,9 @@ fn a_case_not_classified_as_its_label_fails_and_the_index_shows_it() {
 fn the_shipped_gallery_has_a_case_for_every_label_stitch_produces() {
     let g = stitch::gallery::GalleryConfig::shipped().unwrap();
     let labels: Vec<&str> = g.cases.iter().map(|c| c.label.name()).collect();
-    // The labels of the Pi3 = 0 diagram (docs/validation.md); double coiling and
-    // double meanders do not appear there.
+    // The labels of 0.2's Pi3 = 0 diagram, whose points the gallery holds
+    // (docs/validation.md, docs/gallery.md); double coiling and double meanders do
+    // not appear there.
     for l in [
         "translated_coiling",
         "meanders",
