@@ -37,20 +37,20 @@ fn run(sc: &Scenario) -> (CoilMeasure, runner::RunStats) {
 
 /// H^ = 0.86, the paper's vertical start with Pi3 = 1.84 (docs/model.md, Start and
 /// ramps): the start-up thread drains, pinches and retracts; with the cylinders' area
-/// and no coarsening it fails at t = 102.3 (edges crushed to 3e-7, a/l = 5e4,
+/// and no coarsening it fails at t = 104.5 (edges crushed to 2.9e-7, a/l = 6.6e4,
 /// docs/validation.md, Surface tension from the vertical start). It must run to the end
 /// and reach the coil of the deferred start.
 #[test]
 fn a_vertical_start_with_surface_tension_reaches_the_deferred_starts_coil() {
     let (v, stats) = run(&scenario(0.86, ""));
-    // MEASURED 201 merges (the deferred start: 5); bounds x0.5 .. x2.
+    // MEASURED 199 merges (the deferred start: 16); bounds x0.5 .. x2.
     between(
         "merges of the vertical start",
         stats.merges as f64,
         100.0,
         400.0,
     );
-    // MEASURED 1.95e-13 (x5).
+    // MEASURED 1.78e-13 (x5.6).
     within(
         "vertical start: mass defect",
         stats.mass_defect.abs(),
@@ -61,17 +61,19 @@ fn a_vertical_start_with_surface_tension_reaches_the_deferred_starts_coil() {
         .defer_surface_tension(DEFERRED_GAMMA_START, None)
         .unwrap();
     let (d, _) = run(&deferred);
-    // MEASURED over the last 300 time units: 32.7 turns, radius scatter 0.53%
-    // (vertical) and 0.52% (deferred).
+    // MEASURED over the last 300 time units: 33.1 turns, radius scatter 0.54%
+    // (vertical) and 0.49% (deferred).
     for (name, m) in [("vertical", &v), ("deferred", &d)] {
         between(&format!("{name}: turns"), m.periods, 25.0, 40.0);
         within(&format!("{name}: radius scatter"), m.radius_scatter, 0.01);
     }
-    // MEASURED Omega agrees to 2.0e-4, R to 2.5e-4 (relative; x5, x4).
+    // MEASURED Omega agrees to 8.9e-4, R to 4.7e-4 (relative; x2.2, x2.1), both
+    // inside the change of halving h at this height (Omega +0.63%, docs/validation.md,
+    // Surface tension from the vertical start).
     within(
         "Omega, vertical vs deferred start, relative",
         (v.omega / d.omega - 1.0).abs(),
-        1e-3,
+        2e-3,
     );
     within(
         "R, vertical vs deferred start, relative",
