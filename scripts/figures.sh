@@ -17,7 +17,8 @@ cd "$(dirname "$0")/.."
 # name | made files | approximate time on the 2-core machine
 TARGETS=(
   "curve0|data/coiling_pi3_0.csv data/coiling_pi3_0.png|~7 min"
-  "curve184|data/coiling_pi3_184.csv data/coiling_pi3_184.png|~30 min"
+  "curve184|data/coiling_pi3_184.csv data/coiling_pi3_184.png|~5 min"
+  "curve184_670|data/coiling_pi3_184_pi1_670.csv data/coiling_pi3_184_pi1_670.png|~5 min"
   "validation|docs/figures/validation_pi3_0.png docs/figures/validation_pi3_184.png|~4 min"
   "pi3_0|docs/figures/phase_diagram_pi3_0.png docs/figures/trace_*.png|~25 min"
   "pi3_184|docs/figures/phase_diagram_pi3_184.png|~1 min"
@@ -93,6 +94,13 @@ fig_validation() {
   place "$d/pi3_0/validation.png" docs/figures/validation_pi3_0.png
   run "$STITCH" validate --pi3 1.84 --no-sequence --quiet --out "$d/pi3_184"
   place "$d/pi3_184/validation.png" docs/figures/validation_pi3_184.png
+}
+
+fig_curve184_670() {
+  local d; d=$(fresh curve184_670)
+  run "$STITCH" coil --pi3 1.84 --pi1 670 --from 0.35 --to 2.5 --out "$d"
+  place "$d/coiling.csv" data/coiling_pi3_184_pi1_670.csv
+  place "$d/coiling.png" data/coiling_pi3_184_pi1_670.png
 }
 
 fig_pi3_0() {
