@@ -23,7 +23,7 @@ SAME_FILES = [
     "contact.png",
     "trace.png",
 ]
-TIMINGS = ("wall_seconds", "us_per_step")
+TIMINGS = ("wall_seconds", "us_per_step", "cpu_seconds")
 
 
 def without_timings(summary: dict) -> dict:
