@@ -237,9 +237,7 @@ impl Scenario {
     /// checkpoint, an absent `[setup.start]` becomes the default start, so that the
     /// scenario written back records it.
     pub fn from_toml(text: &str, name: &str) -> Result<Self> {
-        let mut sc: Scenario = crate::sim::parse_toml(text).map_err(|e| {
-            StitchError::parse(name, e.to_string().replace('\n', " ").trim().to_string())
-        })?;
+        let mut sc: Scenario = crate::sim::parse_toml(text, name)?;
         if sc.setup.checkpoint.is_none() && sc.setup.start.is_none() {
             sc.setup.start = Some(VerticalStart::default());
         }

@@ -188,12 +188,7 @@ impl GalleryConfig {
 
     /// Parse and validate TOML text (`name` is used in error messages).
     pub fn from_toml(text: &str, name: &str) -> Result<Self> {
-        let c: GalleryConfig = crate::sim::parse_toml(text).map_err(|e| {
-            StitchError::parse(
-                name.to_string(),
-                e.to_string().replace('\n', " ").trim().to_string(),
-            )
-        })?;
+        let c: GalleryConfig = crate::sim::parse_toml(text, name)?;
         c.validate()?;
         Ok(c)
     }

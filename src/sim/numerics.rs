@@ -296,8 +296,18 @@ pub fn deserialize_with_preset<'de, D: Deserializer<'de>>(
 /// their presets applied. The text is read twice: first with every `[numerics]`
 /// table read as it is written, so that an unknown key or a bad value is reported
 /// at its own line, then with the presets (whose merge would report errors at the
-/// table's header).
+/// table's header). A syntax or value error is a one-line
+/// [`StitchError::parse`](crate::error::StitchError::parse) naming `name` (the file).
 pub fn parse_toml<T: serde::de::DeserializeOwned>(
+    text: &str,
+    name: &str,
+) -> crate::error::Result<T> {
+    parse_toml_raw(text).map_err(|e| {
+        crate::error::StitchError::parse(name, e.to_string().replace('\n', " ").trim().to_string())
+    })
+}
+
+fn parse_toml_raw<T: serde::de::DeserializeOwned>(
     text: &str,
 ) -> std::result::Result<T, toml::de::Error> {
     struct Plain;

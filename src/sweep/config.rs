@@ -249,12 +249,7 @@ impl SweepConfig {
                 ));
             }
         }
-        let c: SweepConfig = crate::sim::parse_toml(text).map_err(|e| {
-            StitchError::parse(
-                name.to_string(),
-                e.to_string().replace('\n', " ").trim().to_string(),
-            )
-        })?;
+        let c: SweepConfig = crate::sim::parse_toml(text, name)?;
         c.validate()?;
         Ok(c)
     }
