@@ -17,3 +17,18 @@ pub mod ramp;
 pub mod runner;
 
 pub use progress::{Progress, ProgressSink};
+
+/// The thread pool of a parallel command (`--jobs`): `jobs` threads, or one per
+/// logical CPU for `jobs = 0`. A pool that cannot be built is an error naming
+/// `--jobs`.
+pub fn thread_pool(jobs: usize) -> crate::error::Result<rayon::ThreadPool> {
+    let threads = if jobs == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        jobs
+    };
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| crate::error::StitchError::invalid("--jobs", e.to_string()))
+}

@@ -167,15 +167,8 @@ pub fn run_gallery(
         }
         None => Progress::Hidden,
     };
-    let threads = if opts.jobs == 0 {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
-    } else {
-        opts.jobs
-    };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| StitchError::invalid("--jobs", e.to_string()))?;
+    let pool = crate::drive::thread_pool(opts.jobs)?;
+    let threads = pool.current_num_threads();
     let t0 = std::time::Instant::now();
     // The longest cases first, so that the last one to start is a short one.
     let mut order: Vec<usize> = (0..n).collect();

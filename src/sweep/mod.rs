@@ -260,15 +260,8 @@ pub fn run_sweep(cfg: &SweepConfig, out: &Path, opts: &SweepOptions) -> Result<S
         None => Progress::Hidden,
     };
     let t0 = std::time::Instant::now();
-    let threads = if opts.jobs == 0 {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
-    } else {
-        opts.jobs
-    };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| StitchError::invalid("--jobs", e.to_string()))?;
+    let pool = crate::drive::thread_pool(opts.jobs)?;
+    let threads = pool.current_num_threads();
     // Longest first, each job taken by the first thread to fall free.
     let order = schedule::longest_first(cfg, &mine);
     let next = std::sync::atomic::AtomicUsize::new(0);
