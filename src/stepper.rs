@@ -570,7 +570,7 @@ impl Stepper {
             self.rhs[p] = v;
             self.free[p] = false;
         }
-        self.band.factor_from(0).map_err(|source| {
+        self.band.factor_solve(&mut self.rhs).map_err(|source| {
             let LinalgError::NonPositivePivot { row, .. } = source;
             SolveError::Factor {
                 unknown: d.name(row),
@@ -578,7 +578,6 @@ impl Stepper {
                 source,
             }
         })?;
-        self.band.solve_in_place(&mut self.rhs);
         if let Some(p) = self.rhs.iter().position(|v| !v.is_finite()) {
             return Err(SolveError::NonFinite { unknown: d.name(p) });
         }

@@ -29,6 +29,8 @@ pub enum LinalgError {
 
 type Result<T> = std::result::Result<T, LinalgError>;
 
+use super::kernels;
+
 /// The half-bandwidth with compile-time kernels (factorisation, solve, block
 /// additions): that of the thread's step matrix, asserted equal to
 /// `thread::DofMap::BANDWIDTH` where the ordering is defined.
@@ -45,29 +47,6 @@ pub const FAST_EDGE_BLOCK: usize = 7;
 #[inline(always)]
 pub const fn block_slot(a: usize, b: usize) -> usize {
     FAST_BANDWIDTH * (a + 1) + b
-}
-
-/// Entries `L[j + D, j]` and `L[j + D + 1, j]` of the factor at half-bandwidth
-/// [`FAST_BANDWIDTH`] (`S = FAST_BANDWIDTH + 1`), from rows `j + 1 ..` (`tail`)
-/// and the finished row `j`: the two sums of [`SymBanded::factor`],
-/// `A[i, j] - sum_o row_i[o] row_j[o + i - j]` over increasing `o`, run side by
-/// side (two independent chains the compiler can pack into one vector register;
-/// the first has one term more, subtracted last). Each sum keeps its own order of
-/// operations: the result is bit-identical to the one-by-one loop.
-#[inline(always)]
-fn column_pair<const S: usize, const D: usize>(tail: &mut [f64], row_j: &[f64; S], inv: f64) {
-    const W: usize = FAST_BANDWIDTH;
-    let (ra, rb) = tail[(D - 1) * S..(D + 1) * S].split_at_mut(S);
-    let ra: &mut [f64; S] = ra.try_into().unwrap();
-    let rb: &mut [f64; S] = rb.try_into().unwrap();
-    let mut v = [ra[W - D], rb[W - D - 1]];
-    for o in 0..W - D - 1 {
-        v[0] -= ra[o] * row_j[o + D];
-        v[1] -= rb[o] * row_j[o + D + 1];
-    }
-    v[0] -= ra[W - D - 1] * row_j[W - 1];
-    ra[W - D] = v[0] * inv;
-    rb[W - D - 1] = v[1] * inv;
 }
 
 /// A symmetric banded matrix (lower band stored), factorable in place.
@@ -302,68 +281,37 @@ impl SymBanded {
     /// ```
     pub fn factor(&mut self) -> Result<()> {
         // The step matrix has half-bandwidth FAST_BANDWIDTH: a kernel with
-        // compile-time loop bounds is about twice as fast as the general one.
+        // compile-time loop bounds (right-looking, vectorised: `kernels`) is
+        // several times as fast as the general one.
         if self.w == FAST_BANDWIDTH {
-            return self.factor_fixed::<FAST_BANDWIDTH, { FAST_BANDWIDTH + 1 }>();
+            return self.factor_fast_from(0);
         }
         self.factor_general()
     }
 
-    /// Cholesky with a compile-time bandwidth `W` (`S = W + 1`). Row `i` offset `o`
-    /// holds column `i - W + o`; offsets left of column 0 hold zeros, so every dot
-    /// product runs over the full band without bounds arithmetic:
-    /// `L[i, j] = (A[i, j] - sum_{o < W - d} row_i[o] row_j[o + d]) / L[j, j]`, `d = i - j`.
-    fn factor_fixed<const W: usize, const S: usize>(&mut self) -> Result<()> {
-        self.factor_fixed_from::<W, S>(0)
+    /// [`factor`](Self::factor) at [`FAST_BANDWIDTH`] from column `j0`, right-looking
+    /// ([`kernels`]): columns `0..j0` done and their products already subtracted
+    /// from the trailing entries.
+    fn factor_fast_from(&mut self, j0: usize) -> Result<()> {
+        kernels::factor::<false>(&mut self.data, self.n, j0, &mut [])?;
+        self.factored = true;
+        Ok(())
     }
 
-    /// [`factor_fixed`](Self::factor_fixed) from column `j0`: columns `0..j0` done.
-    fn factor_fixed_from<const W: usize, const S: usize>(&mut self, j0: usize) -> Result<()> {
-        debug_assert_eq!(S, W + 1);
-        let n = self.n;
-        for j in j0..n {
-            let (head, tail) = self.data.split_at_mut((j + 1) * S);
-            let row_j: &mut [f64; S] = (&mut head[j * S..]).try_into().unwrap();
-            let mut dsum = row_j[W];
-            for o in 0..W {
-                dsum -= row_j[o] * row_j[o];
-            }
-            if !(dsum.is_finite() && dsum > 0.0) {
-                return Err(LinalgError::NonPositivePivot {
-                    row: j,
-                    value: dsum,
-                });
-            }
-            let djj = dsum.sqrt();
-            row_j[W] = djj;
-            let inv = 1.0 / djj;
-            let row_j: &[f64; S] = row_j;
-            if W == FAST_BANDWIDTH && j + W < n {
-                // A full column: the entries two by two (the same sums, see
-                // `column_pair`).
-                let tail: &mut [f64] = &mut tail[..W * S];
-                column_pair::<S, 1>(tail, row_j, inv);
-                column_pair::<S, 3>(tail, row_j, inv);
-                column_pair::<S, 5>(tail, row_j, inv);
-                column_pair::<S, 7>(tail, row_j, inv);
-                column_pair::<S, 9>(tail, row_j, inv);
-                continue;
-            }
-            for d in 1..=W {
-                let i = j + d;
-                if i >= n {
-                    break;
-                }
-                let ri = (d - 1) * S;
-                let row_i: &mut [f64; S] = (&mut tail[ri..ri + S]).try_into().unwrap();
-                let mut v = row_i[W - d];
-                for o in 0..W - d {
-                    v -= row_i[o] * row_j[o + d];
-                }
-                row_i[W - d] = v * inv;
-            }
+    /// Factor in place and solve `A x = b` (`b` becomes `x`): the same factor and
+    /// the same `x`, bit for bit, as [`factor`](Self::factor) then
+    /// [`solve_in_place`](Self::solve_in_place), with the forward substitution done
+    /// column by column inside the factorisation (one pass over the band fewer).
+    pub fn factor_solve(&mut self, b: &mut [f64]) -> Result<()> {
+        assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
+        if self.w != FAST_BANDWIDTH {
+            self.factor_general()?;
+            self.solve_general(b);
+            return Ok(());
         }
+        kernels::factor::<true>(&mut self.data, self.n, 0, b)?;
         self.factored = true;
+        kernels::backward(&self.data, self.n, b);
         Ok(())
     }
 
@@ -378,7 +326,8 @@ impl SymBanded {
             "factor_from needs half-bandwidth FAST_BANDWIDTH"
         );
         self.factor_head::<FAST_BANDWIDTH, { FAST_BANDWIDTH + 1 }>(r);
-        self.factor_fixed_from::<FAST_BANDWIDTH, { FAST_BANDWIDTH + 1 }>(r)
+        kernels::pending_updates(&mut self.data, self.n, r);
+        self.factor_fast_from(r)
     }
 
     /// Entries `L[i, j]`, `j < r <= i`, of the rows that reach left of column `r`,
@@ -473,50 +422,10 @@ impl SymBanded {
         assert!(self.factored, "solve before factor");
         assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
         if self.w == FAST_BANDWIDTH {
-            return self.solve_fixed::<FAST_BANDWIDTH, { FAST_BANDWIDTH + 1 }>(b);
+            kernels::forward(&self.data, self.n, b);
+            return kernels::backward(&self.data, self.n, b);
         }
         self.solve_general(b)
-    }
-
-    /// Forward and backward substitution with a compile-time bandwidth; rows below
-    /// `W` (whose band sticks out left of column 0) take the general path.
-    fn solve_fixed<const W: usize, const S: usize>(&self, b: &mut [f64]) {
-        let n = self.n;
-        let head = W.min(n);
-        for i in 0..head {
-            let ri = i * S;
-            let mut v = b[i];
-            for k in 0..i {
-                v -= self.data[ri + (k + W - i)] * b[k];
-            }
-            b[i] = v / self.data[ri + W];
-        }
-        for i in head..n {
-            let row: &[f64; S] = (&self.data[i * S..i * S + S]).try_into().unwrap();
-            let xs: &[f64; W] = (&b[i - W..i]).try_into().unwrap();
-            let mut v = b[i];
-            for o in 0..W {
-                v -= row[o] * xs[o];
-            }
-            b[i] = v / row[W];
-        }
-        for i in (head..n).rev() {
-            let row: &[f64; S] = (&self.data[i * S..i * S + S]).try_into().unwrap();
-            let xi = b[i] / row[W];
-            b[i] = xi;
-            let xs: &mut [f64; W] = (&mut b[i - W..i]).try_into().unwrap();
-            for o in 0..W {
-                xs[o] -= row[o] * xi;
-            }
-        }
-        for i in (0..head).rev() {
-            let ri = i * S;
-            let xi = b[i] / self.data[ri + W];
-            b[i] = xi;
-            for k in 0..i {
-                b[k] -= self.data[ri + (k + W - i)] * xi;
-            }
-        }
     }
 
     fn solve_general(&self, b: &mut [f64]) {

@@ -115,3 +115,74 @@ fn prescribe_imposes_value_and_keeps_symmetry() {
         assert!((ax[i] - 1.0).abs() < 1e-10, "row {i}");
     }
 }
+
+/// The factorisation fused with the forward substitution gives the factor and the
+/// solution of `factor` then `solve_in_place`, bit for bit, at the fast bandwidth
+/// and at another one, down to orders below the bandwidth.
+#[test]
+fn factor_solve_is_factor_then_solve() {
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for (s, &(n, w)) in [
+        (1, 10),
+        (5, 10),
+        (10, 10),
+        (11, 10),
+        (12, 10),
+        (357, 10),
+        (40, 3),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let a = random_spd(n, w, 41 + s as u64);
+        let mut rng = ChaCha8Rng::seed_from_u64(5 + s as u64);
+        let b: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let (mut f, mut x) = (a.clone(), b.clone());
+        f.factor().unwrap();
+        f.solve_in_place(&mut x);
+        let (mut g, mut y) = (a.clone(), b.clone());
+        g.factor_solve(&mut y).unwrap();
+        assert_eq!(bits(&f.data), bits(&g.data), "n = {n}, w = {w}: factors");
+        assert_eq!(bits(&x), bits(&y), "n = {n}, w = {w}: solutions");
+        // And it solves: against nalgebra's dense Cholesky.
+        let dense = nalgebra::DMatrix::from_fn(n, n, |i, j| a.get(i, j));
+        let xd = dense
+            .cholesky()
+            .unwrap()
+            .solve(&nalgebra::DVector::from_vec(b));
+        let err = xd
+            .iter()
+            .zip(&y)
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        let xn = xd.iter().fold(0.0f64, |m, p| m.max(p.abs()));
+        assert!(
+            err < 1e-14 * xn,
+            "n = {n}, w = {w}: differs from dense by {err:e}"
+        );
+    }
+}
+
+/// The factor at the fast bandwidth is nalgebra's dense Cholesky factor to
+/// rounding (entry by entry, relative to the largest).
+#[test]
+fn factor_matches_the_dense_cholesky_factor() {
+    let n = 120;
+    let a = random_spd(n, 10, 77);
+    let mut f = a.clone();
+    f.factor().unwrap();
+    let dense = nalgebra::DMatrix::from_fn(n, n, |i, j| a.get(i, j));
+    let l = dense.cholesky().unwrap().unpack();
+    let scale = l.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut worst: f64 = 0.0;
+    for i in 0..n {
+        for j in 0..=i {
+            let ours = if i - j <= 10 {
+                f.data[f.idx(i, j)]
+            } else {
+                0.0
+            };
+            worst = worst.max((ours - l[(i, j)]).abs());
+        }
+    }
+    assert!(worst < 1e-15 * scale, "largest difference {worst:e}");
+}
