@@ -1,28 +1,30 @@
-//! Symmetric banded matrices and their Cholesky factorisation.
+//! Symmetric banded matrices and their `L D L^T` factorisation.
 //!
 //! Storage: for a matrix of order `n` and half-bandwidth `w`, row `i` keeps the
 //! entries `A[i, i-w ..= i]` contiguously, so entry `A[i, j]` (with `i - w <= j <= i`)
 //! lives at `data[i * (w + 1) + (j + w - i)]`. Entries left of column 0 are stored as
-//! zeros. The factor `L` of `A = L L^T` has the same band and overwrites `A`:
+//! zeros. The factorisation `A = U D^-1 U^T` (`U` lower triangular with diagonal
+//! `D`: `L = U D^-1` is the unit lower factor of `A = L D L^T`) has the same band and
+//! overwrites `A`, `U` below the diagonal and `1 / D` on it:
 //!
 //! ```text
-//! L[j,j] = sqrt(A[j,j] - sum_{k=j-w}^{j-1} L[j,k]^2)
-//! L[i,j] = (A[i,j] - sum_{k=i-w}^{j-1} L[i,k] L[j,k]) / L[j,j],  j < i <= j + w
+//! D_j    = A[j,j] - sum_{k=j-w}^{j-1} U[j,k] U[j,k] / D_k
+//! U[i,j] = A[i,j] - sum_{k=i-w}^{j-1} U[i,k] U[j,k] / D_k,    j < i <= j + w
 //! ```
 //!
-//! Cost `O(n w^2)` to factor and `O(n w)` to solve; nothing allocates after
-//! construction.
+//! computed right-looking and vectorised ([`kernels`](super::kernels)). Cost
+//! `O(n w^2)` to factor and `O(n w)` to solve; nothing allocates after construction.
 
 /// The factorisation failed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum LinalgError {
-    /// A pivot `L[row, row]^2` came out non-positive or non-finite: the matrix is not
+    /// A pivot `D[row]` came out non-positive or non-finite: the matrix is not
     /// (numerically) positive definite.
     #[error("non-positive pivot {value:e} at row {row}")]
     NonPositivePivot {
         /// The row (unknown) of the pivot.
         row: usize,
-        /// The pivot's value before the square root.
+        /// The pivot's value.
         value: f64,
     },
 }
@@ -280,20 +282,13 @@ impl SymBanded {
     /// # Ok::<(), LinalgError>(())
     /// ```
     pub fn factor(&mut self) -> Result<()> {
-        // The step matrix has half-bandwidth FAST_BANDWIDTH: a kernel with
-        // compile-time loop bounds (right-looking, vectorised: `kernels`) is
-        // several times as fast as the general one.
-        if self.w == FAST_BANDWIDTH {
-            return self.factor_fast_from(0);
-        }
-        self.factor_general()
+        self.factor_cols_from(0)
     }
 
-    /// [`factor`](Self::factor) at [`FAST_BANDWIDTH`] from column `j0`, right-looking
-    /// ([`kernels`]): columns `0..j0` done and their products already subtracted
-    /// from the trailing entries.
-    fn factor_fast_from(&mut self, j0: usize) -> Result<()> {
-        kernels::factor::<false>(&mut self.data, self.n, j0, &mut [])?;
+    /// [`factor`](Self::factor) from column `j0`: columns `0..j0` done and their
+    /// products already subtracted from the trailing entries.
+    fn factor_cols_from(&mut self, j0: usize) -> Result<()> {
+        kernels::factor::<false>(&mut self.data, self.n, self.w, j0, &mut [])?;
         self.factored = true;
         Ok(())
     }
@@ -304,22 +299,18 @@ impl SymBanded {
     /// column by column inside the factorisation (one pass over the band fewer).
     pub fn factor_solve(&mut self, b: &mut [f64]) -> Result<()> {
         assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
-        if self.w != FAST_BANDWIDTH {
-            self.factor_general()?;
-            self.solve_general(b);
-            return Ok(());
-        }
-        kernels::factor::<true>(&mut self.data, self.n, 0, b)?;
+        kernels::factor::<true>(&mut self.data, self.n, self.w, 0, b)?;
         self.factored = true;
-        kernels::backward(&self.data, self.n, b);
+        kernels::backward(&self.data, self.n, self.w, b);
         Ok(())
     }
 
-    /// Complete a factorisation whose rows `0..r` already hold the factor `L` of a
+    /// Complete a factorisation whose rows `0..r` already hold the factor of a
     /// matrix agreeing with this one on those rows (`L` row `i` depends only on rows
     /// `0..=i` of `A`), rows `r..` holding entries of `A`. Computes the same values,
     /// in the same order of operations, as [`factor`](Self::factor) of the whole
-    /// matrix (row by row instead of column by column).
+    /// matrix (the entries of rows `r..` left of column `r` row by row, then the
+    /// products of those columns on the rest, then column by column).
     pub fn factor_from(&mut self, r: usize) -> Result<()> {
         assert_eq!(
             self.w, FAST_BANDWIDTH,
@@ -327,11 +318,12 @@ impl SymBanded {
         );
         self.factor_head::<FAST_BANDWIDTH, { FAST_BANDWIDTH + 1 }>(r);
         kernels::pending_updates(&mut self.data, self.n, r);
-        self.factor_fast_from(r)
+        self.factor_cols_from(r)
     }
 
-    /// Entries `L[i, j]`, `j < r <= i`, of the rows that reach left of column `r`,
-    /// row by row (the column-by-column kernel then resumes at column `r`).
+    /// Entries `U[i, j]`, `j < r <= i`, of the rows that reach left of column `r`,
+    /// row by row: `U[i,j] = A[i,j] - sum_k U[i,k] (U[j,k] / D_k)`, the products and
+    /// their order those of the column-by-column kernel, which then resumes.
     fn factor_head<const W: usize, const S: usize>(&mut self, r: usize) {
         let n = self.n;
         for i in r..(r + W).min(n) {
@@ -341,10 +333,12 @@ impl SymBanded {
                 let j = i - d;
                 let row_j: &[f64; S] = (&head[j * S..j * S + S]).try_into().unwrap();
                 let mut v = row_i[W - d];
-                for o in 0..W - d {
-                    v -= row_i[o] * row_j[o + d];
+                for o in W.saturating_sub(i)..W - d {
+                    // Column k = i - W + o: its 1 / D_k on the diagonal of row k.
+                    let inv_k = head[(i - W + o) * S + W];
+                    v -= row_i[o] * (row_j[o + d] * inv_k);
                 }
-                row_i[W - d] = v * (1.0 / row_j[W]);
+                row_i[W - d] = v;
             }
         }
     }
@@ -382,79 +376,13 @@ impl SymBanded {
         }
     }
 
-    fn factor_general(&mut self) -> Result<()> {
-        let w = self.w;
-        let s = w + 1;
-        for j in 0..self.n {
-            let lo_j = j.saturating_sub(w);
-            // Diagonal.
-            let rj = j * s;
-            let mut d = self.data[rj + w];
-            for k in lo_j..j {
-                let l = self.data[rj + (k + w - j)];
-                d -= l * l;
-            }
-            if !(d.is_finite() && d > 0.0) {
-                return Err(LinalgError::NonPositivePivot { row: j, value: d });
-            }
-            let djj = d.sqrt();
-            self.data[rj + w] = djj;
-            let inv = 1.0 / djj;
-            // Column j below the diagonal.
-            let hi = (j + w).min(self.n - 1);
-            for i in (j + 1)..=hi {
-                let ri = i * s;
-                let lo = i.saturating_sub(w);
-                let mut v = self.data[ri + (j + w - i)];
-                // sum_{k=lo}^{j-1} L[i,k] L[j,k], both contiguous.
-                let a = &self.data[ri + (lo + w - i)..ri + (j + w - i)];
-                let b = &self.data[rj + (lo + w - j)..rj + w];
-                v -= dot(a, b);
-                self.data[ri + (j + w - i)] = v * inv;
-            }
-        }
-        self.factored = true;
-        Ok(())
-    }
-
     /// Solve `A x = b` in place (`b` becomes `x`) after [`factor`](Self::factor).
     pub fn solve_in_place(&self, b: &mut [f64]) {
         assert!(self.factored, "solve before factor");
         assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
-        if self.w == FAST_BANDWIDTH {
-            kernels::forward(&self.data, self.n, b);
-            return kernels::backward(&self.data, self.n, b);
-        }
-        self.solve_general(b)
+        kernels::forward(&self.data, self.n, self.w, b);
+        kernels::backward(&self.data, self.n, self.w, b);
     }
-
-    fn solve_general(&self, b: &mut [f64]) {
-        let w = self.w;
-        let s = w + 1;
-        // Forward: L y = b.
-        for i in 0..self.n {
-            let lo = i.saturating_sub(w);
-            let ri = i * s;
-            let row = &self.data[ri + (lo + w - i)..ri + w];
-            let v = b[i] - dot(row, &b[lo..i]);
-            b[i] = v / self.data[ri + w];
-        }
-        // Backward: L^T x = y.
-        for i in (0..self.n).rev() {
-            let ri = i * s;
-            let xi = b[i] / self.data[ri + w];
-            b[i] = xi;
-            let lo = i.saturating_sub(w);
-            for k in lo..i {
-                b[k] -= self.data[ri + (k + w - i)] * xi;
-            }
-        }
-    }
-}
-
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 #[cfg(test)]

@@ -162,8 +162,9 @@ fn factor_solve_is_factor_then_solve() {
     }
 }
 
-/// The factor at the fast bandwidth is nalgebra's dense Cholesky factor to
-/// rounding (entry by entry, relative to the largest).
+/// The factor at the fast bandwidth, `A = U D^-1 U^T`, is nalgebra's dense
+/// Cholesky factor `L = U D^-1/2` to rounding (entry by entry, relative to the
+/// largest).
 #[test]
 fn factor_matches_the_dense_cholesky_factor() {
     let n = 120;
@@ -176,10 +177,12 @@ fn factor_matches_the_dense_cholesky_factor() {
     let mut worst: f64 = 0.0;
     for i in 0..n {
         for j in 0..=i {
-            let ours = if i - j <= 10 {
-                f.data[f.idx(i, j)]
-            } else {
-                0.0
+            // L[i,j] = U[i,j] / sqrt(D_j), L[j,j] = sqrt(D_j); 1 / D_j stored.
+            let sd = (1.0 / f.data[f.idx(j, j)]).sqrt();
+            let ours = match i - j {
+                0 => sd,
+                d if d <= 10 => f.data[f.idx(i, j)] / sd,
+                _ => 0.0,
             };
             worst = worst.max((ours - l[(i, j)]).abs());
         }

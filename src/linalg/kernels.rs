@@ -1,27 +1,35 @@
-//! The compile-time kernels of [`SymBanded`](super::SymBanded) at half-bandwidth
-//! [`FAST_BANDWIDTH`] (the thread's step matrix): a right-looking Cholesky
-//! factorisation, optionally fused with the forward substitution, and the backward
-//! substitution.
+//! The kernels of [`SymBanded`](super::SymBanded): a right-looking `L D L^T`
+//! factorisation, optionally fused with the forward substitution, and the
+//! substitutions; compile-time loops at half-bandwidth [`FAST_BANDWIDTH`] (the
+//! thread's step matrix), plain loops at any other.
 //!
-//! Storage as in [`super::banded`]: row `i` offset `o` holds column `i - W + o`
-//! (`W = FAST_BANDWIDTH`, `S = W + 1` entries a row). The right-looking form
-//! finishes column `j` and at once subtracts its outer product from the trailing
-//! triangle:
+//! Storage as in [`super::banded`]: row `i` offset `o` holds column `i - w + o`
+//! (`s = w + 1` entries a row). The factorisation `A = U D^-1 U^T` (`U` lower
+//! triangular with diagonal `D`, so that `L = U D^-1` is the unit factor of
+//! `A = L D L^T`) keeps `U` below the diagonal and `1 / D` on it. Column `j` is
+//! finished, then its outer product subtracted from the trailing triangle:
 //!
 //! ```text
-//! L[j,j] = sqrt(A[j,j]),   L[j+d,j] = A[j+d,j] / L[j,j]          (d = 1..W)
-//! A[j+a, j+b] -= L[j+a,j] L[j+b,j]                                (1 <= b <= a <= W)
+//! D_j = A[j,j],   U[j+d,j] = A[j+d,j],   l_d = U[j+d,j] / D_j         (d = 1..w)
+//! A[j+a, j+b] -= U[j+a,j] l_b                                           (1 <= b <= a <= w)
 //! ```
 //!
-//! Each entry receives the same products, subtracted in the same order (increasing
-//! column `k`), as the dot products of the left-looking form
-//! `L[i,j] = (A[i,j] - sum_k L[i,k] L[j,k]) / L[j,j]`: the factor is the same to the
-//! last bit, and so is the substitution `y_j = (b_j - sum_k L[j,k] y_k) / L[j,j]`
-//! done column by column (`b_{j+d} -= L[j+d,j] y_j`). But the inner loops are now
+//! (`A` the entries as updated by the columns before `j`). The inner loops are
 //! independent multiply-subtracts over contiguous entries (row `j + a` of the
-//! trailing triangle), which vectorise. No fused multiply-add is used, so the vector
-//! and scalar builds compute identical values and every result is the same on any
-//! x86-64 (the AVX build is chosen at run time where the CPU has it).
+//! trailing triangle), which vectorise; and the chain from one pivot to the next is
+//! a division, a product and a multiply-subtract, without the square root of a
+//! Cholesky factor. The substitutions `U D^-1 z = b`, then `D^-1 U^T x = D^-1 z`:
+//!
+//! ```text
+//! z_j = b_j - sum_{k<j} U[j,k] (z_k / D_k),    x_i = (z_i - sum_{k>i} U[k,i] x_k) / D_i
+//! ```
+//!
+//! the forward one column by column inside the factorisation (`b_{j+d} -= U[j+d,j]
+//! (z_j / D_j)`, the same products in the same order as the row-by-row sums), the
+//! backward one row by row over contiguous entries. Every division is a product by
+//! the stored `1 / D`. No fused multiply-add is used, so the AVX build (chosen at
+//! run time where the CPU has it) and the portable build compute identical values:
+//! results are the same on any x86-64.
 
 use super::banded::{FAST_BANDWIDTH, LinalgError};
 
@@ -41,17 +49,21 @@ fn has_avx() -> bool {
     }
 }
 
-/// Factor columns `j0..n` of `data` (order `n`) in place, right-looking; the
-/// trailing entries (rows and columns `>= j0`) must already hold `A` minus the
-/// products of the columns before `j0` ([`pending_updates`]). With `FWD`, also the
-/// forward substitution `L y = b` over rows `j0..` (rows `< j0` of `b` already
-/// hold `y` and their products are already subtracted from the rest).
+/// Factor columns `j0..n` of `data` (order `n`, half-bandwidth `w`) in place,
+/// right-looking; the trailing entries (rows and columns `>= j0`) must already hold
+/// `A` minus the products of the columns before `j0` ([`pending_updates`]). With
+/// `FWD` (and `j0 = 0`), also the forward substitution: `b` becomes `z`.
 pub(super) fn factor<const FWD: bool>(
     data: &mut [f64],
     n: usize,
+    w: usize,
     j0: usize,
     b: &mut [f64],
 ) -> Result<(), LinalgError> {
+    assert!(data.len() >= n * (w + 1) && (!FWD || (b.len() >= n && j0 == 0)));
+    if w != W {
+        return factor_general::<FWD>(data, n, w, j0, b);
+    }
     #[cfg(target_arch = "x86_64")]
     if has_avx() {
         // SAFETY: the CPU has AVX, checked just above.
@@ -71,25 +83,26 @@ fn factor_avx<const FWD: bool>(
     factor_body::<FWD>(data, n, j0, b)
 }
 
-/// Row `j + A` of the trailing triangle, `A[j+A, j+1 ..= j+A] -= L[j+A,j] L[j+1 ..= j+A, j]`:
+/// Row `j + A` of the trailing triangle, `A[j+A, j+1 ..= j+A] -= U[j+A,j] l_{1..=A}`:
 /// in the `W` rows after row `j` (`t`), column `j + 1` of row `j + A` is entry
 /// `A W` and the row's diagonal entry `A W + A - 1`.
 #[inline(always)]
-fn trailing_row<const A: usize>(t: &mut [f64; W * S], col: &[f64; W]) {
-    let ca = col[A - 1];
+fn trailing_row<const A: usize>(t: &mut [f64; W * S], u: &[f64; W], l: &[f64; W]) {
+    let ua = u[A - 1];
     let row: &mut [f64; A] = (&mut t[A * W..A * W + A]).try_into().unwrap();
-    let cs: &[f64; A] = col[..A].try_into().unwrap();
+    let ls: &[f64; A] = l[..A].try_into().unwrap();
     for b in 0..A {
-        row[b] -= ca * cs[b];
+        row[b] -= ua * ls[b];
     }
 }
 
-/// `b[1 ..= W] -= col y` (the forward substitution's column update).
+/// The pivot `D_j` checked, its inverse.
 #[inline(always)]
-fn forward_update(b: &mut [f64; W], col: &[f64; W], y: f64) {
-    for d in 0..W {
-        b[d] -= col[d] * y;
+fn pivot(j: usize, d: f64) -> Result<f64, LinalgError> {
+    if !(d.is_finite() && d > 0.0) {
+        return Err(LinalgError::NonPositivePivot { row: j, value: d });
     }
+    Ok(1.0 / d)
 }
 
 #[inline(always)]
@@ -102,62 +115,83 @@ fn factor_body<const FWD: bool>(
     assert!(data.len() >= n * S && (!FWD || b.len() >= n));
     for j in j0..n {
         let (head, tail) = data.split_at_mut((j + 1) * S);
-        let dsum = head[j * S + W];
-        if !(dsum.is_finite() && dsum > 0.0) {
-            return Err(LinalgError::NonPositivePivot {
-                row: j,
-                value: dsum,
-            });
-        }
-        let djj = dsum.sqrt();
-        head[j * S + W] = djj;
-        let inv = 1.0 / djj;
-        let y = if FWD {
-            b[j] /= djj;
-            b[j]
-        } else {
-            0.0
-        };
+        let inv = pivot(j, head[j * S + W])?;
+        head[j * S + W] = inv;
+        let y = if FWD { b[j] * inv } else { 0.0 };
         if j + W < n {
             let t: &mut [f64; W * S] = (&mut tail[..W * S]).try_into().unwrap();
             // Column j below the diagonal: entry d (row j + d) at d W - 1.
-            let mut col = [0.0; W];
+            let mut u = [0.0; W];
             for d in 1..=W {
-                col[d - 1] = t[d * W - 1] * inv;
-                t[d * W - 1] = col[d - 1];
+                u[d - 1] = t[d * W - 1];
             }
-            trailing_row::<1>(t, &col);
-            trailing_row::<2>(t, &col);
-            trailing_row::<3>(t, &col);
-            trailing_row::<4>(t, &col);
-            trailing_row::<5>(t, &col);
-            trailing_row::<6>(t, &col);
-            trailing_row::<7>(t, &col);
-            trailing_row::<8>(t, &col);
-            trailing_row::<9>(t, &col);
-            trailing_row::<10>(t, &col);
+            let l = u.map(|v| v * inv);
+            trailing_row::<1>(t, &u, &l);
+            trailing_row::<2>(t, &u, &l);
+            trailing_row::<3>(t, &u, &l);
+            trailing_row::<4>(t, &u, &l);
+            trailing_row::<5>(t, &u, &l);
+            trailing_row::<6>(t, &u, &l);
+            trailing_row::<7>(t, &u, &l);
+            trailing_row::<8>(t, &u, &l);
+            trailing_row::<9>(t, &u, &l);
+            trailing_row::<10>(t, &u, &l);
             if FWD {
                 let bs: &mut [f64; W] = (&mut b[j + 1..j + 1 + W]).try_into().unwrap();
-                forward_update(bs, &col, y);
+                for d in 0..W {
+                    bs[d] -= u[d] * y;
+                }
             }
         } else {
             // The last W columns: rows j + 1 .. n only.
             let m = n - 1 - j;
-            let mut col = [0.0; W];
+            let mut u = [0.0; W];
             for d in 1..=m {
-                col[d - 1] = tail[d * W - 1] * inv;
-                tail[d * W - 1] = col[d - 1];
+                u[d - 1] = tail[d * W - 1];
             }
+            let l = u.map(|v| v * inv);
             for a in 1..=m {
-                let ca = col[a - 1];
-                for (e, c) in tail[a * W..a * W + a].iter_mut().zip(&col[..a]) {
-                    *e -= ca * c;
+                let ua = u[a - 1];
+                for (e, lb) in tail[a * W..a * W + a].iter_mut().zip(&l[..a]) {
+                    *e -= ua * lb;
                 }
             }
             if FWD {
-                for (e, c) in b[j + 1..n].iter_mut().zip(&col[..m]) {
-                    *e -= c * y;
+                for (e, ud) in b[j + 1..n].iter_mut().zip(&u[..m]) {
+                    *e -= ud * y;
                 }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// [`factor`] at any half-bandwidth `w`: the same operations in plain loops.
+fn factor_general<const FWD: bool>(
+    data: &mut [f64],
+    n: usize,
+    w: usize,
+    j0: usize,
+    b: &mut [f64],
+) -> Result<(), LinalgError> {
+    let s = w + 1;
+    for j in j0..n {
+        let inv = pivot(j, data[j * s + w])?;
+        data[j * s + w] = inv;
+        let m = w.min(n - 1 - j);
+        // U[j+d, j] at row j + d, offset w - d.
+        let at = |d: usize| (j + d) * s + w - d;
+        for a in 1..=m {
+            let ua = data[at(a)];
+            for bb in 1..=a {
+                let lb = data[at(bb)] * inv;
+                data[at(a) + bb] -= ua * lb;
+            }
+        }
+        if FWD {
+            let y = b[j] * inv;
+            for d in 1..=m {
+                b[j + d] -= data[at(d)] * y;
             }
         }
     }
@@ -172,22 +206,35 @@ fn factor_body<const FWD: bool>(
 pub(super) fn pending_updates(data: &mut [f64], n: usize, r: usize) {
     for k in r.saturating_sub(W)..r {
         // Rows k + a, columns k + b, with r <= k + b <= k + a <= min(k + W, n - 1).
+        let inv = data[k * S + W];
         let lo = r - k;
         let hi = W.min(n - 1 - k);
         for a in lo..=hi {
-            let la = data[(k + a) * S + W - a];
+            let ua = data[(k + a) * S + W - a];
             for bb in lo..=a {
-                let lb = data[(k + bb) * S + W - bb];
-                data[(k + a) * S + W - a + bb] -= la * lb;
+                let lb = data[(k + bb) * S + W - bb] * inv;
+                data[(k + a) * S + W - a + bb] -= ua * lb;
             }
         }
     }
 }
 
-/// Backward substitution `L^T x = y` in place (`b` holds `y`, then `x`), the factor
-/// of order `n` in `data`: `x_i = y_i / L[i,i]`, then `y_k -= L[i,k] x_i` over the
-/// band of row `i` (contiguous).
-pub(super) fn backward(data: &[f64], n: usize, b: &mut [f64]) {
+/// Backward substitution in place, `b` holding `z` (the forward substitution's),
+/// then `x`: `x_i = z_i / D_i`, then `z_k -= U[i,k] x_i` over the band of row `i`
+/// (contiguous), for decreasing `i`.
+pub(super) fn backward(data: &[f64], n: usize, w: usize, b: &mut [f64]) {
+    assert!(data.len() >= n * (w + 1) && b.len() >= n);
+    if w != W {
+        let s = w + 1;
+        for i in (0..n).rev() {
+            let xi = b[i] * data[i * s + w];
+            b[i] = xi;
+            for k in i.saturating_sub(w)..i {
+                b[k] -= data[i * s + (k + w - i)] * xi;
+            }
+        }
+        return;
+    }
     #[cfg(target_arch = "x86_64")]
     if has_avx() {
         // SAFETY: the CPU has AVX, checked just above.
@@ -204,11 +251,10 @@ fn backward_avx(data: &[f64], n: usize, b: &mut [f64]) {
 
 #[inline(always)]
 fn backward_body(data: &[f64], n: usize, b: &mut [f64]) {
-    assert!(data.len() >= n * S && b.len() >= n);
     let head = W.min(n);
     for i in (head..n).rev() {
         let row: &[f64; S] = (&data[i * S..i * S + S]).try_into().unwrap();
-        let xi = b[i] / row[W];
+        let xi = b[i] * row[W];
         b[i] = xi;
         let xs: &mut [f64; W] = (&mut b[i - W..i]).try_into().unwrap();
         for o in 0..W {
@@ -217,7 +263,7 @@ fn backward_body(data: &[f64], n: usize, b: &mut [f64]) {
     }
     for i in (0..head).rev() {
         let ri = i * S;
-        let xi = b[i] / data[ri + W];
+        let xi = b[i] * data[ri + W];
         b[i] = xi;
         for k in 0..i {
             b[k] -= data[ri + (k + W - i)] * xi;
@@ -225,27 +271,18 @@ fn backward_body(data: &[f64], n: usize, b: &mut [f64]) {
     }
 }
 
-/// Forward substitution `L y = b` in place, row by row (for a factor computed
-/// without its right-hand side): `y_i = (b_i - sum_k L[i,k] y_k) / L[i,i]`.
-pub(super) fn forward(data: &[f64], n: usize, b: &mut [f64]) {
-    assert!(data.len() >= n * S && b.len() >= n);
-    let head = W.min(n);
-    for i in 0..head {
-        let ri = i * S;
+/// Forward substitution in place, row by row (for a factor computed without its
+/// right-hand side), `b` becoming `z`: `z_i = b_i - sum_k U[i,k] (z_k / D_k)`, the
+/// products and their order those of the fused form.
+pub(super) fn forward(data: &[f64], n: usize, w: usize, b: &mut [f64]) {
+    assert!(data.len() >= n * (w + 1) && b.len() >= n);
+    let s = w + 1;
+    for i in 0..n {
         let mut v = b[i];
-        for k in 0..i {
-            v -= data[ri + (k + W - i)] * b[k];
+        for k in i.saturating_sub(w)..i {
+            v -= data[i * s + (k + w - i)] * (b[k] * data[k * s + w]);
         }
-        b[i] = v / data[ri + W];
-    }
-    for i in head..n {
-        let row: &[f64; S] = (&data[i * S..i * S + S]).try_into().unwrap();
-        let xs: &[f64; W] = (&b[i - W..i]).try_into().unwrap();
-        let mut v = b[i];
-        for o in 0..W {
-            v -= row[o] * xs[o];
-        }
-        b[i] = v / row[W];
+        b[i] = v;
     }
 }
 
@@ -276,8 +313,8 @@ mod tests {
         factor_body::<true>(&mut d1, n, 0, &mut b1).unwrap();
         backward_body(&d1, n, &mut b1);
         let (mut d2, mut b2) = (data, b);
-        factor::<true>(&mut d2, n, 0, &mut b2).unwrap();
-        backward(&d2, n, &mut b2);
+        factor::<true>(&mut d2, n, W, 0, &mut b2).unwrap();
+        backward(&d2, n, W, &mut b2);
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&d1), bits(&d2));
         assert_eq!(bits(&b1), bits(&b2));
