@@ -36,18 +36,7 @@ use super::banded::{FAST_BANDWIDTH, LinalgError};
 const W: usize = FAST_BANDWIDTH;
 const S: usize = W + 1;
 
-/// Whether the CPU has AVX (checked once, then cached by the standard library).
-#[inline]
-fn has_avx() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
+use super::simd::has_avx;
 
 /// Factor columns `j0..n` of `data` (order `n`, half-bandwidth `w`) in place,
 /// right-looking; the trailing entries (rows and columns `>= j0`) must already hold

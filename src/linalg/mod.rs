@@ -2,5 +2,6 @@
 
 pub mod banded;
 mod kernels;
+pub mod simd;
 
 pub use banded::{LinalgError, SymBanded};

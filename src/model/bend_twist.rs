@@ -73,7 +73,7 @@ pub fn assemble(mu: f64, ct: f64, eps: f64, th: &Thread, g: &Geometry, band: &mu
 /// Add the block of interior vertex `i` (and its spin regulariser) into `band`:
 /// `cb = 3 mu Ibar_i / lbar_i`, `ctw = 2 mu c_t Ibar_i / lbar_i` in
 /// [`add_vertex_block`], `eps 2 mu Ibar_i / lbar_i` on `(w^i - w^{i-1})^2`.
-#[inline]
+#[inline(always)]
 pub fn add_vertex(
     mu: f64,
     ct: f64,
@@ -122,7 +122,7 @@ pub fn add_vertex(
 /// on `u_{i+1}` against `w^i`. Each of the 66 entries is added once, as
 /// `(ctw - cb) r_a r_b + cb (J^T J)_ab` ([`block_from_jacobian`] is the direct
 /// product, the test oracle).
-#[inline]
+#[inline(always)]
 pub fn add_vertex_block(
     ta: Vec3,
     tb: Vec3,

@@ -132,7 +132,7 @@ impl Model {
     /// all come before the bending blocks that reach it), so the sums are the same.
     pub fn write_viscous(&self, th: &Thread, g: &Geometry, band: &mut SymBanded) {
         let n = th.dofs().len();
-        let (nv, ne) = (th.n_vertices(), th.n_edges());
+        let ne = th.n_edges();
         band.resize_stale(n);
         const B: usize = crate::thread::DofMap::BLOCK;
         let rows = |i: usize| (B * i).min(n)..(B * i + B).min(n);
@@ -140,18 +140,10 @@ impl Model {
             band.zero_rows(0..n);
             return;
         }
-        let (mu, ct, eps) = (self.mu, self.twist_factor, self.spin_penalty);
-        band.zero_rows(rows(0));
-        for j in 0..ne {
-            band.zero_rows(rows(j + 1));
-            stretch::add_edge(mu, th, g, j, band);
-            if j >= 2 {
-                bend_twist::add_vertex(mu, ct, eps, th, g, j - 1, band);
-            }
-        }
-        if nv >= 3 {
-            bend_twist::add_vertex(mu, ct, eps, th, g, nv - 2, band);
-        }
+        crate::linalg::simd::dispatch!(
+            write_viscous_blocks(self, th, g, band, rows(0), n),
+            write_viscous_blocks_avx
+        );
     }
 
     /// `D(q)` split by mode, evaluated from the strain rates.
@@ -248,6 +240,48 @@ impl Model {
     pub fn masses(&self, th: &Thread, out: &mut Vec<f64>) {
         gravity::masses(self.rho, th, out);
     }
+}
+
+/// The pass over the edges of [`Model::write_viscous`]; `rows0` the rows of
+/// vertex 0. Inlined into a portable and an AVX build (the same arithmetic, so the
+/// same bits: see [`crate::linalg::simd`]).
+#[inline(always)]
+fn write_viscous_blocks(
+    model: &Model,
+    th: &Thread,
+    g: &Geometry,
+    band: &mut SymBanded,
+    rows0: std::ops::Range<usize>,
+    n: usize,
+) {
+    const B: usize = crate::thread::DofMap::BLOCK;
+    let rows = |i: usize| (B * i).min(n)..(B * i + B).min(n);
+    let (nv, ne) = (th.n_vertices(), th.n_edges());
+    let (mu, ct, eps) = (model.mu, model.twist_factor, model.spin_penalty);
+    band.zero_rows(rows0);
+    for j in 0..ne {
+        band.zero_rows(rows(j + 1));
+        stretch::add_edge(mu, th, g, j, band);
+        if j >= 2 {
+            bend_twist::add_vertex(mu, ct, eps, th, g, j - 1, band);
+        }
+    }
+    if nv >= 3 {
+        bend_twist::add_vertex(mu, ct, eps, th, g, nv - 2, band);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn write_viscous_blocks_avx(
+    model: &Model,
+    th: &Thread,
+    g: &Geometry,
+    band: &mut SymBanded,
+    rows0: std::ops::Range<usize>,
+    n: usize,
+) {
+    write_viscous_blocks(model, th, g, band, rows0, n)
 }
 
 #[cfg(test)]

@@ -40,7 +40,7 @@ pub fn assemble(mu: f64, th: &Thread, g: &Geometry, band: &mut SymBanded) {
 /// band rows of its stencil ([`SymBanded::block_rows_mut`]). `a_j` is zero on the
 /// spin `w^j` (slot 3 of the stencil), whose row and column are skipped; each other
 /// entry is `(c a_r) a_s`, `c = 3 mu V^j`.
-#[inline]
+#[inline(always)]
 pub fn add_edge(mu: f64, th: &Thread, g: &Geometry, j: usize, band: &mut SymBanded) {
     const M: usize = DofMap::EDGE_STENCIL;
     let d = th.dofs();
