@@ -13,7 +13,8 @@
 //! ```
 //!
 //! computed right-looking and vectorised ([`kernels`](super::kernels)). Cost
-//! `O(n w^2)` to factor and `O(n w)` to solve; nothing allocates after construction.
+//! `O(n w^2)` to factor and `O(n w)` to solve; nothing allocates once the first
+//! factorisation at the largest order is done.
 
 /// The factorisation failed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -57,6 +58,9 @@ pub struct SymBanded {
     n: usize,
     w: usize,
     data: Vec<f64>,
+    /// After factorisation, the unit factor `L = U D^-1` by columns, `w` entries
+    /// each (`lt[j w + d - 1] = L[j + d, j]`), for the backward substitution.
+    lt: Vec<f64>,
     factored: bool,
 }
 
@@ -67,6 +71,7 @@ impl SymBanded {
             n,
             w,
             data: vec![0.0; n * (w + 1)],
+            lt: Vec::new(),
             factored: false,
         }
     }
@@ -135,6 +140,9 @@ impl SymBanded {
         self.n = other.n;
         self.data.clear();
         self.data.extend_from_slice(&other.data);
+        if other.factored {
+            self.lt.clone_from(&other.lt);
+        }
         self.factored = other.factored;
     }
 
@@ -288,7 +296,8 @@ impl SymBanded {
     /// [`factor`](Self::factor) from column `j0`: columns `0..j0` done and their
     /// products already subtracted from the trailing entries.
     fn factor_cols_from(&mut self, j0: usize) -> Result<()> {
-        kernels::factor::<false>(&mut self.data, self.n, self.w, j0, &mut [])?;
+        self.lt.resize(self.n * self.w, 0.0);
+        kernels::factor::<false>(&mut self.data, &mut self.lt, self.n, self.w, j0, &mut [])?;
         self.factored = true;
         Ok(())
     }
@@ -299,9 +308,10 @@ impl SymBanded {
     /// column by column inside the factorisation (one pass over the band fewer).
     pub fn factor_solve(&mut self, b: &mut [f64]) -> Result<()> {
         assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
-        kernels::factor::<true>(&mut self.data, self.n, self.w, 0, b)?;
+        self.lt.resize(self.n * self.w, 0.0);
+        kernels::factor::<true>(&mut self.data, &mut self.lt, self.n, self.w, 0, b)?;
         self.factored = true;
-        kernels::backward(&self.data, self.n, self.w, b);
+        kernels::backward(&self.data, &self.lt, self.n, self.w, b);
         Ok(())
     }
 
@@ -317,7 +327,8 @@ impl SymBanded {
             "factor_from needs half-bandwidth FAST_BANDWIDTH"
         );
         self.factor_head::<FAST_BANDWIDTH, { FAST_BANDWIDTH + 1 }>(r);
-        kernels::pending_updates(&mut self.data, self.n, r);
+        self.lt.resize(self.n * self.w, 0.0);
+        kernels::pending_updates(&mut self.data, &mut self.lt, self.n, r);
         self.factor_cols_from(r)
     }
 
@@ -381,7 +392,7 @@ impl SymBanded {
         assert!(self.factored, "solve before factor");
         assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
         kernels::forward(&self.data, self.n, self.w, b);
-        kernels::backward(&self.data, self.n, self.w, b);
+        kernels::backward(&self.data, &self.lt, self.n, self.w, b);
     }
 }
 

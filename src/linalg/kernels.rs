@@ -44,32 +44,35 @@ use super::simd::has_avx;
 /// `FWD` (and `j0 = 0`), also the forward substitution: `b` becomes `z`.
 pub(super) fn factor<const FWD: bool>(
     data: &mut [f64],
+    lt: &mut [f64],
     n: usize,
     w: usize,
     j0: usize,
     b: &mut [f64],
 ) -> Result<(), LinalgError> {
-    assert!(data.len() >= n * (w + 1) && (!FWD || (b.len() >= n && j0 == 0)));
+    assert!(data.len() >= n * (w + 1) && lt.len() >= n * w);
+    assert!(!FWD || (b.len() >= n && j0 == 0));
     if w != W {
-        return factor_general::<FWD>(data, n, w, j0, b);
+        return factor_general::<FWD>(data, lt, n, w, j0, b);
     }
     #[cfg(target_arch = "x86_64")]
     if has_avx() {
         // SAFETY: the CPU has AVX, checked just above.
-        return unsafe { factor_avx::<FWD>(data, n, j0, b) };
+        return unsafe { factor_avx::<FWD>(data, lt, n, j0, b) };
     }
-    factor_body::<FWD>(data, n, j0, b)
+    factor_body::<FWD>(data, lt, n, j0, b)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 fn factor_avx<const FWD: bool>(
     data: &mut [f64],
+    lt: &mut [f64],
     n: usize,
     j0: usize,
     b: &mut [f64],
 ) -> Result<(), LinalgError> {
-    factor_body::<FWD>(data, n, j0, b)
+    factor_body::<FWD>(data, lt, n, j0, b)
 }
 
 /// Row `j + A` of the trailing triangle, `A[j+A, j+1 ..= j+A] -= U[j+A,j] l_{1..=A}`:
@@ -94,19 +97,34 @@ fn pivot(j: usize, d: f64) -> Result<f64, LinalgError> {
     Ok(1.0 / d)
 }
 
+/// The forward substitution runs in `win`, the partial sums of `b[j .. j + W]`
+/// (kept in registers: storing them and loading them back one entry further on
+/// at the next column would make every load wait for the stores before it).
 #[inline(always)]
 fn factor_body<const FWD: bool>(
     data: &mut [f64],
+    lt: &mut [f64],
     n: usize,
     j0: usize,
     b: &mut [f64],
 ) -> Result<(), LinalgError> {
-    assert!(data.len() >= n * S && (!FWD || b.len() >= n));
+    assert!(data.len() >= n * S && lt.len() >= n * W && (!FWD || b.len() >= n));
+    let mut win = [0.0; W];
+    if FWD {
+        let m = W.min(n);
+        win[..m].copy_from_slice(&b[..m]);
+    }
     for j in j0..n {
         let (head, tail) = data.split_at_mut((j + 1) * S);
         let inv = pivot(j, head[j * S + W])?;
         head[j * S + W] = inv;
-        let y = if FWD { b[j] * inv } else { 0.0 };
+        let y = if FWD {
+            b[j] = win[0];
+            win[0] * inv
+        } else {
+            0.0
+        };
+        let ltj: &mut [f64; W] = (&mut lt[j * W..j * W + W]).try_into().unwrap();
         if j + W < n {
             let t: &mut [f64; W * S] = (&mut tail[..W * S]).try_into().unwrap();
             // Column j below the diagonal: entry d (row j + d) at d W - 1.
@@ -125,11 +143,13 @@ fn factor_body<const FWD: bool>(
             trailing_row::<8>(t, &u, &l);
             trailing_row::<9>(t, &u, &l);
             trailing_row::<10>(t, &u, &l);
+            *ltj = l;
             if FWD {
-                let bs: &mut [f64; W] = (&mut b[j + 1..j + 1 + W]).try_into().unwrap();
-                for d in 0..W {
-                    bs[d] -= u[d] * y;
+                // b[j + 1 + e] -= U[j+1+e, j] y, shifted by one.
+                for e in 0..W - 1 {
+                    win[e] = win[e + 1] - u[e] * y;
                 }
+                win[W - 1] = b[j + W] - u[W - 1] * y;
             }
         } else {
             // The last W columns: rows j + 1 .. n only.
@@ -145,9 +165,10 @@ fn factor_body<const FWD: bool>(
                     *e -= ua * lb;
                 }
             }
+            *ltj = l;
             if FWD {
-                for (e, ud) in b[j + 1..n].iter_mut().zip(&u[..m]) {
-                    *e -= ud * y;
+                for e in 0..m {
+                    win[e] = win[e + 1] - u[e] * y;
                 }
             }
         }
@@ -158,6 +179,7 @@ fn factor_body<const FWD: bool>(
 /// [`factor`] at any half-bandwidth `w`: the same operations in plain loops.
 fn factor_general<const FWD: bool>(
     data: &mut [f64],
+    lt: &mut [f64],
     n: usize,
     w: usize,
     j0: usize,
@@ -177,6 +199,9 @@ fn factor_general<const FWD: bool>(
                 data[at(a) + bb] -= ua * lb;
             }
         }
+        for d in 1..=w {
+            lt[j * w + d - 1] = if d <= m { data[at(d)] * inv } else { 0.0 };
+        }
         if FWD {
             let y = b[j] * inv;
             for d in 1..=m {
@@ -191,8 +216,9 @@ fn factor_general<const FWD: bool>(
 /// columns `r - W .. r` of a factor whose rows `0..r`, and the entries of rows
 /// `r..` left of column `r`, are final: what the right-looking [`factor`] from
 /// column `r` expects, in the order the full factorisation would have subtracted
-/// them (by increasing column).
-pub(super) fn pending_updates(data: &mut [f64], n: usize, r: usize) {
+/// them (by increasing column); and the entries of those columns' unit factor
+/// `lt` (see [`backward`]) in the new rows.
+pub(super) fn pending_updates(data: &mut [f64], lt: &mut [f64], n: usize, r: usize) {
     for k in r.saturating_sub(W)..r {
         // Rows k + a, columns k + b, with r <= k + b <= k + a <= min(k + W, n - 1).
         let inv = data[k * S + W];
@@ -200,63 +226,73 @@ pub(super) fn pending_updates(data: &mut [f64], n: usize, r: usize) {
         let hi = W.min(n - 1 - k);
         for a in lo..=hi {
             let ua = data[(k + a) * S + W - a];
+            // The unit factor of the new rows, as the full factorisation writes it.
+            lt[k * W + a - 1] = ua * inv;
             for bb in lo..=a {
                 let lb = data[(k + bb) * S + W - bb] * inv;
                 data[(k + a) * S + W - a + bb] -= ua * lb;
             }
         }
+        for a in hi + 1..=W {
+            lt[k * W + a - 1] = 0.0;
+        }
     }
 }
 
 /// Backward substitution in place, `b` holding `z` (the forward substitution's),
-/// then `x`: `x_i = z_i / D_i`, then `z_k -= U[i,k] x_i` over the band of row `i`
-/// (contiguous), for decreasing `i`.
-pub(super) fn backward(data: &[f64], n: usize, w: usize, b: &mut [f64]) {
-    assert!(data.len() >= n * (w + 1) && b.len() >= n);
+/// then `x`: `x_i = z_i / D_i - sum_{d=1}^{w} L[i+d,i] x_{i+d}`, for decreasing `i`,
+/// from `lt`, the unit factor `L = U D^-1` by columns (`lt[i w + d - 1] =
+/// L[i+d, i]`, zero past the last row), written by [`factor`]. The sum runs from
+/// `d = w` down, `d = 1` (the row just solved) last: the chain from one unknown to
+/// the next is one product and one subtraction. At [`FAST_BANDWIDTH`] the last
+/// `W` unknowns are kept in registers.
+pub(super) fn backward(data: &[f64], lt: &[f64], n: usize, w: usize, b: &mut [f64]) {
+    assert!(data.len() >= n * (w + 1) && lt.len() >= n * w && b.len() >= n);
     if w != W {
         let s = w + 1;
         for i in (0..n).rev() {
-            let xi = b[i] * data[i * s + w];
-            b[i] = xi;
-            for k in i.saturating_sub(w)..i {
-                b[k] -= data[i * s + (k + w - i)] * xi;
+            let mut sum = 0.0;
+            for d in (2..=w).rev() {
+                if i + d < n {
+                    sum += lt[i * w + d - 1] * b[i + d];
+                }
             }
+            let x1 = if w >= 1 && i + 1 < n { b[i + 1] } else { 0.0 };
+            let c0 = if w >= 1 { lt[i * w] } else { 0.0 };
+            b[i] = (b[i] * data[i * s + w] - sum) - c0 * x1;
         }
         return;
     }
     #[cfg(target_arch = "x86_64")]
     if has_avx() {
         // SAFETY: the CPU has AVX, checked just above.
-        return unsafe { backward_avx(data, n, b) };
+        return unsafe { backward_avx(data, lt, n, b) };
     }
-    backward_body(data, n, b)
+    backward_body(data, lt, n, b)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn backward_avx(data: &[f64], n: usize, b: &mut [f64]) {
-    backward_body(data, n, b)
+fn backward_avx(data: &[f64], lt: &[f64], n: usize, b: &mut [f64]) {
+    backward_body(data, lt, n, b)
 }
 
 #[inline(always)]
-fn backward_body(data: &[f64], n: usize, b: &mut [f64]) {
-    let head = W.min(n);
-    for i in (head..n).rev() {
-        let row: &[f64; S] = (&data[i * S..i * S + S]).try_into().unwrap();
-        let xi = b[i] * row[W];
-        b[i] = xi;
-        let xs: &mut [f64; W] = (&mut b[i - W..i]).try_into().unwrap();
-        for o in 0..W {
-            xs[o] -= row[o] * xi;
+fn backward_body(data: &[f64], lt: &[f64], n: usize, b: &mut [f64]) {
+    // xw[d - 1] = x_{i+d}.
+    let mut xw = [0.0; W];
+    for i in (0..n).rev() {
+        let c: &[f64; W] = (&lt[i * W..i * W + W]).try_into().unwrap();
+        let mut sum = 0.0;
+        for d in (1..W).rev() {
+            sum += c[d] * xw[d];
         }
-    }
-    for i in (0..head).rev() {
-        let ri = i * S;
-        let xi = b[i] * data[ri + W];
-        b[i] = xi;
-        for k in 0..i {
-            b[k] -= data[ri + (k + W - i)] * xi;
+        let x = (b[i] * data[i * S + W] - sum) - c[0] * xw[0];
+        b[i] = x;
+        for d in (1..W).rev() {
+            xw[d] = xw[d - 1];
         }
+        xw[0] = x;
     }
 }
 
@@ -298,14 +334,15 @@ mod tests {
             data[i * S + W] = 2.0 * W as f64 + rnd();
         }
         let b: Vec<f64> = (0..n).map(|_| rnd()).collect();
-        let (mut d1, mut b1) = (data.clone(), b.clone());
-        factor_body::<true>(&mut d1, n, 0, &mut b1).unwrap();
-        backward_body(&d1, n, &mut b1);
-        let (mut d2, mut b2) = (data, b);
-        factor::<true>(&mut d2, n, W, 0, &mut b2).unwrap();
-        backward(&d2, n, W, &mut b2);
+        let (mut d1, mut b1, mut l1) = (data.clone(), b.clone(), vec![0.0; n * W]);
+        factor_body::<true>(&mut d1, &mut l1, n, 0, &mut b1).unwrap();
+        backward_body(&d1, &l1, n, &mut b1);
+        let (mut d2, mut b2, mut l2) = (data, b, vec![0.0; n * W]);
+        factor::<true>(&mut d2, &mut l2, n, W, 0, &mut b2).unwrap();
+        backward(&d2, &l2, n, W, &mut b2);
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&d1), bits(&d2));
+        assert_eq!(bits(&l1), bits(&l2));
         assert_eq!(bits(&b1), bits(&b2));
     }
 }
