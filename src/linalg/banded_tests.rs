@@ -84,6 +84,7 @@ fn partial_refactorisation_is_bit_identical() {
     part.prescribe_rows(p, r);
     part.factor_from(r).unwrap();
     assert_eq!(fb.data, part.data);
+    assert_eq!(fb.lt, part.lt);
 }
 
 #[test]
