@@ -472,7 +472,7 @@ impl Stepper {
         assert!(self.free_valid, "solve after solve_velocities_final");
         // Roll-back re-solves the same matrix with a few more (or other) prescribed
         // unknowns near the belt end. Prescribing `p` changes rows `p..` only, and row
-        // `i` of the Cholesky factor depends only on rows `0..=i`: the factor rows
+        // `i` of the factor depends only on rows `0..=i`: the factor rows
         // before the first prescribed unknown that differs from the previous solve's
         // are kept (bit-identical to a full factorisation).
         let mut ps: Vec<usize> = cons.fixed.iter().map(|c| c.0).collect();
