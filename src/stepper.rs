@@ -472,7 +472,7 @@ impl Stepper {
         assert!(self.free_valid, "solve after solve_velocities_final");
         // Roll-back re-solves the same matrix with a few more (or other) prescribed
         // unknowns near the belt end. Prescribing `p` changes rows `p..` only, and row
-        // `i` of the Cholesky factor depends only on rows `0..=i`: the factor rows
+        // `i` of the factor depends only on rows `0..=i`: the factor rows
         // before the first prescribed unknown that differs from the previous solve's
         // are kept (bit-identical to a full factorisation).
         let mut ps: Vec<usize> = cons.fixed.iter().map(|c| c.0).collect();
@@ -570,7 +570,7 @@ impl Stepper {
             self.rhs[p] = v;
             self.free[p] = false;
         }
-        self.band.factor_from(0).map_err(|source| {
+        self.band.factor_solve(&mut self.rhs).map_err(|source| {
             let LinalgError::NonPositivePivot { row, .. } = source;
             SolveError::Factor {
                 unknown: d.name(row),
@@ -578,7 +578,6 @@ impl Stepper {
                 source,
             }
         })?;
-        self.band.solve_in_place(&mut self.rhs);
         if let Some(p) = self.rhs.iter().position(|v| !v.is_finite()) {
             return Err(SolveError::NonFinite { unknown: d.name(p) });
         }

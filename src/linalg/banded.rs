@@ -1,33 +1,38 @@
-//! Symmetric banded matrices and their Cholesky factorisation.
+//! Symmetric banded matrices and their `L D L^T` factorisation.
 //!
 //! Storage: for a matrix of order `n` and half-bandwidth `w`, row `i` keeps the
 //! entries `A[i, i-w ..= i]` contiguously, so entry `A[i, j]` (with `i - w <= j <= i`)
 //! lives at `data[i * (w + 1) + (j + w - i)]`. Entries left of column 0 are stored as
-//! zeros. The factor `L` of `A = L L^T` has the same band and overwrites `A`:
+//! zeros. The factorisation `A = U D^-1 U^T` (`U` lower triangular with diagonal
+//! `D`: `L = U D^-1` is the unit lower factor of `A = L D L^T`) has the same band and
+//! overwrites `A`, `U` below the diagonal and `1 / D` on it:
 //!
 //! ```text
-//! L[j,j] = sqrt(A[j,j] - sum_{k=j-w}^{j-1} L[j,k]^2)
-//! L[i,j] = (A[i,j] - sum_{k=i-w}^{j-1} L[i,k] L[j,k]) / L[j,j],  j < i <= j + w
+//! D_j    = A[j,j] - sum_{k=j-w}^{j-1} U[j,k] U[j,k] / D_k
+//! U[i,j] = A[i,j] - sum_{k=i-w}^{j-1} U[i,k] U[j,k] / D_k,    j < i <= j + w
 //! ```
 //!
-//! Cost `O(n w^2)` to factor and `O(n w)` to solve; nothing allocates after
-//! construction.
+//! computed right-looking and vectorised ([`kernels`](super::kernels)). Cost
+//! `O(n w^2)` to factor and `O(n w)` to solve; nothing allocates once the first
+//! factorisation at the largest order is done.
 
 /// The factorisation failed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum LinalgError {
-    /// A pivot `L[row, row]^2` came out non-positive or non-finite: the matrix is not
+    /// A pivot `D[row]` came out non-positive or non-finite: the matrix is not
     /// (numerically) positive definite.
     #[error("non-positive pivot {value:e} at row {row}")]
     NonPositivePivot {
         /// The row (unknown) of the pivot.
         row: usize,
-        /// The pivot's value before the square root.
+        /// The pivot's value.
         value: f64,
     },
 }
 
 type Result<T> = std::result::Result<T, LinalgError>;
+
+use super::kernels;
 
 /// The half-bandwidth with compile-time kernels (factorisation, solve, block
 /// additions): that of the thread's step matrix, asserted equal to
@@ -47,35 +52,15 @@ pub const fn block_slot(a: usize, b: usize) -> usize {
     FAST_BANDWIDTH * (a + 1) + b
 }
 
-/// Entries `L[j + D, j]` and `L[j + D + 1, j]` of the factor at half-bandwidth
-/// [`FAST_BANDWIDTH`] (`S = FAST_BANDWIDTH + 1`), from rows `j + 1 ..` (`tail`)
-/// and the finished row `j`: the two sums of [`SymBanded::factor`],
-/// `A[i, j] - sum_o row_i[o] row_j[o + i - j]` over increasing `o`, run side by
-/// side (two independent chains the compiler can pack into one vector register;
-/// the first has one term more, subtracted last). Each sum keeps its own order of
-/// operations: the result is bit-identical to the one-by-one loop.
-#[inline(always)]
-fn column_pair<const S: usize, const D: usize>(tail: &mut [f64], row_j: &[f64; S], inv: f64) {
-    const W: usize = FAST_BANDWIDTH;
-    let (ra, rb) = tail[(D - 1) * S..(D + 1) * S].split_at_mut(S);
-    let ra: &mut [f64; S] = ra.try_into().unwrap();
-    let rb: &mut [f64; S] = rb.try_into().unwrap();
-    let mut v = [ra[W - D], rb[W - D - 1]];
-    for o in 0..W - D - 1 {
-        v[0] -= ra[o] * row_j[o + D];
-        v[1] -= rb[o] * row_j[o + D + 1];
-    }
-    v[0] -= ra[W - D - 1] * row_j[W - 1];
-    ra[W - D] = v[0] * inv;
-    rb[W - D - 1] = v[1] * inv;
-}
-
 /// A symmetric banded matrix (lower band stored), factorable in place.
 #[derive(Clone, Debug)]
 pub struct SymBanded {
     n: usize,
     w: usize,
     data: Vec<f64>,
+    /// After factorisation, the unit factor `L = U D^-1` by columns, `w` entries
+    /// each (`lt[j w + d - 1] = L[j + d, j]`), for the backward substitution.
+    lt: Vec<f64>,
     factored: bool,
 }
 
@@ -86,6 +71,7 @@ impl SymBanded {
             n,
             w,
             data: vec![0.0; n * (w + 1)],
+            lt: Vec::new(),
             factored: false,
         }
     }
@@ -154,6 +140,9 @@ impl SymBanded {
         self.n = other.n;
         self.data.clear();
         self.data.extend_from_slice(&other.data);
+        if other.factored {
+            self.lt.clone_from(&other.lt);
+        }
         self.factored = other.factored;
     }
 
@@ -301,88 +290,51 @@ impl SymBanded {
     /// # Ok::<(), LinalgError>(())
     /// ```
     pub fn factor(&mut self) -> Result<()> {
-        // The step matrix has half-bandwidth FAST_BANDWIDTH: a kernel with
-        // compile-time loop bounds is about twice as fast as the general one.
-        if self.w == FAST_BANDWIDTH {
-            return self.factor_fixed::<FAST_BANDWIDTH, { FAST_BANDWIDTH + 1 }>();
-        }
-        self.factor_general()
+        self.factor_cols_from(0)
     }
 
-    /// Cholesky with a compile-time bandwidth `W` (`S = W + 1`). Row `i` offset `o`
-    /// holds column `i - W + o`; offsets left of column 0 hold zeros, so every dot
-    /// product runs over the full band without bounds arithmetic:
-    /// `L[i, j] = (A[i, j] - sum_{o < W - d} row_i[o] row_j[o + d]) / L[j, j]`, `d = i - j`.
-    fn factor_fixed<const W: usize, const S: usize>(&mut self) -> Result<()> {
-        self.factor_fixed_from::<W, S>(0)
-    }
-
-    /// [`factor_fixed`](Self::factor_fixed) from column `j0`: columns `0..j0` done.
-    fn factor_fixed_from<const W: usize, const S: usize>(&mut self, j0: usize) -> Result<()> {
-        debug_assert_eq!(S, W + 1);
-        let n = self.n;
-        for j in j0..n {
-            let (head, tail) = self.data.split_at_mut((j + 1) * S);
-            let row_j: &mut [f64; S] = (&mut head[j * S..]).try_into().unwrap();
-            let mut dsum = row_j[W];
-            for o in 0..W {
-                dsum -= row_j[o] * row_j[o];
-            }
-            if !(dsum.is_finite() && dsum > 0.0) {
-                return Err(LinalgError::NonPositivePivot {
-                    row: j,
-                    value: dsum,
-                });
-            }
-            let djj = dsum.sqrt();
-            row_j[W] = djj;
-            let inv = 1.0 / djj;
-            let row_j: &[f64; S] = row_j;
-            if W == FAST_BANDWIDTH && j + W < n {
-                // A full column: the entries two by two (the same sums, see
-                // `column_pair`).
-                let tail: &mut [f64] = &mut tail[..W * S];
-                column_pair::<S, 1>(tail, row_j, inv);
-                column_pair::<S, 3>(tail, row_j, inv);
-                column_pair::<S, 5>(tail, row_j, inv);
-                column_pair::<S, 7>(tail, row_j, inv);
-                column_pair::<S, 9>(tail, row_j, inv);
-                continue;
-            }
-            for d in 1..=W {
-                let i = j + d;
-                if i >= n {
-                    break;
-                }
-                let ri = (d - 1) * S;
-                let row_i: &mut [f64; S] = (&mut tail[ri..ri + S]).try_into().unwrap();
-                let mut v = row_i[W - d];
-                for o in 0..W - d {
-                    v -= row_i[o] * row_j[o + d];
-                }
-                row_i[W - d] = v * inv;
-            }
-        }
+    /// [`factor`](Self::factor) from column `j0`: columns `0..j0` done and their
+    /// products already subtracted from the trailing entries.
+    fn factor_cols_from(&mut self, j0: usize) -> Result<()> {
+        self.lt.resize(self.n * self.w, 0.0);
+        kernels::factor::<false>(&mut self.data, &mut self.lt, self.n, self.w, j0, &mut [])?;
         self.factored = true;
         Ok(())
     }
 
-    /// Complete a factorisation whose rows `0..r` already hold the factor `L` of a
+    /// Factor in place and solve `A x = b` (`b` becomes `x`): the same factor and
+    /// the same `x`, bit for bit, as [`factor`](Self::factor) then
+    /// [`solve_in_place`](Self::solve_in_place), with the forward substitution done
+    /// column by column inside the factorisation (one pass over the band fewer).
+    pub fn factor_solve(&mut self, b: &mut [f64]) -> Result<()> {
+        assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
+        self.lt.resize(self.n * self.w, 0.0);
+        kernels::factor::<true>(&mut self.data, &mut self.lt, self.n, self.w, 0, b)?;
+        self.factored = true;
+        kernels::backward(&self.data, &self.lt, self.n, self.w, b);
+        Ok(())
+    }
+
+    /// Complete a factorisation whose rows `0..r` already hold the factor of a
     /// matrix agreeing with this one on those rows (`L` row `i` depends only on rows
     /// `0..=i` of `A`), rows `r..` holding entries of `A`. Computes the same values,
     /// in the same order of operations, as [`factor`](Self::factor) of the whole
-    /// matrix (row by row instead of column by column).
+    /// matrix (the entries of rows `r..` left of column `r` row by row, then the
+    /// products of those columns on the rest, then column by column).
     pub fn factor_from(&mut self, r: usize) -> Result<()> {
         assert_eq!(
             self.w, FAST_BANDWIDTH,
             "factor_from needs half-bandwidth FAST_BANDWIDTH"
         );
         self.factor_head::<FAST_BANDWIDTH, { FAST_BANDWIDTH + 1 }>(r);
-        self.factor_fixed_from::<FAST_BANDWIDTH, { FAST_BANDWIDTH + 1 }>(r)
+        self.lt.resize(self.n * self.w, 0.0);
+        kernels::pending_updates(&mut self.data, &mut self.lt, self.n, r);
+        self.factor_cols_from(r)
     }
 
-    /// Entries `L[i, j]`, `j < r <= i`, of the rows that reach left of column `r`,
-    /// row by row (the column-by-column kernel then resumes at column `r`).
+    /// Entries `U[i, j]`, `j < r <= i`, of the rows that reach left of column `r`,
+    /// row by row: `U[i,j] = A[i,j] - sum_k U[i,k] (U[j,k] / D_k)`, the products and
+    /// their order those of the column-by-column kernel, which then resumes.
     fn factor_head<const W: usize, const S: usize>(&mut self, r: usize) {
         let n = self.n;
         for i in r..(r + W).min(n) {
@@ -392,10 +344,12 @@ impl SymBanded {
                 let j = i - d;
                 let row_j: &[f64; S] = (&head[j * S..j * S + S]).try_into().unwrap();
                 let mut v = row_i[W - d];
-                for o in 0..W - d {
-                    v -= row_i[o] * row_j[o + d];
+                for o in W.saturating_sub(i)..W - d {
+                    // Column k = i - W + o: its 1 / D_k on the diagonal of row k.
+                    let inv_k = head[(i - W + o) * S + W];
+                    v -= row_i[o] * (row_j[o + d] * inv_k);
                 }
-                row_i[W - d] = v * (1.0 / row_j[W]);
+                row_i[W - d] = v;
             }
         }
     }
@@ -433,119 +387,13 @@ impl SymBanded {
         }
     }
 
-    fn factor_general(&mut self) -> Result<()> {
-        let w = self.w;
-        let s = w + 1;
-        for j in 0..self.n {
-            let lo_j = j.saturating_sub(w);
-            // Diagonal.
-            let rj = j * s;
-            let mut d = self.data[rj + w];
-            for k in lo_j..j {
-                let l = self.data[rj + (k + w - j)];
-                d -= l * l;
-            }
-            if !(d.is_finite() && d > 0.0) {
-                return Err(LinalgError::NonPositivePivot { row: j, value: d });
-            }
-            let djj = d.sqrt();
-            self.data[rj + w] = djj;
-            let inv = 1.0 / djj;
-            // Column j below the diagonal.
-            let hi = (j + w).min(self.n - 1);
-            for i in (j + 1)..=hi {
-                let ri = i * s;
-                let lo = i.saturating_sub(w);
-                let mut v = self.data[ri + (j + w - i)];
-                // sum_{k=lo}^{j-1} L[i,k] L[j,k], both contiguous.
-                let a = &self.data[ri + (lo + w - i)..ri + (j + w - i)];
-                let b = &self.data[rj + (lo + w - j)..rj + w];
-                v -= dot(a, b);
-                self.data[ri + (j + w - i)] = v * inv;
-            }
-        }
-        self.factored = true;
-        Ok(())
-    }
-
     /// Solve `A x = b` in place (`b` becomes `x`) after [`factor`](Self::factor).
     pub fn solve_in_place(&self, b: &mut [f64]) {
         assert!(self.factored, "solve before factor");
         assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
-        if self.w == FAST_BANDWIDTH {
-            return self.solve_fixed::<FAST_BANDWIDTH, { FAST_BANDWIDTH + 1 }>(b);
-        }
-        self.solve_general(b)
+        kernels::forward(&self.data, self.n, self.w, b);
+        kernels::backward(&self.data, &self.lt, self.n, self.w, b);
     }
-
-    /// Forward and backward substitution with a compile-time bandwidth; rows below
-    /// `W` (whose band sticks out left of column 0) take the general path.
-    fn solve_fixed<const W: usize, const S: usize>(&self, b: &mut [f64]) {
-        let n = self.n;
-        let head = W.min(n);
-        for i in 0..head {
-            let ri = i * S;
-            let mut v = b[i];
-            for k in 0..i {
-                v -= self.data[ri + (k + W - i)] * b[k];
-            }
-            b[i] = v / self.data[ri + W];
-        }
-        for i in head..n {
-            let row: &[f64; S] = (&self.data[i * S..i * S + S]).try_into().unwrap();
-            let xs: &[f64; W] = (&b[i - W..i]).try_into().unwrap();
-            let mut v = b[i];
-            for o in 0..W {
-                v -= row[o] * xs[o];
-            }
-            b[i] = v / row[W];
-        }
-        for i in (head..n).rev() {
-            let row: &[f64; S] = (&self.data[i * S..i * S + S]).try_into().unwrap();
-            let xi = b[i] / row[W];
-            b[i] = xi;
-            let xs: &mut [f64; W] = (&mut b[i - W..i]).try_into().unwrap();
-            for o in 0..W {
-                xs[o] -= row[o] * xi;
-            }
-        }
-        for i in (0..head).rev() {
-            let ri = i * S;
-            let xi = b[i] / self.data[ri + W];
-            b[i] = xi;
-            for k in 0..i {
-                b[k] -= self.data[ri + (k + W - i)] * xi;
-            }
-        }
-    }
-
-    fn solve_general(&self, b: &mut [f64]) {
-        let w = self.w;
-        let s = w + 1;
-        // Forward: L y = b.
-        for i in 0..self.n {
-            let lo = i.saturating_sub(w);
-            let ri = i * s;
-            let row = &self.data[ri + (lo + w - i)..ri + w];
-            let v = b[i] - dot(row, &b[lo..i]);
-            b[i] = v / self.data[ri + w];
-        }
-        // Backward: L^T x = y.
-        for i in (0..self.n).rev() {
-            let ri = i * s;
-            let xi = b[i] / self.data[ri + w];
-            b[i] = xi;
-            let lo = i.saturating_sub(w);
-            for k in lo..i {
-                b[k] -= self.data[ri + (k + w - i)] * xi;
-            }
-        }
-    }
-}
-
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 #[cfg(test)]
