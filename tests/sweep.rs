@@ -246,6 +246,126 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
     std::fs::remove_dir_all(&whole).ok();
 }
 
+/// `--reclassify` labels the recorded windows again without running a step: the
+/// tables of the run that recorded them come back byte for byte from tampered
+/// ones, a changed record changes its labels, an unfinished job is left missing, and
+/// another configuration is refused in one line naming the field.
+#[test]
+fn a_recorded_sweep_is_classified_again_without_running_a_step() {
+    let d = tmp("reclassify");
+    let ds = d.to_str().unwrap();
+    assert_eq!(run(&["sweep", TINY, "--out", ds, "--quiet"]), 0);
+    let read = |p: &str| std::fs::read_to_string(d.join(p)).unwrap();
+    let j0 = "jobs/job-000-h-at-0.02";
+    let (whole, res0, rec0) = (
+        table(&d),
+        read(&format!("{j0}/result.json")),
+        read(&format!("{j0}/ramp/contact.csv")),
+    );
+    let cp = d.join(j0).join("ramp/checkpoint.json");
+    let cp_time = std::fs::metadata(&cp).unwrap().modified().unwrap();
+    // Tamper with the labels of the sweep's table and of a job's; drop another job's
+    // result.json and patterns.csv.
+    std::fs::write(
+        d.join("patterns.csv"),
+        whole.replace("catenary", "disorder"),
+    )
+    .unwrap();
+    let jt = read(&format!("{j0}/patterns.csv"));
+    std::fs::write(
+        d.join(j0).join("patterns.csv"),
+        jt.replace("catenary", "disorder"),
+    )
+    .unwrap();
+    for f in ["result.json", "patterns.csv"] {
+        std::fs::remove_file(d.join("jobs/job-001-h-at-0.04").join(f)).unwrap();
+    }
+    assert_eq!(run(&["sweep", TINY, "--out", ds, "--reclassify"]), 0);
+    assert_eq!(table(&d), whole);
+    assert_eq!(read(&format!("{j0}/result.json")), res0);
+    assert_eq!(read(&format!("{j0}/ramp/contact.csv")), rec0);
+    assert_eq!(
+        std::fs::metadata(&cp).unwrap().modified().unwrap(),
+        cp_time,
+        "no step was run"
+    );
+    let s: serde_json::Value = serde_json::from_str(&read("summary.json")).unwrap();
+    assert_eq!(
+        s["reclassified"]["stitch_version"],
+        env!("CARGO_PKG_VERSION")
+    );
+    assert_eq!(s["jobs"].as_array().unwrap().len(), 3);
+    // A record whose contact point is put at rest is classified again: catenary.
+    let rest: String = rec0
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 0 {
+                return format!("{l}\n");
+            }
+            let f: Vec<&str> = l.split(',').collect();
+            format!("{},0.1,0.0,{},{}\n", f[0], f[3], f[4])
+        })
+        .collect();
+    std::fs::write(d.join(j0).join("ramp/contact.csv"), rest).unwrap();
+    // An unfinished job (its ramp not done) is left as it is, and missing.
+    std::fs::remove_file(d.join("jobs/job-002-v-at-0.5/ramp/done.json")).unwrap();
+    assert_eq!(run(&["phase-diagram", ds, "--reclassify"]), 0);
+    let rows = table(&d);
+    let job0: Vec<&str> = rows
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(6) == Some("0"))
+        .collect();
+    assert!(!job0.is_empty());
+    assert!(
+        job0.iter().all(|l| l.split(',').nth(2) == Some("catenary")),
+        "{rows}"
+    );
+    assert!(
+        !rows
+            .lines()
+            .skip(1)
+            .any(|l| l.split(',').nth(6) == Some("2"))
+    );
+    let s: serde_json::Value = serde_json::from_str(&read("summary.json")).unwrap();
+    assert_eq!(s["missing"], serde_json::json!([2]));
+    assert!(d.join("phase_diagram.png").exists());
+    // Another configuration is refused, naming what differs; nothing is rewritten.
+    let other = d.join("other.toml");
+    let text = std::fs::read_to_string(TINY)
+        .unwrap()
+        .replace("settle = 50.0", "settle = 60.0");
+    std::fs::write(&other, text).unwrap();
+    let before = table(&d);
+    let (code, err) = common::run_stitch([
+        "sweep",
+        other.to_str().unwrap(),
+        "--out",
+        ds,
+        "--reclassify",
+    ]);
+    assert_eq!(code, 2);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("settle") && err.contains("--reclassify"),
+        "{err}"
+    );
+    let (code, err) = common::run_stitch([
+        "sweep",
+        TINY,
+        "--out",
+        ds,
+        "--reclassify",
+        "--jitter",
+        "1e-5",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("base.numerics.jitter"), "{err}");
+    assert_eq!(table(&d), before);
+    std::fs::remove_dir_all(&d).ok();
+}
+
 /// The SLURM array script, driven by the variables SLURM sets, writes one shard per
 /// task; their merge equals the single-process table.
 #[test]

@@ -139,6 +139,7 @@ fn demo(a: &DemoArgs) -> anyhow::Result<()> {
         dir,
         coiling: None,
         compare: None,
+        reclassify: false,
     })
 }
 

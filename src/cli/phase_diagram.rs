@@ -21,9 +21,18 @@ pub struct PhaseDiagramArgs {
     /// fraction of windows labelled alike.
     #[arg(long)]
     pub compare: Option<PathBuf>,
+    /// First classify the recorded jobs again with this version's classifier and the
+    /// configuration recorded in `DIR/sweep.json` (no step is run; the jobs'
+    /// `result.json`, `patterns.csv` and the sweep's tables are rewritten).
+    #[arg(long)]
+    pub reclassify: bool,
 }
 
 pub fn run(a: &PhaseDiagramArgs) -> anyhow::Result<()> {
+    if a.reclassify {
+        let cfg = stitch::sweep::reclassify::recorded_config(&a.dir)?;
+        super::sweep::reclassify(&cfg, &a.dir, None, 0)?;
+    }
     let r = report::build(&a.dir, a.coiling.as_deref(), a.compare.as_deref())?;
     let (s, out) = (&r.sweep, &r.summary);
     let fpts: Vec<(f64, f64)> = out.failures.iter().map(|f| (f.h, f.v)).collect();

@@ -85,6 +85,11 @@ pub struct SweepArgs {
     /// recorded in the outputs' config.
     #[arg(long)]
     pub jitter: Option<f64>,
+    /// Classify the recorded jobs of `--out` again, without running a step (the sweep
+    /// file and options must be those it was run with; unfinished jobs are left as
+    /// they are).
+    #[arg(long)]
+    pub reclassify: bool,
     /// Hide the progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -119,6 +124,10 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
         shard.map_or(String::new(), |s| format!(" (shard {}/{})", s.k, s.n)),
         a.out.display()
     );
+    if a.reclassify {
+        reclassify(&cfg, &a.out, shard, a.jobs)?;
+        return Ok(());
+    }
     let s = run_sweep(&cfg, &a.out, shard, a.jobs, a.quiet, a.step_budget)?;
     println!(
         "sweep: {} jobs finished, {} not finished, {} ramp steps in {:.1} s; windows: {}",
@@ -156,6 +165,36 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// Classify the recorded jobs of the sweep `cfg` in `out` again (no step is run),
+/// drawing each job's portrait and printing a line per job and the label counts.
+pub fn reclassify(
+    cfg: &SweepConfig,
+    out: &Path,
+    shard: Option<Shard>,
+    jobs: usize,
+) -> stitch::error::Result<SweepSummary> {
+    let bar = Bar::new("{msg}", true);
+    let s = sweep::reclassify::reclassify(
+        cfg,
+        out,
+        &SweepOptions {
+            shard,
+            jobs,
+            progress: None,
+            observer: Some(&Observer(&bar)),
+            step_budget: None,
+        },
+    )?;
+    println!(
+        "reclassify: {} jobs classified again in {:.1} s (no step run), {} not finished; windows: {}",
+        s.jobs.len(),
+        s.reclassified.as_ref().map_or(0.0, |r| r.wall_seconds),
+        s.missing.len(),
+        format_counts(&s.label_counts, " ")
+    );
+    Ok(s)
 }
 
 pub fn merge(a: &MergeArgs) -> anyhow::Result<()> {

@@ -288,10 +288,24 @@ pub fn run_job(
         result.status = Status::Failed;
         result.failure = Some(format!("ramp: {f}"));
     }
+    classify_record(cfg, job, dir, &rec, omega_c, observer, result)
+}
+
+/// Analyse the ramp's record `rec` of `job` (in `dir`), complete `result` with its
+/// label counts and write the job's `result.json` and `patterns.csv`.
+fn classify_record(
+    cfg: &SweepConfig,
+    job: &Job,
+    dir: &Path,
+    rec: &ContactRecord,
+    omega_c: &(OmegaC, OmegaCInfo),
+    observer: Option<&dyn super::SweepObserver>,
+    mut result: JobResult,
+) -> Result<(JobResult, Vec<PatternRow>)> {
     let params = cfg.analysis.params();
     let rows = if rec.len() >= params.window {
         let (an, _) = analyze(
-            &rec,
+            rec,
             &params,
             &omega_c.0,
             omega_c.1.clone(),
@@ -307,6 +321,87 @@ pub fn run_job(
     };
     result.windows = rows.len();
     finish(dir, result, rows)
+}
+
+/// Classify again the recorded ramp of `job` in `dir` without running a step
+/// (`stitch sweep --reclassify`): the job's `result.json` and `patterns.csv` are
+/// rewritten from its `job.json`, the phases' `done.json` and `ramp/contact.csv`, as
+/// the run that recorded them would have written them with this classifier. `None`
+/// when the job's phases have not both finished (nothing to classify).
+pub fn reclassify_job(
+    cfg: &SweepConfig,
+    job: &Job,
+    dir: &Path,
+    omega_c: &(OmegaC, OmegaCInfo),
+    observer: Option<&dyn super::SweepObserver>,
+) -> Result<Option<(JobResult, Vec<PatternRow>)>> {
+    let spec = dir.join("job.json");
+    if !spec.exists() {
+        return Ok(None);
+    }
+    let old: Job = read_json(&spec)?;
+    if old != *job {
+        return Err(StitchError::invalid(
+            "--reclassify",
+            format!(
+                "{} holds a different job ({:?} {} at {}) than the sweep's job {}",
+                dir.display(),
+                old.vary,
+                old.from,
+                old.at,
+                job.index
+            ),
+        ));
+    }
+    let settle_done = dir.join("settle/done.json");
+    if !settle_done.exists() {
+        return Ok(None);
+    }
+    let sdone: PhaseDone = read_json(&settle_done)?;
+    let mut result = JobResult {
+        job: *job,
+        status: Status::Done,
+        failure: None,
+        ramp_steps: 0,
+        ramp_wall_seconds: 0.0,
+        settle_wall_seconds: sdone.stats.wall_seconds,
+        ramp_cpu_seconds: 0.0,
+        settle_cpu_seconds: sdone.stats.cpu_seconds,
+        mean_vertices: sdone.stats.mean_vertices,
+        resumed: sdone.resumed,
+        end_h: sdone.end_h,
+        end_v: sdone.end_v,
+        windows: 0,
+        label_counts: BTreeMap::new(),
+    };
+    if let Some(f) = &sdone.stats.failure {
+        result.status = Status::Failed;
+        result.failure = Some(format!("settling: {f}"));
+        return finish(dir, result, Vec::new()).map(Some);
+    }
+    let ramp_done = dir.join("ramp/done.json");
+    if !ramp_done.exists() {
+        return Ok(None);
+    }
+    let rdone: PhaseDone = read_json(&ramp_done)?;
+    result.ramp_steps = rdone.stats.steps;
+    result.ramp_wall_seconds = rdone.stats.wall_seconds;
+    result.ramp_cpu_seconds = rdone.stats.cpu_seconds;
+    result.mean_vertices = rdone.stats.mean_vertices;
+    result.resumed |= rdone.resumed;
+    result.end_h = rdone.end_h;
+    result.end_v = rdone.end_v;
+    if let Some(f) = &rdone.stats.failure {
+        result.status = Status::Failed;
+        result.failure = Some(format!("ramp: {f}"));
+    }
+    let csv = dir.join("ramp/contact.csv");
+    let rec = if csv.exists() {
+        ContactRecord::read_csv(&csv)?
+    } else {
+        ContactRecord::default()
+    };
+    classify_record(cfg, job, dir, &rec, omega_c, observer, result).map(Some)
 }
 
 fn finish(

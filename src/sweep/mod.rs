@@ -17,6 +17,7 @@ pub mod config;
 pub mod diagram;
 pub mod job;
 pub mod patterns;
+pub mod reclassify;
 pub mod report;
 pub mod schedule;
 
@@ -87,6 +88,20 @@ pub struct SweepSummary {
     pub steps: u64,
     /// Windows per label over every job.
     pub label_counts: BTreeMap<String, usize>,
+    /// Set when the recorded jobs were classified again without running a step
+    /// (`sweep --reclassify`; [`reclassify`]): the run statistics above are then those
+    /// of the run that recorded them. Absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reclassified: Option<Reclassified>,
+}
+
+/// Who classified a sweep's records again, and how long it took.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Reclassified {
+    /// The version of `stitch` whose classifier labelled the windows.
+    pub stitch_version: String,
+    /// Wall-clock time of the re-classification (s).
+    pub wall_seconds: f64,
 }
 
 /// `Omega^_c` for classification from the sweep's coiling curve (if any).
@@ -409,6 +424,7 @@ fn summarize(
         missing,
         wall_seconds: wall,
         label_counts,
+        reclassified: None,
     }
 }
 
