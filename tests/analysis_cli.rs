@@ -28,6 +28,8 @@ fn kinematic_then_analyze_every_preset() {
     for p in PRESETS {
         let d = tmp(p.name);
         let ds = d.to_str().unwrap();
+        // Side kicks are planar (std(y) below 1e-3 std(x)): no noise.
+        let noise = if p.name == "side_kicks" { "0" } else { "0.01" };
         let code = run(&[
             "kinematic",
             "--pattern",
@@ -41,7 +43,7 @@ fn kinematic_then_analyze_every_preset() {
             "--duration",
             "700",
             "--noise",
-            "0.01",
+            noise,
         ]);
         assert_eq!(code, 0, "{}", p.name);
         for f in ["contact.csv", "nozzle.png", "trace.png"] {
@@ -58,7 +60,7 @@ fn kinematic_then_analyze_every_preset() {
         for k in ["t_start", "t_end", "h", "v", "label", "peaks_x", "peaks_y"] {
             assert!(!w[k].is_null(), "{k}");
         }
-        if p.name != "catenary" {
+        if !p.y.is_empty() {
             let pk = &w["peaks_y"][0];
             assert!(pk["omega"].is_f64() && pk["amplitude"].is_f64() && pk["phase"].is_f64());
         }

@@ -34,10 +34,14 @@ fn label_of(rec: &ContactRecord, omega_c: f64) -> Label {
 /// One perturbed draw of a preset: random overall phase (time offset), distinct
 /// frequencies jittered by up to 2 %, amplitudes by up to 20 %, Gaussian noise of 5 % of
 /// the largest amplitude, Omega_c in [0.5, 2.5], belt speed in [0, 1.5].
+///
+/// Side kicks are planar and fold: their transverse motion is noise of 1e-4 of the
+/// largest amplitude (the model's planar folding has std(y) 1e-7–1e-4 of std(x)), and
+/// the belt speed is drawn in [0, 0.8] times the fundamental's speed `a_1 omega_1`.
 fn draw_preset(name: &str, rng: &mut ChaCha8Rng, k: Knobs) -> (ContactRecord, f64) {
     let p = stitch::analysis::preset(name).unwrap();
     let omega_c = rng.random_range(0.5..2.5);
-    let v = rng.random_range(0.0..1.5);
+    let mut v = rng.random_range(0.0..1.5);
     let dt = k.dt.unwrap_or_else(|| default_dt(omega_c));
     let ms = p.modes(omega_c).jittered(rng, k.freq, k.amp);
     let t_offset = rng.random_range(0.0..12.0 * PI / omega_c);
@@ -47,7 +51,36 @@ fn draw_preset(name: &str, rng: &mut ChaCha8Rng, k: Knobs) -> (ContactRecord, f6
         1e-6
     };
     let h = rng.random_range(0.5..2.0);
-    (ms.record(WINDOW, dt, t_offset, h, v, noise, rng), omega_c)
+    if name == "side_kicks" {
+        v = rng.random_range(0.0..0.8) * ms.x[0].amplitude * ms.x[0].omega;
+    }
+    let mut rec = ms.record(WINDOW, dt, t_offset, h, v, noise, rng);
+    if name == "side_kicks" {
+        let a = ms.max_amplitude();
+        rec.y.iter_mut().for_each(|y| *y = 1e-4 * a * gaussian(rng));
+    }
+    (rec, omega_c)
+}
+
+/// The side-kicks preset made not to fold (the belt faster than 1.5-3 times the
+/// largest speed of the contact point) or not planar (transverse noise as large as
+/// the longitudinal, `planar_noise`): a wavy line or a noisy record, not side kicks.
+fn draw_planar_not_side_kicks(rng: &mut ChaCha8Rng, planar_noise: bool) -> (ContactRecord, f64) {
+    let (mut rec, oc) = draw_preset("side_kicks", rng, SPEC);
+    if planar_noise {
+        let a = rec.x.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        rec.y.iter_mut().for_each(|y| *y = 0.05 * a * gaussian(rng));
+    } else {
+        let dt = rec.t[1] - rec.t[0];
+        let speed = rec
+            .x
+            .windows(2)
+            .map(|w| (w[1] - w[0]) / dt)
+            .fold(0.0f64, f64::max);
+        let v = rng.random_range(1.5..3.0) * speed;
+        rec.v.iter_mut().for_each(|x| *x = v);
+    }
+    (rec, oc)
 }
 
 /// Six incommensurate modes per axis, comparable amplitudes drifting slowly.
@@ -141,8 +174,8 @@ fn confusion_matrix() {
 }
 
 /// Margins: twice the specified perturbations (4 % frequency, 40 % amplitude jitter,
-/// 10 % noise). MEASURED: 88–94 % of each preset right (catenary and disorder
-/// 100 %), the misses going to `unclassified` except between double meanders and
+/// 10 % noise). MEASURED: 86–94 % of each preset right (side kicks 86 %, catenary
+/// and disorder 100 %), the misses going to `unclassified` except between double meanders and
 /// the W pattern (14 and 10 of 200), whose amplitude ranges then overlap. Asserted:
 /// at least 85 % right, no other confusion, at most 10 % between those two.
 #[test]
@@ -229,7 +262,9 @@ fn confusion(k: Knobs, seed: u64) -> Vec<(String, Vec<usize>)> {
         }
         rows.push((name.to_string(), counts));
     }
-    let abbrev = ["TC", "M", "AL", "DC", "DM", "SC", "W", "Cat", "Dis", "Unc"];
+    let abbrev = [
+        "TC", "M", "AL", "DC", "DM", "SC", "W", "SK", "Cat", "Dis", "Unc",
+    ];
     let mut out = format!(
         "confusion matrix: {DRAWS} draws per pattern; frequency jitter {}, amplitude jitter {}, noise {}, dt {:?}\n",
         k.freq, k.amp, k.noise, k.dt
@@ -246,6 +281,24 @@ fn confusion(k: Knobs, seed: u64) -> Vec<(String, Vec<usize>)> {
     }
     eprintln!("{out}");
     rows
+}
+
+/// The side-kicks preset without folding (a faster belt) or with transverse noise
+/// (5 % of the largest amplitude) is never side kicks. MEASURED: 200 of 200
+/// unclassified each.
+#[test]
+fn planar_without_folding_or_transverse_noise_is_not_side_kicks() {
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    for noisy in [false, true] {
+        let mut n = 0;
+        for _ in 0..DRAWS {
+            let (rec, oc) = draw_planar_not_side_kicks(&mut rng, noisy);
+            if label_of(&rec, oc) == Label::SideKicks {
+                n += 1;
+            }
+        }
+        assert_eq!(n, 0, "transverse noise {noisy}: {n} of {DRAWS} side kicks");
+    }
 }
 
 #[test]

@@ -169,7 +169,8 @@ def kinematic(
     Args:
         pattern: a preset (see :func:`presets`): ``translated_coiling``,
             ``meanders``, ``alternating_loops``, ``double_coiling``,
-            ``double_meanders``, ``stretched_coiling``, ``w_pattern``, ``catenary``.
+            ``double_meanders``, ``stretched_coiling``, ``w_pattern``, ``side_kicks``,
+            ``catenary``.
         omega_c: the steady-coiling frequency (the presets' frequencies are multiples
             of it).
         belt_speed: the belt speed (default: the paper's table value, rescaled to

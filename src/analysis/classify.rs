@@ -20,6 +20,10 @@
 //!    * if the signature asks for quadrature, the x and y peaks at that ratio (when both
 //!      exist and lie within half a bin of each other) satisfy
 //!      `|sin(phi_x - phi_y)| >= quadrature_min_sin`;
+//!    * if the signature is planar (side kicks), `std_y <= planar_transverse * std_x`;
+//!    * if it folds (side kicks), the contact point outruns the belt:
+//!      `max_t dx/dt > V^` with `x(t)` rebuilt from the matched x peaks
+//!      ([`max_forward_speed`]);
 //!
 //!    among matching signatures the one with the smallest score
 //!    `sum_modes ln((a/A_max + 0.02) / (nominal + 0.02))^2` wins;
@@ -56,6 +60,8 @@ pub struct WindowFeatures<'a> {
     pub std_x: f64,
     /// Standard deviation of y over the window.
     pub std_y: f64,
+    /// Belt speed `V^` over the window (its mean), for the folding criterion.
+    pub belt_speed: f64,
 }
 
 impl WindowFeatures<'_> {
@@ -106,6 +112,7 @@ impl WindowFeatures<'_> {
 ///     d_omega: sx.d_omega,
 ///     std_x: detrended_std(&rec.x),
 ///     std_y: detrended_std(&rec.y),
+///     belt_speed: 0.1,
 /// };
 /// let c = classify(&window, &[omega_c], &Rules::default());
 /// assert_eq!(c.label, Label::AlternatingLoops);
@@ -114,7 +121,7 @@ impl WindowFeatures<'_> {
 /// assert!((c.omega0.unwrap() / omega_c - 1.0).abs() < 1e-4);
 ///
 /// // The contact point at rest is a catenary.
-/// let rest = WindowFeatures { x: &[], y: &[], d_omega: sx.d_omega, std_x: 0.0, std_y: 0.0 };
+/// let rest = WindowFeatures { x: &[], y: &[], std_x: 0.0, std_y: 0.0, ..window };
 /// assert_eq!(classify(&rest, &[omega_c], &Rules::default()).label, Label::Catenary);
 /// ```
 pub fn classify(w: &WindowFeatures, omega_c: &[f64], rules: &Rules) -> Classification {
@@ -194,6 +201,9 @@ pub fn match_signature(
             return None;
         }
     }
+    if sig.planar && (w.std_y > rules.planar_transverse * w.std_x || w.std_y.is_nan()) {
+        return None;
+    }
     let tol = |ratio: f64| (rules.freq_tol * ratio * omega0).max(rules.min_tol_bins * w.d_omega);
     let near = |p: &Peak, ratio: f64| (p.omega - ratio * omega0).abs() <= tol(ratio);
     let mut score = 0.0;
@@ -238,7 +248,41 @@ pub fn match_signature(
             return None;
         }
     }
+    if sig.folds {
+        let xs: Vec<Peak> = sig
+            .modes
+            .iter()
+            .zip(&matched)
+            .filter(|(s, _)| s.axis == Axis::X)
+            .filter_map(|(_, m)| *m)
+            .collect();
+        let speed = max_forward_speed(&xs, omega0);
+        if speed <= w.belt_speed || speed.is_nan() {
+            return None;
+        }
+    }
     Some((score, omega0))
+}
+
+/// Largest forward speed `max_t dx/dt` of `x(t) = sum_j a_j cos(omega_j t + phi_j)`
+/// (the `peaks`, phases at one time origin), sampled at 256 points over one period
+/// of `omega_0`: `dx/dt = -sum_j a_j omega_j sin(omega_j t + phi_j)`. With the
+/// harmonics of a fold it is the fold's speed, larger than its fundamental's
+/// `a_1 omega_1` (a sawtooth).
+pub fn max_forward_speed(peaks: &[Peak], omega0: f64) -> f64 {
+    if peaks.is_empty() || omega0.is_nan() || omega0 <= 0.0 {
+        return 0.0;
+    }
+    let period = 2.0 * std::f64::consts::PI / omega0;
+    (0..256)
+        .map(|i| {
+            let t = period * i as f64 / 256.0;
+            -peaks
+                .iter()
+                .map(|p| p.amplitude * p.omega * (p.omega * t + p.phase).sin())
+                .sum::<f64>()
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 #[cfg(test)]
@@ -261,6 +305,7 @@ mod tests {
             d_omega: 0.02,
             std_x: 1.0,
             std_y: 1.0,
+            belt_speed: 0.1,
         }
     }
 
@@ -337,7 +382,51 @@ mod tests {
         };
         assert_eq!(dragged(2e-3, 1e-8, &ripple, &[]), Label::Catenary);
         assert_eq!(dragged(1e-8, 2e-3, &[], &ripple), Label::Unclassified);
-        assert_eq!(dragged(5e-2, 1e-8, &ripple, &[]), Label::Unclassified);
+        assert_eq!(dragged(5e-2, 1e-8, &ripple, &[]), Label::SideKicks);
+    }
+
+    #[test]
+    fn side_kicks_are_planar_harmonic_folds() {
+        let r = Rules::default();
+        // A fold at 0.6 with two harmonics: fundamental speed 0.06, the harmonics'
+        // in phase make the largest forward speed 0.06 + 0.024 + 0.0108 = 0.0948.
+        let x = [
+            pk(0.6, 0.1, -FRAC_PI_2),
+            pk(1.2, 0.02, -FRAC_PI_2),
+            pk(1.8, 0.006, -FRAC_PI_2),
+        ];
+        assert!((max_forward_speed(&x, 0.6) - 0.0948).abs() < 1e-12);
+        let planar = |std_y: f64, v: f64, x: &[Peak], y: &[Peak]| {
+            let f = WindowFeatures {
+                std_x: 0.07,
+                std_y,
+                belt_speed: v,
+                ..feats(x, y)
+            };
+            classify(&f, &[1.0], &r).label
+        };
+        assert_eq!(planar(1e-7, 0.09, &x, &[]), Label::SideKicks);
+        // Not folding (the belt outruns it, although by less than the fundamental
+        // alone would say): a wavy line, not side kicks.
+        assert_eq!(planar(1e-7, 0.0949, &x, &[]), Label::Unclassified);
+        // Transverse motion above 1e-3 of the longitudinal: not planar.
+        assert_eq!(planar(0.0701e-3, 0.05, &x, &[]), Label::Unclassified);
+        assert_eq!(planar(0.0699e-3, 0.05, &x, &[]), Label::SideKicks);
+        // A y peak, or an x peak that is no harmonic (a period doubling), rejects it.
+        assert_eq!(
+            planar(1e-7, 0.05, &x, &[pk(0.45, 0.02, 0.0)]),
+            Label::Unclassified
+        );
+        let doubled = [x[0], x[1], pk(0.3, 0.02, 0.0)];
+        assert_eq!(planar(1e-7, 0.05, &doubled, &[]), Label::Unclassified);
+        // Its frequency is the fold's, not locked to Omega_c.
+        let f = WindowFeatures {
+            std_x: 0.07,
+            std_y: 1e-7,
+            belt_speed: 0.05,
+            ..feats(&x, &[])
+        };
+        assert_eq!(classify(&f, &[5.0], &r).label, Label::SideKicks);
     }
 
     #[test]

@@ -124,6 +124,18 @@ pub const PRESETS: &[Preset] = &[
         table_belt_speed: 0.7,
         table_unit: 0.5,
     },
+    // Not in the paper's table: the planar fold of the model (docs/validation.md,
+    // Planar folding), its harmonics' median amplitudes and phases over the 416
+    // side-kicks windows of the Pi3 = 0 diagram at Pi1 = 670 (phi_2 - 2 phi_1 = 0.98,
+    // phi_3 - 3 phi_1 = 1.90, written relative to the highest mode), at the median
+    // fold frequency 0.6 Omega^_c; no transverse motion.
+    Preset {
+        name: "side_kicks",
+        x: &[m(0.6, 1.0, -0.633), m(1.2, 0.32, -0.287), m(1.8, 0.15, 0.0)],
+        y: &[],
+        table_belt_speed: 0.5,
+        table_unit: 0.6,
+    },
     Preset {
         name: "catenary",
         x: &[],
@@ -434,8 +446,9 @@ mod tests {
     #[test]
     fn presets_are_normalised_to_omega_c() {
         for p in PRESETS {
-            // Each non-empty preset has a term locked to Omega_c (frequency 1).
-            if !p.x.is_empty() || !p.y.is_empty() {
+            // Each non-empty preset has a term locked to Omega_c (frequency 1), but
+            // side kicks, whose fold is not locked to it.
+            if p.name != "side_kicks" && (!p.x.is_empty() || !p.y.is_empty()) {
                 assert!(
                     p.x.iter().chain(p.y).any(|q| (q.omega - 1.0).abs() < 1e-12),
                     "{}",

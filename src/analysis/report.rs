@@ -376,6 +376,7 @@ pub fn analyze(
             d_omega,
             std_x: detrended_std(&rec.x[r.clone()]),
             std_y: detrended_std(&rec.y[r.clone()]),
+            belt_speed: mean(&rec.v[r.clone()]),
         };
         let cands = omega_c.candidates(h);
         let c = classify(&feats, &cands, &params.rules);

@@ -32,6 +32,10 @@ pub enum Label {
     StretchedCoiling,
     /// The W pattern: x at `omega_0 / 2`, y at `omega_0`.
     WPattern,
+    /// Side kicks (Chiu-Webster & Lister): a planar fold, heaps along a straight
+    /// trace: no transverse motion, x at `omega_1` and its harmonics, the contact
+    /// point outrunning the belt once a period.
+    SideKicks,
     /// The contact point at rest (a steady catenary, possibly dragged by the belt).
     Catenary,
     /// Many comparable incommensurate peaks on both axes.
@@ -41,8 +45,9 @@ pub enum Label {
 }
 
 impl Label {
-    /// Every label, in the order of the paper's table then `disorder`, `unclassified`.
-    pub const ALL: [Label; 10] = [
+    /// Every label, in the order of the paper's table, then `side_kicks`, `catenary`,
+    /// `disorder`, `unclassified`.
+    pub const ALL: [Label; 11] = [
         Label::TranslatedCoiling,
         Label::Meanders,
         Label::AlternatingLoops,
@@ -50,6 +55,7 @@ impl Label {
         Label::DoubleMeanders,
         Label::StretchedCoiling,
         Label::WPattern,
+        Label::SideKicks,
         Label::Catenary,
         Label::Disorder,
         Label::Unclassified,
@@ -65,6 +71,7 @@ impl Label {
             Label::DoubleMeanders => "double_meanders",
             Label::StretchedCoiling => "stretched_coiling",
             Label::WPattern => "w_pattern",
+            Label::SideKicks => "side_kicks",
             Label::Catenary => "catenary",
             Label::Disorder => "disorder",
             Label::Unclassified => "unclassified",
@@ -123,6 +130,14 @@ pub struct Signature {
     pub modes: &'static [ModeSpec],
     /// If set, the x and y peaks at this ratio must be in quadrature (open loops).
     pub quadrature: Option<f64>,
+    /// Planar: the transverse motion must be below [`Rules::planar_transverse`] times
+    /// the longitudinal one (standard deviations over the window).
+    pub planar: bool,
+    /// Folding: the contact point must outrun the belt, `max_t dx/dt > V^`, with
+    /// `x(t)` rebuilt from the matched x peaks (amplitudes, frequencies and phases),
+    /// so that the thread lays a heap each period instead of a wavy line (the trace
+    /// `X = x(t*) + (t - t*) V` folds back where `dx/dt(t*) > V`).
+    pub folds: bool,
 }
 
 const fn x(ratio: f64, nominal: f64, min: f64, max: f64) -> ModeSpec {
@@ -159,6 +174,12 @@ const T: f64 = 1.0 / 3.0;
 /// | double meanders | y@1 | y@1 [0.87,1], x@1/2 [0.25,1], x@1 [0,0.4], y@1/2 [0,0.4] | 0.75–1.25 |
 /// | stretched coiling | x@1/2 | x@1/2 [0.95,1], y@1/2 [0.15,0.95], y@1 [0,0.22], x@1 [0,0.4] | 0.75–1.25 |
 /// | W pattern | x@1/2 | x@1/2 [0.95,1], y@1 [0.22,0.87], y@1/2 [0,0.6], x@1 [0,0.5] | 0.75–1.25 |
+/// | side kicks | x@1 | x@1 [0.95,1], x@2 [0,0.8], x@3 [0,0.6], x@4 [0,0.4], x@5, x@6 [0,0.3]; planar; folds | none |
+///
+/// Side kicks are not in the paper's table: the seed mentions them (after
+/// Chiu-Webster & Lister) as heaps along a straight trace. Their frequency `omega_1` is
+/// the fold's, not a coil's (measured at 0.15–0.77 `Omega^_c` on the Pi3 = 0 diagram,
+/// docs/validation.md): it has no lock.
 pub const SIGNATURES: &[Signature] = &[
     Signature {
         label: Label::TranslatedCoiling,
@@ -171,6 +192,8 @@ pub const SIGNATURES: &[Signature] = &[
             y(2.0, 0.0, 0.0, 0.3),
         ],
         quadrature: Some(1.0),
+        planar: false,
+        folds: false,
     },
     Signature {
         label: Label::Meanders,
@@ -183,6 +206,8 @@ pub const SIGNATURES: &[Signature] = &[
             y(3.0, 0.0, 0.0, 0.3),
         ],
         quadrature: None,
+        planar: false,
+        folds: false,
     },
     Signature {
         label: Label::AlternatingLoops,
@@ -196,6 +221,8 @@ pub const SIGNATURES: &[Signature] = &[
             y(5.0 * T, 0.0, 0.0, 0.6),
         ],
         quadrature: None,
+        planar: false,
+        folds: false,
     },
     Signature {
         label: Label::DoubleCoiling,
@@ -212,6 +239,8 @@ pub const SIGNATURES: &[Signature] = &[
             y(2.0, 0.0, 0.0, 0.3),
         ],
         quadrature: Some(1.0),
+        planar: false,
+        folds: false,
     },
     Signature {
         label: Label::DoubleMeanders,
@@ -226,6 +255,8 @@ pub const SIGNATURES: &[Signature] = &[
             y(2.0, 0.0, 0.0, 0.3),
         ],
         quadrature: None,
+        planar: false,
+        folds: false,
     },
     Signature {
         label: Label::StretchedCoiling,
@@ -240,6 +271,8 @@ pub const SIGNATURES: &[Signature] = &[
             y(1.5, 0.0, 0.0, 0.3),
         ],
         quadrature: None,
+        planar: false,
+        folds: false,
     },
     Signature {
         label: Label::WPattern,
@@ -254,6 +287,24 @@ pub const SIGNATURES: &[Signature] = &[
             y(1.5, 0.0, 0.0, 0.3),
         ],
         quadrature: None,
+        planar: false,
+        folds: false,
+    },
+    Signature {
+        label: Label::SideKicks,
+        anchor: 0,
+        lock: (0.0, f64::INFINITY),
+        modes: &[
+            x(1.0, 1.0, 0.95, 1.0),
+            x(2.0, 0.35, 0.0, 0.8),
+            x(3.0, 0.15, 0.0, 0.6),
+            x(4.0, 0.08, 0.0, 0.4),
+            x(5.0, 0.0, 0.0, 0.3),
+            x(6.0, 0.0, 0.0, 0.3),
+        ],
+        quadrature: None,
+        planar: true,
+        folds: true,
     },
 ];
 
@@ -286,6 +337,15 @@ pub struct Rules {
     /// Emission ripple of a dragged thread), not a pattern; in-plane folding moves it
     /// by ~5e-2.
     pub planar_rest_amplitude: f64,
+    /// Planar signatures (side kicks): the standard deviation of y over the window
+    /// below this times that of x (default 1e-3; the model's planar folding has
+    /// 1e-7–1e-4, its 3D states above 1e-2: docs/validation.md, Planar folding).
+    #[serde(default = "default_planar_transverse")]
+    pub planar_transverse: f64,
+}
+
+fn default_planar_transverse() -> f64 {
+    1e-3
 }
 
 impl Default for Rules {
@@ -299,6 +359,7 @@ impl Default for Rules {
             disorder_comparable: 0.2,
             rest_amplitude: 1e-3,
             planar_rest_amplitude: 5e-3,
+            planar_transverse: default_planar_transverse(),
         }
     }
 }

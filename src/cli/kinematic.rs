@@ -11,7 +11,7 @@ use stitch::plot::analysis::{plot_nozzle, plot_trace, trace_span};
 #[derive(Debug, Args)]
 pub struct KinematicArgs {
     /// Preset name: translated_coiling, meanders, alternating_loops, double_coiling,
-    /// double_meanders, stretched_coiling, w_pattern, catenary.
+    /// double_meanders, stretched_coiling, w_pattern, side_kicks, catenary.
     #[arg(long)]
     pub pattern: String,
     /// Steady-coiling frequency Omega_c (the presets' frequencies are multiples of it).

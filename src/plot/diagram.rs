@@ -2,7 +2,7 @@
 //! dot at its `(Ĥ, V̂)`, coloured by its label (translated coiling red, meanders
 //! blue, alternating loops green, double coiling pink, stretched coiling yellow,
 //! double meanders purple, disorder grey, catenary black, W pattern yellow circled in
-//! black, unclassified hollow), failed jobs marked by a cross where they stopped, and
+//! black; side kicks, which the paper does not draw, cyan; unclassified hollow), failed jobs marked by a cross where they stopped, and
 //! the steady-coiling curve `Ω̂_c(Ĥ)` drawn underneath on the same `Ĥ` axis.
 
 use super::figure::{self, Mark, X_AREA, Y_AREA};
@@ -25,6 +25,8 @@ pub fn label_colour(l: Label) -> RGBColor {
         Label::DoubleCoiling => RGBColor(245, 120, 200),
         Label::StretchedCoiling | Label::WPattern => RGBColor(240, 210, 0),
         Label::DoubleMeanders => RGBColor(130, 40, 170),
+        // Not in the paper's diagrams: a colour none of its patterns uses.
+        Label::SideKicks => RGBColor(0, 175, 190),
         Label::Disorder => RGBColor(150, 150, 150),
         Label::Catenary => RGBColor(0, 0, 0),
         // Drawn hollow: a darker grey than disorder's filled dots stays visible.
