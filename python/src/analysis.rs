@@ -189,6 +189,11 @@ pub fn read_patterns(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyDict
     d.set_item("job", jobs.into_pyarray(py))?;
     d.set_item("t_start", col(&|r| r.t_start).into_pyarray(py))?;
     d.set_item("score", col(&|r| nan(r.score)).into_pyarray(py))?;
+    let kinds: Vec<&str> = rows
+        .iter()
+        .map(|r| r.kind.map_or("", stitch::analysis::Kind::name))
+        .collect();
+    d.set_item("kind", PyList::new(py, kinds)?)?;
     Ok(d)
 }
 

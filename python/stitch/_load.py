@@ -60,6 +60,7 @@ def _patterns(path: Path) -> Any:
         import pandas as pd  # type: ignore[import-untyped]
     except ImportError:
         cols["label"] = np.array(cols["label"], dtype=object)
+        cols["kind"] = np.array(cols["kind"], dtype=object)
         return cols
     return pd.DataFrame(cols)
 
@@ -98,7 +99,8 @@ class Sweep:
         config: the sweep file as run.
         patterns: ``patterns.csv``, one row per analysis window of every finished job
             (columns ``h, v, label, omega_x1, omega_y1, omega_c, job, t_start,
-            score``; missing values NaN), as a pandas DataFrame when pandas is
+            score, kind``; missing values NaN, ``kind`` "" for a labelled window),
+            as a pandas DataFrame when pandas is
             installed, else a dict of arrays.
         jobs: the summary's job entries (their ``dir`` relative to :attr:`dir`).
     """

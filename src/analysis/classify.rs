@@ -31,6 +31,8 @@
 //!    least `disorder_comparable` times the largest peak of that axis;
 //! 4. otherwise **unclassified**.
 
+use super::emission::EmissionLines;
+use super::kind::{self, Kind};
 use super::signature::{Axis, Label, Rules, SIGNATURES, Signature};
 use super::spectrum::Peak;
 
@@ -45,6 +47,10 @@ pub struct Classification {
     pub omega0: Option<f64>,
     /// Index into the candidate `Omega^_c` list that gave the label (0 when none).
     pub omega_c_index: usize,
+    /// Peaks of the window taken for emission lines ([`EmissionLines`]).
+    pub emission_lines: usize,
+    /// What an unclassified window is ([`Kind`]; `None` for a labelled window).
+    pub kind: Option<Kind>,
 }
 
 /// Everything the classifier sees of one window.
@@ -62,6 +68,8 @@ pub struct WindowFeatures<'a> {
     pub std_y: f64,
     /// Belt speed `V^` over the window (its mean), for the folding criterion.
     pub belt_speed: f64,
+    /// Emission frequency `omega_e` of the run, if known ([`mod@super::emission`]).
+    pub emission_omega: Option<f64>,
 }
 
 impl WindowFeatures<'_> {
@@ -113,6 +121,7 @@ impl WindowFeatures<'_> {
 ///     std_x: detrended_std(&rec.x),
 ///     std_y: detrended_std(&rec.y),
 ///     belt_speed: 0.1,
+///     emission_omega: None,
 /// };
 /// let c = classify(&window, &[omega_c], &Rules::default());
 /// assert_eq!(c.label, Label::AlternatingLoops);
@@ -130,6 +139,8 @@ pub fn classify(w: &WindowFeatures, omega_c: &[f64], rules: &Rules) -> Classific
         score: None,
         omega0: None,
         omega_c_index: 0,
+        emission_lines: 0,
+        kind: None,
     };
     let at_rest = w.std_y < rules.rest_amplitude
         && w.std_x < rules.rest_amplitude.max(rules.planar_rest_amplitude);
@@ -145,18 +156,31 @@ pub fn classify(w: &WindowFeatures, omega_c: &[f64], rules: &Rules) -> Classific
     } else {
         omega_c.iter().map(|&w| Some(w)).collect()
     };
+    let lines = EmissionLines::find(w, rules);
+    let none = Classification {
+        emission_lines: lines.count(),
+        ..none
+    };
     let mut best: Option<Classification> = None;
+    let mut only_with_lines = false;
     for (ci, &oc) in cands.iter().enumerate() {
         for sig in SIGNATURES {
-            if let Some((score, omega0)) = match_signature(sig, w, oc, rules)
-                && best.is_none_or(|b| score < b.score.unwrap_or(f64::INFINITY))
-            {
-                best = Some(Classification {
-                    label: sig.label,
-                    score: Some(score),
-                    omega0: Some(omega0),
-                    omega_c_index: ci,
-                });
+            match match_with(sig, w, oc, rules, &lines, Lines::NotModes) {
+                Some((score, omega0)) => {
+                    if best.is_none_or(|b| score < b.score.unwrap_or(f64::INFINITY)) {
+                        best = Some(Classification {
+                            label: sig.label,
+                            score: Some(score),
+                            omega0: Some(omega0),
+                            omega_c_index: ci,
+                            ..none
+                        });
+                    }
+                }
+                None => {
+                    only_with_lines |= none.emission_lines > 0
+                        && match_with(sig, w, oc, rules, &lines, Lines::Modes).is_some();
+                }
             }
         }
     }
@@ -175,15 +199,48 @@ pub fn classify(w: &WindowFeatures, omega_c: &[f64], rules: &Rules) -> Classific
             ..none
         };
     }
-    none
+    Classification {
+        kind: Some(if only_with_lines {
+            Kind::EmissionLine
+        } else {
+            kind::kind_of(w, rules)
+        }),
+        ..none
+    }
 }
 
-/// Try one signature; `Some((score, omega_0))` when it matches.
+/// Try one signature; `Some((score, omega_0))` when it matches. The window's emission
+/// lines ([`EmissionLines`]) are explained by the emission and are not modes.
 pub fn match_signature(
     sig: &Signature,
     w: &WindowFeatures,
     omega_c: Option<f64>,
     rules: &Rules,
+) -> Option<(f64, f64)> {
+    let lines = EmissionLines::find(w, rules);
+    match_with(sig, w, omega_c, rules, &lines, Lines::NotModes)
+}
+
+/// What the emission lines of a window may do in [`match_with`]: both policies explain
+/// them (they reject no signature as unexplained peaks); `NotModes` also keeps a
+/// sideband from being taken for any mode but the anchor when it lies nearer to its
+/// sideband prediction than to the mode's frequency, `Modes` does not (to tell
+/// when only an emission line would have made the pattern). A ripple may be a mode:
+/// a planar fold can lock to the emission frequency, and is then far larger than
+/// the ripple of a dragged thread.
+#[derive(Clone, Copy, PartialEq)]
+enum Lines {
+    NotModes,
+    Modes,
+}
+
+fn match_with(
+    sig: &Signature,
+    w: &WindowFeatures,
+    omega_c: Option<f64>,
+    rules: &Rules,
+    lines: &EmissionLines,
+    policy: Lines,
 ) -> Option<(f64, f64)> {
     let a_max = w.a_max();
     if a_max.is_nan() || a_max <= 0.0 {
@@ -208,13 +265,24 @@ pub fn match_signature(
     let near = |p: &Peak, ratio: f64| (p.omega - ratio * omega0).abs() <= tol(ratio);
     let mut score = 0.0;
     let mut matched: Vec<Option<Peak>> = Vec::with_capacity(sig.modes.len());
-    for spec in sig.modes {
+    for (k, spec) in sig.modes.iter().enumerate() {
         let found = w
             .axis(spec.axis)
             .iter()
-            .filter(|p| near(p, spec.ratio))
-            .max_by(|p, q| p.amplitude.total_cmp(&q.amplitude))
-            .copied();
+            .enumerate()
+            .filter(|(i, p)| {
+                // A sideband serves as a mode only when nearer to the mode's
+                // frequency than to its sideband prediction.
+                let off = (p.omega - spec.ratio * omega0).abs();
+                near(p, spec.ratio)
+                    && !(policy == Lines::NotModes
+                        && k != sig.anchor
+                        && lines
+                            .sideband_offset(spec.axis, *i)
+                            .is_some_and(|d| d < off))
+            })
+            .max_by(|p, q| p.1.amplitude.total_cmp(&q.1.amplitude))
+            .map(|(_, p)| *p);
         let rel = found.map_or(0.0, |p| p.amplitude / a_max);
         if rel < spec.min || rel > spec.max {
             return None;
@@ -223,8 +291,8 @@ pub fn match_signature(
         matched.push(found);
     }
     for axis in [Axis::X, Axis::Y] {
-        for p in w.axis(axis) {
-            if p.amplitude / a_max < rules.extra_max {
+        for (i, p) in w.axis(axis).iter().enumerate() {
+            if p.amplitude / a_max < rules.extra_max || lines.is_line(axis, i) {
                 continue;
             }
             let explained = sig.modes.iter().any(|s| s.axis == axis && near(p, s.ratio));
@@ -306,6 +374,7 @@ mod tests {
             std_x: 1.0,
             std_y: 1.0,
             belt_speed: 0.1,
+            emission_omega: None,
         }
     }
 
@@ -383,6 +452,51 @@ mod tests {
         assert_eq!(dragged(2e-3, 1e-8, &ripple, &[]), Label::Catenary);
         assert_eq!(dragged(1e-8, 2e-3, &[], &ripple), Label::Unclassified);
         assert_eq!(dragged(5e-2, 1e-8, &ripple, &[]), Label::SideKicks);
+    }
+
+    #[test]
+    fn an_emission_sideband_is_no_pattern_mode() {
+        let r = Rules::default();
+        // A coil at 2.2 with its lower sideband 2.2 - omega_e at 1.05 (within 5 % of
+        // Omega/2, a fifth of the coil: the paper preset's line AB at Pi1 = 670).
+        let x = [pk(2.2, 1.0, FRAC_PI_2), pk(1.05, 0.2, 0.0)];
+        let y = [pk(2.2, 1.0, 0.0), pk(1.05, 0.2, 0.0)];
+        let with = |we: Option<f64>| {
+            let f = WindowFeatures {
+                emission_omega: we,
+                ..feats(&x, &y)
+            };
+            classify(&f, &[2.2], &r)
+        };
+        assert_eq!(with(None).label, Label::DoubleCoiling);
+        let c = with(Some(1.15));
+        assert_eq!((c.label, c.emission_lines), (Label::TranslatedCoiling, 2));
+        // An emission frequency that puts no sideband there changes nothing.
+        assert_eq!(with(Some(1.3)).label, Label::DoubleCoiling);
+        // Double meanders whose Omega/2 is nearer its sideband prediction than
+        // Omega/2 (0.005 against 0.025): nothing else fits, and the kind says why.
+        let (xm, ym) = ([pk(0.475, 0.6, 0.0)], [pk(1.0, 1.0, 0.0)]);
+        let f = WindowFeatures {
+            emission_omega: Some(0.52),
+            ..feats(&xm, &ym)
+        };
+        assert_eq!(
+            classify(&feats(&xm, &ym), &[1.0], &r).label,
+            Label::DoubleMeanders
+        );
+        let c = classify(&f, &[1.0], &r);
+        assert_eq!(
+            (c.label, c.kind),
+            (Label::Unclassified, Some(Kind::EmissionLine))
+        );
+        // Nearer Omega/2 than the sideband (a pattern mode that a sideband happens to
+        // fall near, as alternating loops' Omega/3 when omega_e ~ 4/3 Omega): kept.
+        let xk = [pk(0.505, 0.6, 0.0)];
+        let f = WindowFeatures {
+            emission_omega: Some(0.45),
+            ..feats(&xk, &ym)
+        };
+        assert_eq!(classify(&f, &[1.0], &r).label, Label::DoubleMeanders);
     }
 
     #[test]

@@ -11,6 +11,8 @@
 //! * [`kinematic`] — the paper's kinematic model and its presets;
 //! * [`signature`] — the table of spectral signatures (data);
 //! * [`mod@classify`] — matching a window against the signatures;
+//! * [`emission`] — the peaks the periodic emission at the nozzle explains;
+//! * [`kind`] — what an unclassified window is;
 //! * [`coiling`] — `Omega^_c` as a constant or a `coiling.csv` curve;
 //! * [`report`] — the sliding-window analysis, `analysis.json`, `spectra.csv`;
 //! * [`portrait`] — the frequency portrait along a ramp of `H^` or `V^`.
@@ -18,6 +20,8 @@
 pub mod classify;
 pub mod coil;
 pub mod coiling;
+pub mod emission;
+pub mod kind;
 pub mod kinematic;
 pub mod portrait;
 pub mod record;
@@ -28,6 +32,7 @@ pub mod trace;
 
 pub use classify::{Classification, WindowFeatures, classify};
 pub use coiling::{CoilingCurve, OmegaC};
+pub use kind::Kind;
 pub use kinematic::{ModeSet, PRESETS, Preset, preset};
 pub use record::ContactRecord;
 pub use report::{Analysis, AnalysisParams, analyze};

@@ -16,6 +16,7 @@
 
 use super::classify::{WindowFeatures, classify};
 use super::coiling::OmegaC;
+use super::kind::{Kind, mark_transitions};
 use super::record::ContactRecord;
 use super::signature::{Label, Rules};
 use super::spectrum::{Peak, SpectrumAnalyzer, relative_phases};
@@ -45,6 +46,10 @@ pub struct AnalysisParams {
     pub phase_reference_min: f64,
     /// Classifier thresholds.
     pub rules: Rules,
+    /// Emission frequency `omega_e` of the run that made the record, if known
+    /// (default none): peaks at `omega_e` and at `|Omega -+ omega_e|` are then taken
+    /// for emission lines, not pattern modes ([`mod@super::emission`]).
+    pub emission_omega: Option<f64>,
 }
 
 impl Default for AnalysisParams {
@@ -57,6 +62,7 @@ impl Default for AnalysisParams {
             noise_floor_factor: 8.0,
             phase_reference_min: 0.1,
             rules: Rules::default(),
+            emission_omega: None,
         }
     }
 }
@@ -84,6 +90,14 @@ impl AnalysisParams {
         }
         if self.rules.rest_amplitude.is_nan() || self.rules.rest_amplitude < 0.0 {
             return Err(StitchError::invalid("rest_amplitude", "must be >= 0"));
+        }
+        if let Some(w) = self.emission_omega
+            && !(w.is_finite() && w > 0.0)
+        {
+            return Err(StitchError::invalid(
+                "emission_omega",
+                format!("{w} must be positive"),
+            ));
         }
         let pr = self.rules.planar_rest_amplitude;
         if pr.is_nan() || pr < 0.0 {
@@ -136,6 +150,10 @@ pub struct WindowResult {
     pub omega_c: Option<f64>,
     /// Pattern label.
     pub label: Label,
+    /// What an unclassified window is (null for a labelled one; [`Kind`]).
+    pub kind: Option<Kind>,
+    /// Peaks taken for emission lines (0 when `omega_e` is unknown).
+    pub emission_lines: usize,
     /// Score of the matching signature (smaller is closer to the table).
     pub score: Option<f64>,
     /// Locked frequency `omega_0` of the matching signature.
@@ -241,6 +259,8 @@ pub struct Analysis {
     pub label_fraction: f64,
     /// Number of windows per label.
     pub label_counts: BTreeMap<String, usize>,
+    /// Number of unclassified windows per kind.
+    pub kind_counts: BTreeMap<String, usize>,
     /// Per-window results.
     pub windows: Vec<WindowResult>,
 }
@@ -377,6 +397,7 @@ pub fn analyze(
             std_x: detrended_std(&rec.x[r.clone()]),
             std_y: detrended_std(&rec.y[r.clone()]),
             belt_speed: mean(&rec.v[r.clone()]),
+            emission_omega: params.emission_omega,
         };
         let cands = omega_c.candidates(h);
         let c = classify(&feats, &cands, &params.rules);
@@ -405,6 +426,8 @@ pub fn analyze(
             v: round_param(mean(&rec.v[r.clone()])),
             omega_c: oc,
             label: c.label,
+            kind: c.kind,
+            emission_lines: c.emission_lines,
             score: c.score,
             omega0: c.omega0,
             std_x: feats.std_x,
@@ -420,6 +443,16 @@ pub fn analyze(
         spectra.d_omega = d_omega;
         spectra.windows.push((sx.amplitudes, sy.amplitudes));
         start += params.hop;
+    }
+    let labels: Vec<Label> = windows.iter().map(|w| w.label).collect();
+    let mut kinds: Vec<Option<Kind>> = windows.iter().map(|w| w.kind).collect();
+    mark_transitions(&labels, &mut kinds, (params.window - 1) / params.hop);
+    let mut kind_counts: BTreeMap<String, usize> = BTreeMap::new();
+    for (w, k) in windows.iter_mut().zip(kinds) {
+        w.kind = k;
+        if let Some(k) = k {
+            *kind_counts.entry(k.name().to_string()).or_default() += 1;
+        }
     }
     let mut counts: BTreeMap<Label, usize> = BTreeMap::new();
     for w in &windows {
@@ -449,6 +482,7 @@ pub fn analyze(
             .iter()
             .map(|(l, c)| (l.name().to_string(), *c))
             .collect(),
+        kind_counts,
         windows,
     };
     Ok((analysis, spectra))
@@ -477,6 +511,11 @@ pub fn analyze_dir(
     coiling: Option<&Path>,
 ) -> Result<DirAnalysis> {
     params.validate()?;
+    let mut params = *params;
+    if params.emission_omega.is_none() {
+        params.emission_omega = run_emission_omega(dir);
+    }
+    let params = &params;
     let (oc, info) = omega_c_source(omega_c, coiling)?;
     let csv = dir.join("contact.csv");
     let record = ContactRecord::read_csv(&csv)?;
@@ -489,6 +528,18 @@ pub fn analyze_dir(
         spectra,
         omega_c: oc,
     })
+}
+
+/// The emission frequency of the run that wrote `dir/summary.json` (`stitch run`,
+/// `line-ab`, `coil`, a gallery phase): `2 pi * stats.emissions / (stats.steps *
+/// config.numerics.h)`, or `None` when there is no such summary.
+pub fn run_emission_omega(dir: &Path) -> Option<f64> {
+    let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let stats = v.get("stats")?;
+    let steps = stats.get("steps")?.as_f64()?;
+    let h = v.get("config")?.get("numerics")?.get("h")?.as_f64()?;
+    super::emission::emission_omega(stats.get("emissions")?.as_u64()?, steps * h)
 }
 
 /// Write `spectra.csv`: one row per window and bin, columns

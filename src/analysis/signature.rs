@@ -342,6 +342,14 @@ pub struct Rules {
     /// 1e-7–1e-4, its 3D states above 1e-2: docs/validation.md, Planar folding).
     #[serde(default = "default_planar_transverse")]
     pub planar_transverse: f64,
+    /// Emission lines (`analysis::emission`) lie within this many bins of
+    /// `omega_e` or of a sideband `|Omega -+ omega_e|` (default 1).
+    #[serde(default = "default_emission_tol_bins")]
+    pub emission_tol_bins: f64,
+}
+
+fn default_emission_tol_bins() -> f64 {
+    1.0
 }
 
 fn default_planar_transverse() -> f64 {
@@ -360,6 +368,7 @@ impl Default for Rules {
             rest_amplitude: 1e-3,
             planar_rest_amplitude: 5e-3,
             planar_transverse: default_planar_transverse(),
+            emission_tol_bins: default_emission_tol_bins(),
         }
     }
 }

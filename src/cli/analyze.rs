@@ -40,6 +40,11 @@ pub struct AnalyzeArgs {
     /// ripple along the belt).
     #[arg(long, default_value_t = Rules::default().planar_rest_amplitude)]
     pub planar_rest_amplitude: f64,
+    /// Emission frequency omega_e of the run (default: from `DIR/summary.json`,
+    /// 2 pi emissions / duration, when there is one): peaks at omega_e and
+    /// |Omega -+ omega_e| are emission lines, not pattern modes.
+    #[arg(long)]
+    pub emission_omega: Option<f64>,
     /// Skip the PNG plots.
     #[arg(long)]
     pub no_plots: bool,
@@ -59,6 +64,7 @@ impl AnalyzeArgs {
             max_peaks: p.max_peaks,
             rest_amplitude: p.rules.rest_amplitude,
             planar_rest_amplitude: p.rules.planar_rest_amplitude,
+            emission_omega: None,
             no_plots: false,
         }
     }
@@ -76,6 +82,7 @@ pub fn run(a: AnalyzeArgs) -> anyhow::Result<()> {
             planar_rest_amplitude: a.planar_rest_amplitude,
             ..Rules::default()
         },
+        emission_omega: a.emission_omega,
         ..AnalysisParams::default()
     };
     let dir = analyze_dir(&a.dir, &params, a.omega_c, a.coiling.as_deref())?;
@@ -107,5 +114,11 @@ pub fn run(a: AnalyzeArgs) -> anyhow::Result<()> {
         analysis.windows.len(),
         format_counts(&analysis.label_counts, ": ")
     );
+    if !analysis.kind_counts.is_empty() {
+        println!(
+            "  unclassified windows by kind: {}",
+            format_counts(&analysis.kind_counts, ": ")
+        );
+    }
     Ok(())
 }

@@ -74,6 +74,20 @@ pub fn run(a: &PhaseDiagramArgs) -> anyhow::Result<()> {
         s.jobs.len(),
         a.dir.join("phase_diagram.png").display()
     );
+    let unclassified = out.label_counts.get("unclassified").copied().unwrap_or(0);
+    println!(
+        "  unclassified: {unclassified} of {} windows ({:.1}%){}",
+        r.rows.len(),
+        100.0 * unclassified as f64 / r.rows.len().max(1) as f64,
+        if out.kind_counts.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ", by kind: {}",
+                stitch::analysis::report::format_counts(&out.kind_counts, " ")
+            )
+        }
+    );
     for ex in &out.examples {
         println!(
             "  {:<20} e.g. H^ = {:.3}, V^ = {:.4} (job {}, {} windows in its longest region)",

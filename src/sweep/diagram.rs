@@ -197,6 +197,7 @@ mod tests {
             job,
             t_start: h * 100.0,
             score: None,
+            kind: None,
         }
     }
 

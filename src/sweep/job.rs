@@ -302,7 +302,8 @@ fn classify_record(
     observer: Option<&dyn super::SweepObserver>,
     mut result: JobResult,
 ) -> Result<(JobResult, Vec<PatternRow>)> {
-    let params = cfg.analysis.params();
+    let mut params = cfg.analysis.params();
+    params.emission_omega = ramp_emission_omega(dir);
     let rows = if rec.len() >= params.window {
         let (an, _) = analyze(
             rec,
@@ -321,6 +322,23 @@ fn classify_record(
     };
     result.windows = rows.len();
     finish(dir, result, rows)
+}
+
+/// The emission frequency over the ramp of the job in `dir`: the nozzle's emission
+/// count and the time at the ramp's last checkpoint less those at the settling
+/// phase's end (`omega_e = 2 pi dE / dt`, [`crate::analysis::emission`]; right also
+/// for a resumed or failed ramp). `None` when a checkpoint is missing.
+pub fn ramp_emission_omega(dir: &Path) -> Option<f64> {
+    let read = |phase: &str| -> Option<(u64, f64)> {
+        let text = std::fs::read_to_string(dir.join(phase).join("checkpoint.json")).ok()?;
+        let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+        Some((
+            v.get("nozzle")?.get("emissions")?.as_u64()?,
+            v.get("time")?.as_f64()?,
+        ))
+    };
+    let ((e0, t0), (e1, t1)) = (read("settle")?, read("ramp")?);
+    crate::analysis::emission::emission_omega(e1.checked_sub(e0)?, t1 - t0)
 }
 
 /// Classify again the recorded ramp of `job` in `dir` without running a step

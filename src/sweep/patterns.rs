@@ -1,21 +1,26 @@
 //! `patterns.csv`: one row per analysis window of every job of a sweep.
 //!
-//! Columns (stable): `h,v,label,omega_x1,omega_y1,omega_c,job,t_start,score` —
+//! Columns (stable): `h,v,label,omega_x1,omega_y1,omega_c,job,t_start,score,kind` —
 //! the window's mean `H^` and `V^`, its pattern label, the frequencies of the largest
 //! peak of x and of y, the `Omega^_c` the label was matched with, then the job number,
-//! the window's first time and the signature score. Missing values are empty. Floats
+//! the window's first time, the signature score and, for an unclassified window, its
+//! kind (`analysis::Kind`; tables written before the column was added, without it,
+//! are read too). Missing values are empty. Floats
 //! are written in their shortest round-trip form, so merging shards reproduces a
 //! single-process table byte for byte.
 
-use crate::analysis::Label;
 use crate::analysis::report::Analysis;
+use crate::analysis::{Kind, Label};
 use crate::error::{Result, StitchError};
 use crate::io::{fmt_float, line_error, open_reader};
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
 /// The header of `patterns.csv`.
-pub const HEADER: &str = "h,v,label,omega_x1,omega_y1,omega_c,job,t_start,score";
+pub const HEADER: &str = "h,v,label,omega_x1,omega_y1,omega_c,job,t_start,score,kind";
+
+/// The header of tables written before the `kind` column.
+const HEADER_9: &str = "h,v,label,omega_x1,omega_y1,omega_c,job,t_start,score";
 
 /// One analysis window.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,6 +43,8 @@ pub struct PatternRow {
     pub t_start: f64,
     /// Score of the matching signature (smaller is closer; none without a match).
     pub score: Option<f64>,
+    /// What an unclassified window is (none for a labelled one).
+    pub kind: Option<Kind>,
 }
 
 impl PatternRow {
@@ -60,6 +67,7 @@ impl PatternRow {
                 job,
                 t_start: w.t_start,
                 score: w.score,
+                kind: w.kind,
             })
             .collect()
     }
@@ -78,7 +86,7 @@ pub fn write_rows(path: &Path, rows: &[PatternRow]) -> Result<()> {
     for r in rows {
         writeln!(
             w,
-            "{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{}",
             fmt_float(r.h),
             fmt_float(r.v),
             r.label,
@@ -87,7 +95,8 @@ pub fn write_rows(path: &Path, rows: &[PatternRow]) -> Result<()> {
             opt(r.omega_c),
             r.job,
             fmt_float(r.t_start),
-            opt(r.score)
+            opt(r.score),
+            r.kind.map_or("", Kind::name)
         )
         .map_err(io)?;
     }
@@ -103,22 +112,26 @@ pub fn read_rows(path: &Path) -> Result<Vec<PatternRow>> {
         .transpose()?
         .map(|(_, h)| h)
         .unwrap_or_default();
-    if header != HEADER {
+    let fields = if header == HEADER {
+        10
+    } else if header == HEADER_9 {
+        9
+    } else {
         return Err(line_error(
             &name,
             1,
             format!("expected the header `{HEADER}`"),
         ));
-    }
+    };
     let mut rows = Vec::new();
     for item in lines {
         let (n, line) = item?;
         let f: Vec<&str> = line.split(',').collect();
-        if f.len() != 9 {
+        if f.len() != fields {
             return Err(line_error(
                 &name,
                 n,
-                format!("{} fields, expected 9", f.len()),
+                format!("{} fields, expected {fields}", f.len()),
             ));
         }
         let num = |s: &str, col: &str| -> Result<f64> {
@@ -152,6 +165,13 @@ pub fn read_rows(path: &Path) -> Result<Vec<PatternRow>> {
                 .map_err(|_| line_error(&name, n, format!("`{}` is not a job number", f[6])))?,
             t_start: num(f[7], "t_start")?,
             score: onum(f[8], "score")?,
+            kind: match f.get(9).map(|s| s.trim()) {
+                None | Some("") => None,
+                Some(k) => Some(
+                    Kind::from_name(k)
+                        .ok_or_else(|| line_error(&name, n, format!("unknown kind `{k}`")))?,
+                ),
+            },
         });
     }
     Ok(rows)
@@ -174,6 +194,7 @@ mod tests {
                 job: 3,
                 t_start: 12.5,
                 score: None,
+                kind: None,
             };
             2
         ];
@@ -184,8 +205,15 @@ mod tests {
         // Floats always as floats (`0.0`, `2.0`), integers (`job`) as integers.
         assert_eq!(
             text.lines().nth(1),
-            Some("0.30000000000000004,0.0,meanders,0.3333333333333333,,0.99,3,12.5,")
+            Some("0.30000000000000004,0.0,meanders,0.3333333333333333,,0.99,3,12.5,,")
         );
+        // A table without the `kind` column (before it was added) is read too.
+        let old: String = text
+            .lines()
+            .map(|l| format!("{}\n", l.rsplit_once(',').unwrap().0))
+            .collect();
+        std::fs::write(&p, &old).unwrap();
+        assert_eq!(read_rows(&p).unwrap(), rows);
         let text = text.replace("meanders", "zigzag");
         std::fs::write(&p, text).unwrap();
         let e = read_rows(&p).unwrap_err().to_string();

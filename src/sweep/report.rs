@@ -56,6 +56,11 @@ pub struct DiagramSummary {
     pub regions: Vec<Region>,
     /// Agreement with the sweep given to compare with.
     pub agreement: Option<Agreement>,
+    /// Windows per label over the diagram.
+    pub label_counts: std::collections::BTreeMap<String, usize>,
+    /// Unclassified windows per kind (`analysis::Kind`; windows of tables written
+    /// before kinds, under `"unknown"`).
+    pub kind_counts: std::collections::BTreeMap<String, usize>,
     /// Wall time of the sweep (sum over shards for a merge, s).
     pub wall_seconds: f64,
     /// Ramp steps per second of wall time.
@@ -120,6 +125,15 @@ pub fn build(dir: &Path, coiling: Option<&Path>, compare: Option<&Path>) -> Resu
         }
         None => None,
     };
+    let mut label_counts = std::collections::BTreeMap::new();
+    let mut kind_counts = std::collections::BTreeMap::new();
+    for r in &rows {
+        *label_counts.entry(r.label.name().to_string()).or_insert(0) += 1;
+        if r.label == crate::analysis::Label::Unclassified {
+            let k = r.kind.map_or("unknown", crate::analysis::Kind::name);
+            *kind_counts.entry(k.to_string()).or_insert(0) += 1;
+        }
+    }
     let summary = DiagramSummary {
         stitch_version: env!("CARGO_PKG_VERSION"),
         command: "phase-diagram",
@@ -134,6 +148,8 @@ pub fn build(dir: &Path, coiling: Option<&Path>, compare: Option<&Path>) -> Resu
         failures,
         regions,
         agreement,
+        label_counts,
+        kind_counts,
         wall_seconds: s.wall_seconds,
         steps_per_second: s.steps as f64 / s.wall_seconds.max(1e-9),
     };
