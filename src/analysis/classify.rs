@@ -473,6 +473,15 @@ mod tests {
         assert_eq!((c.label, c.emission_lines), (Label::TranslatedCoiling, 2));
         // An emission frequency that puts no sideband there changes nothing.
         assert_eq!(with(Some(1.3)).label, Label::DoubleCoiling);
+        // A coil locked to the emission frequency is a coil, not a ripple (which
+        // would let meanders explain it away).
+        let xc = [pk(1.163, 0.084, 1.67), pk(2.329, 0.0082, -1.81)];
+        let yc = [pk(1.164, 0.085, 0.0), pk(2.329, 0.0081, 2.87)];
+        let f = WindowFeatures {
+            emission_omega: Some(1.183),
+            ..feats(&xc, &yc)
+        };
+        assert_eq!(classify(&f, &[1.15], &r).label, Label::TranslatedCoiling);
         // Double meanders whose Omega/2 is nearer its sideband prediction than
         // Omega/2 (0.005 against 0.025): nothing else fits, and the kind says why.
         let (xm, ym) = ([pk(0.475, 0.6, 0.0)], [pk(1.0, 1.0, 0.0)]);

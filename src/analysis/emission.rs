@@ -13,7 +13,8 @@
 //!   `| omega_p - |omega_q - omega_e| | <= tol` or `| omega_p - (omega_q + omega_e) | <=
 //!   tol`, and `p` is no harmonic `k omega_q'`, `k = 2..4`, of a larger peak `q'`
 //!   (within `tol`, where the two cannot be told apart);
-//! * a peak is a **ripple** when `| omega_p - omega_e | <= tol`;
+//! * a peak is a **ripple** when `| omega_p - omega_e | <= tol` and it is not the
+//!   largest of its axis (that is the pattern itself locked to the emission);
 //!
 //! with `tol = Rules::emission_tol_bins * d_omega` (default one bin; the sidebands of
 //! the recorded runs sit within 0.2 bin of the prediction). How the classifier uses
@@ -59,9 +60,20 @@ impl EmissionLines {
             let sideband = (!harmonic && offset <= tol).then_some(offset);
             (sideband, (p.omega - we).abs() <= tol)
         };
+        // The largest peak of an axis at omega_e is the pattern itself locked to the
+        // emission (a coil, a fold), not a ripple on it.
+        let axis = |ps: &[Peak]| -> Vec<(Option<f64>, bool)> {
+            let top = ps.iter().fold(0.0f64, |m, p| m.max(p.amplitude));
+            ps.iter()
+                .map(|p| {
+                    let (s, r) = flag(p);
+                    (s, r && p.amplitude < top)
+                })
+                .collect()
+        };
         EmissionLines {
-            x: w.x.iter().map(flag).collect(),
-            y: w.y.iter().map(flag).collect(),
+            x: axis(w.x),
+            y: axis(w.y),
         }
     }
 
