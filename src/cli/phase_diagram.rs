@@ -21,9 +21,18 @@ pub struct PhaseDiagramArgs {
     /// fraction of windows labelled alike.
     #[arg(long)]
     pub compare: Option<PathBuf>,
+    /// First classify the recorded jobs again with this version's classifier and the
+    /// configuration recorded in `DIR/sweep.json` (no step is run; the jobs'
+    /// `result.json`, `patterns.csv` and the sweep's tables are rewritten).
+    #[arg(long)]
+    pub reclassify: bool,
 }
 
 pub fn run(a: &PhaseDiagramArgs) -> anyhow::Result<()> {
+    if a.reclassify {
+        let cfg = stitch::sweep::reclassify::recorded_config(&a.dir)?;
+        super::sweep::reclassify(&cfg, &a.dir, None, 0)?;
+    }
     let r = report::build(&a.dir, a.coiling.as_deref(), a.compare.as_deref())?;
     let (s, out) = (&r.sweep, &r.summary);
     let fpts: Vec<(f64, f64)> = out.failures.iter().map(|f| (f.h, f.v)).collect();
@@ -64,6 +73,20 @@ pub fn run(a: &PhaseDiagramArgs) -> anyhow::Result<()> {
         r.rows.len(),
         s.jobs.len(),
         a.dir.join("phase_diagram.png").display()
+    );
+    let unclassified = out.label_counts.get("unclassified").copied().unwrap_or(0);
+    println!(
+        "  unclassified: {unclassified} of {} windows ({:.1}%){}",
+        r.rows.len(),
+        100.0 * unclassified as f64 / r.rows.len().max(1) as f64,
+        if out.kind_counts.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ", by kind: {}",
+                stitch::analysis::report::format_counts(&out.kind_counts, " ")
+            )
+        }
     );
     for ex in &out.examples {
         println!(
