@@ -115,7 +115,12 @@ fn default_landing_accelerations_are_those_of_small_steps() {
     eprintln!(
         "p95 acceleration: h = 0.1 {c95:.4e}, h = 0.025 {f95:.4e}; p99 default {c99:.4e}, max Euler projection {euler_project:.4e}"
     );
-    between("p95 acceleration, h = 0.1 / h = 0.025", c95 / f95, 0.7, 1.15);
+    between(
+        "p95 acceleration, h = 0.1 / h = 0.025",
+        c95 / f95,
+        0.7,
+        1.15,
+    );
     assert!(euler_project > 1.5 * c99, "{euler_project:e} vs {c99:e}");
 }
 
@@ -141,7 +146,9 @@ fn landing_names_and_the_greedy_variant() {
         .build()
         .unwrap();
         advance(&mut sim, 300.0);
-        (0..3000).map(|_| sim.step().unwrap().rollbacks).sum::<u32>()
+        (0..3000)
+            .map(|_| sim.step().unwrap().rollbacks)
+            .sum::<u32>()
     };
     let (unilateral, greedy) = (rollbacks("roll_back"), rollbacks("roll_back_greedy"));
     eprintln!("discarded solves over 3000 steps: roll-back {unilateral}, greedy {greedy}");
