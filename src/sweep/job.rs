@@ -77,6 +77,27 @@ pub struct JobResult {
 }
 
 impl JobResult {
+    /// The result of `job` once its settle phase is done (`sdone`): done, with the
+    /// settle's times and state; the ramp's fields are filled in after it.
+    fn after_settle(job: &Job, sdone: &PhaseDone) -> Self {
+        JobResult {
+            job: *job,
+            status: Status::Done,
+            failure: None,
+            ramp_steps: 0,
+            ramp_wall_seconds: 0.0,
+            settle_wall_seconds: sdone.stats.wall_seconds,
+            ramp_cpu_seconds: 0.0,
+            settle_cpu_seconds: sdone.stats.cpu_seconds,
+            mean_vertices: sdone.stats.mean_vertices,
+            resumed: sdone.resumed,
+            end_h: sdone.end_h,
+            end_v: sdone.end_v,
+            windows: 0,
+            label_counts: BTreeMap::new(),
+        }
+    }
+
     /// Wall-clock time of both phases (this invocation, s).
     pub fn wall_seconds(&self) -> f64 {
         self.ramp_wall_seconds + self.settle_wall_seconds
@@ -239,22 +260,7 @@ pub fn run_job(
         progress,
         &mut budget,
     )?;
-    let mut result = JobResult {
-        job: *job,
-        status: Status::Done,
-        failure: None,
-        ramp_steps: 0,
-        ramp_wall_seconds: 0.0,
-        settle_wall_seconds: sdone.stats.wall_seconds,
-        ramp_cpu_seconds: 0.0,
-        settle_cpu_seconds: sdone.stats.cpu_seconds,
-        mean_vertices: sdone.stats.mean_vertices,
-        resumed: sdone.resumed,
-        end_h: sdone.end_h,
-        end_v: sdone.end_v,
-        windows: 0,
-        label_counts: BTreeMap::new(),
-    };
+    let mut result = JobResult::after_settle(job, &sdone);
     if budget == Some(0) && !dir.join("settle/done.json").exists() {
         result.status = Status::Interrupted;
         return Ok((result, Vec::new()));
@@ -376,22 +382,7 @@ pub fn reclassify_job(
         return Ok(None);
     }
     let sdone: PhaseDone = read_json(&settle_done)?;
-    let mut result = JobResult {
-        job: *job,
-        status: Status::Done,
-        failure: None,
-        ramp_steps: 0,
-        ramp_wall_seconds: 0.0,
-        settle_wall_seconds: sdone.stats.wall_seconds,
-        ramp_cpu_seconds: 0.0,
-        settle_cpu_seconds: sdone.stats.cpu_seconds,
-        mean_vertices: sdone.stats.mean_vertices,
-        resumed: sdone.resumed,
-        end_h: sdone.end_h,
-        end_v: sdone.end_v,
-        windows: 0,
-        label_counts: BTreeMap::new(),
-    };
+    let mut result = JobResult::after_settle(job, &sdone);
     if let Some(f) = &sdone.stats.failure {
         result.status = Status::Failed;
         result.failure = Some(format!("settling: {f}"));
