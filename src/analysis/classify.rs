@@ -177,10 +177,12 @@ pub fn classify(w: &WindowFeatures, omega_c: &[f64], rules: &Rules) -> Classific
                         });
                     }
                 }
-                None => {
-                    only_with_lines |= none.emission_lines > 0
-                        && match_with(sig, w, oc, rules, &lines, Lines::Modes).is_some();
+                // Whether the emission lines alone kept a signature from matching (the
+                // kind of an unclassified window); asked once it is known to be so.
+                None if !only_with_lines && none.emission_lines > 0 => {
+                    only_with_lines = match_with(sig, w, oc, rules, &lines, Lines::Modes).is_some();
                 }
+                None => {}
             }
         }
     }
