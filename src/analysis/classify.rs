@@ -165,24 +165,20 @@ pub fn classify(w: &WindowFeatures, omega_c: &[f64], rules: &Rules) -> Classific
     let mut only_with_lines = false;
     for (ci, &oc) in cands.iter().enumerate() {
         for sig in SIGNATURES {
-            match match_with(sig, w, oc, rules, &lines, Lines::NotModes) {
-                Some((score, omega0)) => {
-                    if best.is_none_or(|b| score < b.score.unwrap_or(f64::INFINITY)) {
-                        best = Some(Classification {
-                            label: sig.label,
-                            score: Some(score),
-                            omega0: Some(omega0),
-                            omega_c_index: ci,
-                            ..none
-                        });
-                    }
+            if let Some((score, omega0)) = match_with(sig, w, oc, rules, &lines, Lines::NotModes) {
+                if best.is_none_or(|b| score < b.score.unwrap_or(f64::INFINITY)) {
+                    best = Some(Classification {
+                        label: sig.label,
+                        score: Some(score),
+                        omega0: Some(omega0),
+                        omega_c_index: ci,
+                        ..none
+                    });
                 }
+            } else if !only_with_lines && none.emission_lines > 0 {
                 // Whether the emission lines alone kept a signature from matching (the
-                // kind of an unclassified window); asked once it is known to be so.
-                None if !only_with_lines && none.emission_lines > 0 => {
-                    only_with_lines = match_with(sig, w, oc, rules, &lines, Lines::Modes).is_some();
-                }
-                None => {}
+                // kind of an unclassified window); asked until one signature says so.
+                only_with_lines = match_with(sig, w, oc, rules, &lines, Lines::Modes).is_some();
             }
         }
     }
