@@ -186,7 +186,7 @@ pub struct Numerics {
     pub max_halvings: u32,
     /// Sub-steps per step: as many equal sub-steps as keep the belt's landing rate
     /// (a running mean of the captures) at most this many vertices per sub-step
-    /// (default 2; 0: the step is not divided, but for roll-back halvings).
+    /// (default 3; 0: the step is not divided, but for roll-back halvings).
     pub landings_per_substep: f64,
     /// Most sub-steps per step from the landing rate (default 16).
     pub max_substeps: u32,
@@ -253,7 +253,7 @@ impl Default for Numerics {
             capture: Capture::Exact,
             max_captures: 3,
             max_halvings: 5,
-            landings_per_substep: 2.0,
+            landings_per_substep: 3.0,
             max_substeps: 16,
             l_far: 0.0,
             l_near: 0.005,
