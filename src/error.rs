@@ -10,9 +10,9 @@
 //! * [`StitchError`] — any of them, what the library's entry points return.
 //!
 //! Each level's message says only its own part; [`chain`] joins a whole chain on one
-//! line (`step failed at t = 37.5: Cholesky factorisation failed at u_14.z (edges
-//! 13, 14: l = 3.0e-7, 1.1e0; a/l = 6.1e4, 1.3e-5): non-positive pivot -3.1e-5 at row
-//! 58`), as the command line prints it.
+//! line (`step failed at t = 37.5: factorisation of the step matrix failed at u_14.z
+//! (edges 13, 14: l = 3.0e-7, 1.1e0; a/l = 6.1e4, 1.3e-5): non-positive pivot
+//! -3.1e-5 at row 58`), as the command line prints it.
 //!
 //! The definitions live here, at the bottom of the layers (only [`LinalgError`] is
 //! the linear algebra's own), so that every layer can name them; the layers re-export
@@ -24,8 +24,8 @@ use thiserror::Error;
 /// The solve of one linearised step failed.
 #[derive(Debug, Error)]
 pub enum SolveError {
-    /// The banded Cholesky factorisation met a non-positive pivot.
-    #[error("Cholesky factorisation failed at {unknown} ({near})")]
+    /// The banded `L D L^T` factorisation met a non-positive pivot.
+    #[error("factorisation of the step matrix failed at {unknown} ({near})")]
     Factor {
         /// The unknown of the failing row (e.g. `u_14.z`, `w^3`).
         unknown: String,
@@ -249,7 +249,7 @@ mod tests {
         });
         assert_eq!(
             chain(&e),
-            "step failed at t = 37.5: Cholesky factorisation failed at u_14.z (edges 13, \
+            "step failed at t = 37.5: factorisation of the step matrix failed at u_14.z (edges 13, \
              14: l = 3.0e-7, 1.1e0; a/l = 6.1e4, 1.3e-5): non-positive pivot -3.1e-5 at row 58"
         );
         // The pivot's row survives the nesting.

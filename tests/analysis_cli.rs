@@ -244,6 +244,39 @@ fn bad_inputs_exit_with_code_2_and_clear_messages() {
         2
     );
     assert_eq!(run(&["analyze", ds, "--omega-c", "-1"]), 2);
+    // A bad emission frequency on a record that analyses: one line naming the option.
+    let ok = tmp("bad_emission");
+    assert_eq!(
+        run(&[
+            "kinematic",
+            "--pattern",
+            "meanders",
+            "--out",
+            ok.to_str().unwrap()
+        ]),
+        0
+    );
+    for w in ["-1", "0", "NaN", "inf"] {
+        let arg = format!("--emission-omega={w}");
+        let (code, err) = common::mutate::stitch(&ok, &["analyze", ".", "--omega-c", "1", &arg]);
+        assert_eq!(code, Some(2), "{w}: {err}");
+        assert!(
+            err.trim().lines().count() == 1 && err.contains("emission_omega") && err.contains(w),
+            "{w}: {err}"
+        );
+    }
+    assert_eq!(
+        run(&[
+            "analyze",
+            ok.to_str().unwrap(),
+            "--omega-c",
+            "1",
+            "--emission-omega",
+            "1.2",
+            "--no-plots"
+        ]),
+        0
+    );
     assert_eq!(run(&["analyze", ds, "--hop", "0"]), 2);
     assert_eq!(run(&["kinematic", "--pattern", "spiral", "--out", ds]), 2);
     assert_eq!(

@@ -245,7 +245,8 @@ impl SymBanded {
         b[p] = value;
     }
 
-    /// In-place Cholesky factorisation `A = L L^T`.
+    /// In-place factorisation `A = L D L^T` (stored as `U = L D` and `1/D`,
+    /// [`crate::linalg::kernels`]).
     ///
     /// Returns [`LinalgError::NonPositivePivot`] with the row index if the matrix is
     /// not (numerically) positive definite.
@@ -269,7 +270,7 @@ impl SymBanded {
     /// a.mul_vec(&vec![1.0; n], &mut b); // b = A 1 = (1, 0, 0, 0, 0, 1)
     /// assert_eq!(b, [1.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
     ///
-    /// a.factor()?; // A = L L^T in place
+    /// a.factor()?; // A = L D L^T in place
     /// a.solve_in_place(&mut b); // b becomes x
     /// for x in &b {
     ///     assert!((x - 1.0).abs() < 1e-14);

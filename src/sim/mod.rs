@@ -735,7 +735,7 @@ mod tests {
         let line = chain(&e);
         assert!(
             line.starts_with(&format!(
-                "step failed at t = {}: Cholesky factorisation failed at w^1 (edge 1: l = ",
+                "step failed at t = {}: factorisation of the step matrix failed at w^1 (edge 1: l = ",
                 // Messages print times to 10 significant digits.
                 format!("{t:.9e}").parse::<f64>().unwrap()
             )) && line.ends_with(&format!("at row {row}")),
