@@ -66,15 +66,17 @@ pub fn density(
 /// `J^T K J` of [`add_vertex_block`].
 pub fn assemble(mu: f64, ct: f64, eps: f64, th: &Thread, g: &Geometry, band: &mut SymBanded) {
     for i in 1..th.n_vertices().saturating_sub(1) {
-        add_vertex(mu, ct, eps, th, g, i, band);
+        add_vertex::<false>(mu, ct, eps, th, g, i, band);
     }
 }
 
 /// Add the block of interior vertex `i` (and its spin regulariser) into `band`:
 /// `cb = 3 mu Ibar_i / lbar_i`, `ctw = 2 mu c_t Ibar_i / lbar_i` in
-/// [`add_vertex_block`], `eps 2 mu Ibar_i / lbar_i` on `(w^i - w^{i-1})^2`.
+/// [`add_vertex_block`], `eps 2 mu Ibar_i / lbar_i` on `(w^i - w^{i-1})^2`. With
+/// `AVX`, the block is added by the AVX build of the kernel (the same bits): only
+/// for the AVX build of the viscous pass, where the CPU has AVX.
 #[inline(always)]
-pub fn add_vertex(
+pub fn add_vertex<const AVX: bool>(
     mu: f64,
     ct: f64,
     eps: f64,
@@ -87,16 +89,18 @@ pub fn add_vertex(
     let ib = g.ibar(i);
     let cb = 3.0 * mu * ib / g.vor[i];
     let ctw = 2.0 * mu * ct * ib / g.vor[i];
-    add_vertex_block(
-        g.tan[i - 1],
-        g.tan[i],
-        g.len[i - 1],
-        g.len[i],
-        g.vtan[i],
-        cb,
-        ctw,
-        band.block_rows_mut(d.stencil(i)),
-    );
+    let (ta, tb, la, lb, tau) = (g.tan[i - 1], g.tan[i], g.len[i - 1], g.len[i], g.vtan[i]);
+    let reg = band.block_rows_mut(d.stencil(i));
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        // SAFETY: `AVX` is set only by the AVX build of the viscous pass, which runs
+        // where the CPU has AVX.
+        unsafe { super::viscous_avx::add_vertex_block(ta, tb, la, lb, tau, cb, ctw, reg) };
+    } else {
+        add_vertex_block(ta, tb, la, lb, tau, cb, ctw, reg);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    add_vertex_block(ta, tb, la, lb, tau, cb, ctw, reg);
     if eps != 0.0 {
         let c = eps * 2.0 * mu * ib / g.vor[i];
         let (wa, wb) = (d.w(i - 1), d.w(i));

@@ -12,6 +12,8 @@ pub mod gravity;
 pub mod rates;
 pub mod stretch;
 pub mod surface_tension;
+#[cfg(target_arch = "x86_64")]
+mod viscous_avx;
 
 use crate::linalg::SymBanded;
 use crate::math::Vec3;
@@ -141,7 +143,7 @@ impl Model {
             return;
         }
         crate::linalg::simd::dispatch!(
-            write_viscous_blocks(self, th, g, band, rows(0), n),
+            write_viscous_blocks_portable(self, th, g, band, rows(0), n),
             write_viscous_blocks_avx
         );
     }
@@ -243,10 +245,11 @@ impl Model {
 }
 
 /// The pass over the edges of [`Model::write_viscous`]; `rows0` the rows of
-/// vertex 0. Inlined into a portable and an AVX build (the same arithmetic, so the
-/// same bits: see [`crate::linalg::simd`]).
+/// vertex 0. Inlined into a portable and an AVX build (`AVX`: with the AVX
+/// kernels of the element blocks; the same arithmetic, so the same bits: see
+/// [`crate::linalg::simd`]).
 #[inline(always)]
-fn write_viscous_blocks(
+fn write_viscous_blocks<const AVX: bool>(
     model: &Model,
     th: &Thread,
     g: &Geometry,
@@ -260,15 +263,35 @@ fn write_viscous_blocks(
     let (mu, ct, eps) = (model.mu, model.twist_factor, model.spin_penalty);
     band.zero_rows(rows0);
     for j in 0..ne {
-        band.zero_rows(rows(j + 1));
-        stretch::add_edge(mu, th, g, j, band);
+        let next = rows(j + 1);
+        if next.len() == B {
+            // Four whole band rows: zeroed by a fixed-size store (inline vector
+            // stores), not a call to `memset`.
+            *band.block_rows_mut::<{ B * (crate::linalg::banded::FAST_BANDWIDTH + 1) }>(
+                next.start,
+            ) = [0.0; B * (crate::linalg::banded::FAST_BANDWIDTH + 1)];
+        } else {
+            band.zero_rows(next);
+        }
+        stretch::add_edge::<AVX>(mu, th, g, j, band);
         if j >= 2 {
-            bend_twist::add_vertex(mu, ct, eps, th, g, j - 1, band);
+            bend_twist::add_vertex::<AVX>(mu, ct, eps, th, g, j - 1, band);
         }
     }
     if nv >= 3 {
-        bend_twist::add_vertex(mu, ct, eps, th, g, nv - 2, band);
+        bend_twist::add_vertex::<AVX>(mu, ct, eps, th, g, nv - 2, band);
     }
+}
+
+fn write_viscous_blocks_portable(
+    model: &Model,
+    th: &Thread,
+    g: &Geometry,
+    band: &mut SymBanded,
+    rows0: std::ops::Range<usize>,
+    n: usize,
+) {
+    write_viscous_blocks::<false>(model, th, g, band, rows0, n)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -281,7 +304,7 @@ fn write_viscous_blocks_avx(
     rows0: std::ops::Range<usize>,
     n: usize,
 ) {
-    write_viscous_blocks(model, th, g, band, rows0, n)
+    write_viscous_blocks::<true>(model, th, g, band, rows0, n)
 }
 
 #[cfg(test)]

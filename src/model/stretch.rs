@@ -32,20 +32,36 @@ pub fn density(mu: f64, th: &Thread, g: &Geometry, q: &[f64], out: &mut Vec<f64>
 /// Add the stretching matrix into `band`.
 pub fn assemble(mu: f64, th: &Thread, g: &Geometry, band: &mut SymBanded) {
     for j in 0..th.n_edges() {
-        add_edge(mu, th, g, j, band);
+        add_edge::<false>(mu, th, g, j, band);
     }
 }
 
 /// Add the block `3 mu V^j a_j a_j^T` of edge `j` into `band`, straight into the
 /// band rows of its stencil ([`SymBanded::block_rows_mut`]). `a_j` is zero on the
 /// spin `w^j` (slot 3 of the stencil), whose row and column are skipped; each other
-/// entry is `(c a_r) a_s`, `c = 3 mu V^j`.
+/// entry is `(c a_r) a_s`, `c = 3 mu V^j`. With `AVX`, added by the AVX build of
+/// the kernel (the same bits): only for the AVX build of the viscous pass, where the
+/// CPU has AVX.
 #[inline(always)]
-pub fn add_edge(mu: f64, th: &Thread, g: &Geometry, j: usize, band: &mut SymBanded) {
+pub fn add_edge<const AVX: bool>(
+    mu: f64,
+    th: &Thread,
+    g: &Geometry,
+    j: usize,
+    band: &mut SymBanded,
+) {
     const M: usize = DofMap::EDGE_STENCIL;
     let d = th.dofs();
     let t = g.tan[j];
     let il = 1.0 / g.len[j];
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        let c = 3.0 * mu * th.vol[j];
+        // SAFETY: `AVX` is set only by the AVX build of the viscous pass, which runs
+        // where the CPU has AVX.
+        unsafe { super::viscous_avx::add_edge_block(t, il, c, band.block_rows_mut(d.u(j, 0))) };
+        return;
+    }
     let mut a = [0.0; M];
     for k in 0..3 {
         a[DofMap::local_u(0, k)] = -t.0[k] * il;
