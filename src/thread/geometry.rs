@@ -25,6 +25,9 @@ pub struct Geometry {
     pub vor: Vec<f64>,
     /// Vertex tangent (interior vertices; ends copy their edge).
     pub vtan: Vec<Vec3>,
+    /// Scratch: per edge `1 / l^j`, per vertex the squared norm of `t^{i-1} + t^i`
+    /// then its inverse norm (see [`update_at`](Self::update_at)).
+    scratch: Vec<f64>,
 }
 
 impl Geometry {
@@ -45,35 +48,8 @@ impl Geometry {
     /// extrapolated to the end of the step).
     pub fn update_at(&mut self, th: &Thread, pos: &[Vec3]) {
         let n = th.n_vertices();
-        let ne = th.n_edges();
         assert_eq!(pos.len(), n, "one position per vertex");
-        self.len.clear();
-        self.tan.clear();
-        self.area.clear();
-        self.inertia.clear();
-        for j in 0..ne {
-            let e = pos[j + 1] - pos[j];
-            let l = e.norm();
-            self.len.push(l);
-            self.tan.push(e * (1.0 / l));
-            let a = th.vol[j] / l;
-            self.area.push(a);
-            self.inertia.push(a * a / (4.0 * PI));
-        }
-        self.vor.clear();
-        self.vtan.clear();
-        for i in 0..n {
-            let la = if i > 0 { self.len[i - 1] } else { 0.0 };
-            let lb = if i < ne { self.len[i] } else { 0.0 };
-            self.vor.push(0.5 * (la + lb));
-            let t = match (i > 0, i < ne) {
-                (true, true) => (self.tan[i - 1] + self.tan[i]).normalized(),
-                (true, false) => self.tan[i - 1],
-                (false, true) => self.tan[i],
-                (false, false) => Vec3::EZ,
-            };
-            self.vtan.push(t);
-        }
+        crate::linalg::simd::dispatch!(update_portable(self, th, pos), update_avx);
     }
 
     /// Radius of edge `j`, `a^j = sqrt(A^j / pi)`.
@@ -84,5 +60,158 @@ impl Geometry {
     /// `Ibar_i` at interior vertex `i`.
     pub fn ibar(&self, i: usize) -> f64 {
         0.5 * (self.inertia[i - 1] + self.inertia[i])
+    }
+}
+
+/// [`Geometry::update_at`]: the same values as the definitions of the module
+/// evaluated edge by edge and vertex by vertex, computed in passes over the
+/// arrays so that the square roots and divisions (the cost of the update) run
+/// as vector instructions, each lane the scalar operation of its entry.
+#[inline(always)]
+fn update_body(g: &mut Geometry, th: &Thread, pos: &[Vec3]) {
+    let n = th.n_vertices();
+    let ne = th.n_edges();
+    let vol = &th.vol[..ne];
+    // Edges: e^j (kept in `tan` until scaled) and |e^j|^2 (in `len`).
+    g.tan.clear();
+    g.tan.extend(pos.windows(2).map(|w| w[1] - w[0]));
+    g.len.clear();
+    g.len.extend(g.tan.iter().map(|e| e.norm2()));
+    for l in g.len.iter_mut() {
+        *l = l.sqrt();
+    }
+    g.scratch.clear();
+    g.scratch.extend(g.len.iter().map(|l| 1.0 / l));
+    g.area.clear();
+    g.area.extend(vol.iter().zip(&g.len).map(|(v, l)| v / l));
+    g.inertia.clear();
+    g.inertia.extend(g.area.iter().map(|a| a * a / (4.0 * PI)));
+    for (t, il) in g.tan.iter_mut().zip(&g.scratch) {
+        *t = *t * *il;
+    }
+    // Vertices: Voronoi lengths, and the tangents `normalise(t^{i-1} + t^i)`
+    // (`Vec3::normalized`: `s / |s|`, zero left as it is) at interior vertices.
+    g.vor.clear();
+    g.vtan.clear();
+    if n == 0 {
+        return;
+    }
+    if ne == 0 {
+        g.vor.push(0.0);
+        g.vtan.push(Vec3::EZ);
+        return;
+    }
+    g.vor.push(0.5 * (0.0 + g.len[0]));
+    g.vor.extend(g.len.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    g.vor.push(0.5 * (g.len[ne - 1] + 0.0));
+    g.vtan.push(g.tan[0]);
+    g.vtan.extend(g.tan.windows(2).map(|w| w[0] + w[1]));
+    g.vtan.push(g.tan[ne - 1]);
+    let inner = &mut g.vtan[1..n - 1];
+    g.scratch.clear();
+    g.scratch.extend(inner.iter().map(|s| s.norm2()));
+    for v in g.scratch.iter_mut() {
+        *v = 1.0 / v.sqrt();
+    }
+    // `|s| > 0` exactly where `1 / |s|` is finite (zero and NaN give an infinite
+    // or NaN inverse, an infinite norm a zero one).
+    for (t, &inv) in inner.iter_mut().zip(&g.scratch) {
+        if inv.is_finite() {
+            *t = *t * inv;
+        }
+    }
+}
+
+fn update_portable(g: &mut Geometry, th: &Thread, pos: &[Vec3]) {
+    update_body(g, th, pos)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn update_avx(g: &mut Geometry, th: &Thread, pos: &[Vec3]) {
+    update_body(g, th, pos)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The definitions of the module, edge by edge and vertex by vertex (the oracle
+    /// of the vectorised update).
+    fn reference(th: &Thread) -> Geometry {
+        let (n, ne) = (th.n_vertices(), th.n_edges());
+        let mut g = Geometry::default();
+        for j in 0..ne {
+            let e = th.pos[j + 1] - th.pos[j];
+            let l = e.norm();
+            g.len.push(l);
+            g.tan.push(e * (1.0 / l));
+            let a = th.vol[j] / l;
+            g.area.push(a);
+            g.inertia.push(a * a / (4.0 * PI));
+        }
+        for i in 0..n {
+            let la = if i > 0 { g.len[i - 1] } else { 0.0 };
+            let lb = if i < ne { g.len[i] } else { 0.0 };
+            g.vor.push(0.5 * (la + lb));
+            let t = match (i > 0, i < ne) {
+                (true, true) => (g.tan[i - 1] + g.tan[i]).normalized(),
+                (true, false) => g.tan[i - 1],
+                (false, true) => g.tan[i],
+                (false, false) => Vec3::EZ,
+            };
+            g.vtan.push(t);
+        }
+        g
+    }
+
+    /// The update (AVX or portable build) gives the reference's bits, on uneven
+    /// threads of 1 to 40 vertices, one folding back on itself (a zero vertex
+    /// tangent sum), into a geometry holding a larger thread's values.
+    #[test]
+    fn the_update_gives_the_bits_of_the_definitions() {
+        let mut seed = 3u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut g = Geometry::default();
+        for nv in [40, 1, 2, 3, 5, 17, 33] {
+            let mut pos: Vec<Vec3> = (0..nv)
+                .map(|_| Vec3::new(rnd(), rnd(), rnd()) * 10f64.powf(rnd()))
+                .collect();
+            if nv >= 3 {
+                // Vertex 1 folds the thread back: t^0 = -t^1.
+                pos[2] = pos[0];
+            }
+            let mut th = Thread::from_polyline(pos, 0.01);
+            for v in th.vol.iter_mut() {
+                *v *= 1.0 + rnd().abs();
+            }
+            g.update(&th);
+            let r = reference(&th);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let vbits = |v: &[Vec3]| {
+                v.iter()
+                    .flat_map(|x| x.0)
+                    .map(f64::to_bits)
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&g.len), bits(&r.len), "N = {nv}: lengths");
+            assert_eq!(vbits(&g.tan), vbits(&r.tan), "N = {nv}: tangents");
+            assert_eq!(bits(&g.area), bits(&r.area), "N = {nv}: areas");
+            assert_eq!(bits(&g.inertia), bits(&r.inertia), "N = {nv}: inertia");
+            assert_eq!(bits(&g.vor), bits(&r.vor), "N = {nv}: Voronoi lengths");
+            assert_eq!(vbits(&g.vtan), vbits(&r.vtan), "N = {nv}: vertex tangents");
+            if nv >= 3 {
+                assert_eq!(
+                    g.vtan[1],
+                    Vec3::ZERO,
+                    "the folded vertex keeps a zero tangent"
+                );
+            }
+        }
     }
 }
