@@ -60,7 +60,7 @@ pub(super) fn factor<const FWD: bool>(
         // SAFETY: the CPU has AVX, checked just above.
         return unsafe { factor_avx::<FWD>(data, lt, n, j0, b) };
     }
-    factor_body::<FWD>(data, lt, n, j0, b)
+    factor_body::<FWD, false>(data, lt, n, j0, b)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -72,7 +72,7 @@ fn factor_avx<const FWD: bool>(
     j0: usize,
     b: &mut [f64],
 ) -> Result<(), LinalgError> {
-    factor_body::<FWD>(data, lt, n, j0, b)
+    factor_body::<FWD, true>(data, lt, n, j0, b)
 }
 
 /// Row `j + A` of the trailing triangle, `A[j+A, j+1 ..= j+A] -= U[j+A,j] l_{1..=A}`:
@@ -91,17 +91,130 @@ fn trailing_row<const A: usize>(t: &mut [f64; W * S], u: &[f64; W], l: &[f64; W]
 /// The pivot `D_j` checked, its inverse.
 #[inline(always)]
 fn pivot(j: usize, d: f64) -> Result<f64, LinalgError> {
-    if !(d.is_finite() && d > 0.0) {
+    // `d` finite and positive, as two comparisons (NaN fails both), not a
+    // classification of its bits.
+    if !(d > 0.0 && d < f64::INFINITY) {
         return Err(LinalgError::NonPositivePivot { row: j, value: d });
     }
     Ok(1.0 / d)
 }
 
-/// The forward substitution runs in `win`, the partial sums of `b[j .. j + W]`
-/// (kept in registers: storing them and loading them back one entry further on
-/// at the next column would make every load wait for the stores before it).
+/// The window of the fused forward substitution: `win[e]` the partial sum of
+/// `b[j + e]` at column `j`, kept in registers (storing the sums and loading them
+/// back one entry further on at the next column would make every load wait for
+/// the stores before it). With `AVX` (the AVX build only), in three vectors
+/// shifted by one lane each column; otherwise in `s`.
+#[derive(Clone, Copy)]
+struct Window<const AVX: bool> {
+    s: [f64; W],
+    #[cfg(target_arch = "x86_64")]
+    v: [std::arch::x86_64::__m256d; 3],
+}
+
+impl<const AVX: bool> Window<AVX> {
+    #[inline(always)]
+    fn new(s: [f64; W]) -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: a vector of zero bits is a valid `__m256d` (no AVX instruction
+            // is needed to make it: the portable build uses this too).
+            let mut w = Window {
+                s,
+                v: unsafe { std::mem::zeroed() },
+            };
+            w.load();
+            w
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        Window { s }
+    }
+
+    /// The vectors from `s` (AVX).
+    #[inline(always)]
+    fn load(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        if AVX {
+            use std::arch::x86_64::*;
+            let s = &self.s;
+            // SAFETY: `AVX` is set only in the AVX build, which runs where the CPU
+            // has AVX.
+            unsafe {
+                self.v = [
+                    _mm256_setr_pd(s[0], s[1], s[2], s[3]),
+                    _mm256_setr_pd(s[4], s[5], s[6], s[7]),
+                    _mm256_setr_pd(s[8], s[9], 0.0, 0.0),
+                ];
+            }
+        }
+    }
+
+    /// `s` from the vectors (AVX).
+    #[inline(always)]
+    fn store(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        if AVX {
+            use std::arch::x86_64::*;
+            let mut t = [0.0; 12];
+            // SAFETY: as in `load`; three stores of four lanes into `t`.
+            unsafe {
+                for (k, v) in self.v.iter().enumerate() {
+                    _mm256_storeu_pd(t.as_mut_ptr().add(4 * k), *v);
+                }
+            }
+            self.s.copy_from_slice(&t[..W]);
+        }
+    }
+
+    /// `win[0]`.
+    #[inline(always)]
+    fn first(&self) -> f64 {
+        #[cfg(target_arch = "x86_64")]
+        if AVX {
+            // SAFETY: as in `load`.
+            return unsafe { std::arch::x86_64::_mm256_cvtsd_f64(self.v[0]) };
+        }
+        self.s[0]
+    }
+
+    /// The next column's window: `win[e] = win[e + 1] - u[e] y` (`e < W - 1`),
+    /// `win[W - 1] = next - u[W - 1] y`.
+    #[inline(always)]
+    fn advance(&mut self, u: &[f64; W], y: f64, next: f64) {
+        #[cfg(target_arch = "x86_64")]
+        if AVX {
+            use std::arch::x86_64::*;
+            // SAFETY: as in `load`.
+            unsafe {
+                let [a, b, c] = self.v;
+                // Shifted by one lane: [w1..w4], [w5..w8], [w9, next, 0, 0].
+                let sa = _mm256_shuffle_pd::<0b0101>(a, _mm256_permute2f128_pd::<0x21>(a, b));
+                let sb = _mm256_shuffle_pd::<0b0101>(b, _mm256_permute2f128_pd::<0x21>(b, c));
+                let sc = _mm256_zextpd128_pd256(_mm_unpackhi_pd(
+                    _mm256_castpd256_pd128(c),
+                    _mm_set1_pd(next),
+                ));
+                let yv = _mm256_set1_pd(y);
+                let ua = _mm256_setr_pd(u[0], u[1], u[2], u[3]);
+                let ub = _mm256_setr_pd(u[4], u[5], u[6], u[7]);
+                let uc = _mm256_setr_pd(u[8], u[9], 0.0, 0.0);
+                self.v = [
+                    _mm256_sub_pd(sa, _mm256_mul_pd(ua, yv)),
+                    _mm256_sub_pd(sb, _mm256_mul_pd(ub, yv)),
+                    _mm256_sub_pd(sc, _mm256_mul_pd(uc, yv)),
+                ];
+            }
+            return;
+        }
+        let s = &mut self.s;
+        for e in 0..W - 1 {
+            s[e] = s[e + 1] - u[e] * y;
+        }
+        s[W - 1] = next - u[W - 1] * y;
+    }
+}
+
 #[inline(always)]
-fn factor_body<const FWD: bool>(
+fn factor_body<const FWD: bool, const AVX: bool>(
     data: &mut [f64],
     lt: &mut [f64],
     n: usize,
@@ -109,18 +222,20 @@ fn factor_body<const FWD: bool>(
     b: &mut [f64],
 ) -> Result<(), LinalgError> {
     assert!(data.len() >= n * S && lt.len() >= n * W && (!FWD || b.len() >= n));
-    let mut win = [0.0; W];
+    let mut start = [0.0; W];
     if FWD {
         let m = W.min(n);
-        win[..m].copy_from_slice(&b[..m]);
+        start[..m].copy_from_slice(&b[..m]);
     }
+    let mut win = Window::<AVX>::new(start);
     for j in j0..n {
         let (head, tail) = data.split_at_mut((j + 1) * S);
         let inv = pivot(j, head[j * S + W])?;
         head[j * S + W] = inv;
         let y = if FWD {
-            b[j] = win[0];
-            win[0] * inv
+            let w0 = win.first();
+            b[j] = w0;
+            w0 * inv
         } else {
             0.0
         };
@@ -146,10 +261,7 @@ fn factor_body<const FWD: bool>(
             *ltj = l;
             if FWD {
                 // b[j + 1 + e] -= U[j+1+e, j] y, shifted by one.
-                for e in 0..W - 1 {
-                    win[e] = win[e + 1] - u[e] * y;
-                }
-                win[W - 1] = b[j + W] - u[W - 1] * y;
+                win.advance(&u, y, b[j + W]);
             }
         } else {
             // The last W columns: rows j + 1 .. n only.
@@ -167,9 +279,12 @@ fn factor_body<const FWD: bool>(
             }
             *ltj = l;
             if FWD {
+                win.store();
+                let s = &mut win.s;
                 for e in 0..m {
-                    win[e] = win[e + 1] - u[e] * y;
+                    s[e] = s[e + 1] - u[e] * y;
                 }
+                win.load();
             }
         }
     }
@@ -335,7 +450,7 @@ mod tests {
         }
         let b: Vec<f64> = (0..n).map(|_| rnd()).collect();
         let (mut d1, mut b1, mut l1) = (data.clone(), b.clone(), vec![0.0; n * W]);
-        factor_body::<true>(&mut d1, &mut l1, n, 0, &mut b1).unwrap();
+        factor_body::<true, false>(&mut d1, &mut l1, n, 0, &mut b1).unwrap();
         backward_body(&d1, &l1, n, &mut b1);
         let (mut d2, mut b2, mut l2) = (data, b, vec![0.0; n * W]);
         factor::<true>(&mut d2, &mut l2, n, W, 0, &mut b2).unwrap();
