@@ -89,18 +89,19 @@ pub fn add_vertex<const AVX: bool>(
     let ib = g.ibar(i);
     let cb = 3.0 * mu * ib / g.vor[i];
     let ctw = 2.0 * mu * ct * ib / g.vor[i];
-    let (ta, tb, la, lb, tau) = (g.tan[i - 1], g.tan[i], g.len[i - 1], g.len[i], g.vtan[i]);
+    let (ta, tb, tau) = (g.tan[i - 1], g.tan[i], g.vtan[i]);
+    let (ila, ilb) = (g.inv_len[i - 1], g.inv_len[i]);
     let reg = band.block_rows_mut(d.stencil(i));
     #[cfg(target_arch = "x86_64")]
     if AVX {
         // SAFETY: `AVX` is set only by the AVX build of the viscous pass, which runs
         // where the CPU has AVX.
-        unsafe { super::viscous_avx::add_vertex_block(ta, tb, la, lb, tau, cb, ctw, reg) };
+        unsafe { super::viscous_avx::add_vertex_block(ta, tb, ila, ilb, tau, cb, ctw, reg) };
     } else {
-        add_vertex_block(ta, tb, la, lb, tau, cb, ctw, reg);
+        add_vertex_block(ta, tb, ila, ilb, tau, cb, ctw, reg);
     }
     #[cfg(not(target_arch = "x86_64"))]
-    add_vertex_block(ta, tb, la, lb, tau, cb, ctw, reg);
+    add_vertex_block(ta, tb, ila, ilb, tau, cb, ctw, reg);
     if eps != 0.0 {
         let c = eps * 2.0 * mu * ib / g.vor[i];
         let (wa, wb) = (d.w(i - 1), d.w(i));
@@ -113,8 +114,8 @@ pub fn add_vertex<const AVX: bool>(
 /// Add the lower triangle of the 11x11 block `J^T K J` of one interior vertex into
 /// the band rows `reg` of its stencil ([`SymBanded::block_rows_mut`]; entry
 /// `(a, b)` at [`block_slot`]`(a, b)`), in closed form: `t_a, t_b` the tangents of
-/// the edges before and after it, `l_a, l_b` their lengths, `tau` the vertex
-/// tangent, `K = cb (1 - tau tau^T) + ctw tau tau^T`.
+/// the edges before and after it, `ila = 1 / l_a`, `ilb = 1 / l_b` their inverse
+/// lengths, `tau` the vertex tangent, `K = cb (1 - tau tau^T) + ctw tau tau^T`.
 ///
 /// With `K = cb + (ctw - cb) tau tau^T` the block is `cb J^T J + (ctw - cb) r r^T`,
 /// `r = J^T tau`, and the 3x3 blocks of `J^T J` follow from
@@ -130,14 +131,13 @@ pub fn add_vertex<const AVX: bool>(
 pub fn add_vertex_block(
     ta: Vec3,
     tb: Vec3,
-    la: f64,
-    lb: f64,
+    ila: f64,
+    ilb: f64,
     tau: Vec3,
     cb: f64,
     ctw: f64,
     reg: &mut [f64; 121],
 ) {
-    let (ila, ilb) = (1.0 / la, 1.0 / lb);
     let c = ta.dot(tb);
     let x = ta.cross(tb);
     // 3x3 blocks of J^T J.
@@ -230,7 +230,7 @@ pub fn closed_form_block(
     blk: &mut [f64; 121],
 ) {
     let mut reg = [0.0; 121];
-    add_vertex_block(ta, tb, la, lb, tau, cb, ctw, &mut reg);
+    add_vertex_block(ta, tb, 1.0 / la, 1.0 / lb, tau, cb, ctw, &mut reg);
     for a in 0..11 {
         for b in 0..11 {
             blk[a * 11 + b] = if b <= a { reg[block_slot(a, b)] } else { 0.0 };

@@ -53,7 +53,7 @@ pub fn add_edge<const AVX: bool>(
     const M: usize = DofMap::EDGE_STENCIL;
     let d = th.dofs();
     let t = g.tan[j];
-    let il = 1.0 / g.len[j];
+    let il = g.inv_len[j];
     #[cfg(target_arch = "x86_64")]
     if AVX {
         let c = 3.0 * mu * th.vol[j];

@@ -85,14 +85,13 @@ fn with_lane3(v: __m256d, w: f64) -> __m256d {
 pub fn add_vertex_block(
     ta: Vec3,
     tb: Vec3,
-    la: f64,
-    lb: f64,
+    ila: f64,
+    ilb: f64,
     tau: Vec3,
     cb: f64,
     ctw: f64,
     reg: &mut [f64; 121],
 ) {
-    let (ila, ilb) = (1.0 / la, 1.0 / lb);
     let c = ta.dot(tb);
     let x = ta.cross(tb);
     let (qa, qb, qab) = (ila * ila, ilb * ilb, ila * ilb);
@@ -231,9 +230,10 @@ mod tests {
                 *v = if rnd() > 0.0 { rnd() } else { 0.0 };
             }
             let (mut x, mut y) = (base, base);
-            super::super::bend_twist::add_vertex_block(ta, tb, la, lb, tau, cb, ctw, &mut x);
+            let (ila, ilb) = (1.0 / la, 1.0 / lb);
+            super::super::bend_twist::add_vertex_block(ta, tb, ila, ilb, tau, cb, ctw, &mut x);
             // SAFETY: the CPU has AVX, checked above.
-            unsafe { add_vertex_block(ta, tb, la, lb, tau, cb, ctw, &mut y) };
+            unsafe { add_vertex_block(ta, tb, ila, ilb, tau, cb, ctw, &mut y) };
             for s in 0..121 {
                 assert_eq!(x[s].to_bits(), y[s].to_bits(), "case {case}, slot {s}");
             }
@@ -268,7 +268,7 @@ mod tests {
             }
             let mut other = band.clone();
             super::super::stretch::add_edge::<false>(1.3, &th, &g, 0, &mut band);
-            let (t, il, c) = (g.tan[0], 1.0 / g.len[0], 3.0 * 1.3 * th.vol[0]);
+            let (t, il, c) = (g.tan[0], g.inv_len[0], 3.0 * 1.3 * th.vol[0]);
             // SAFETY: the CPU has AVX, checked above.
             unsafe { add_edge_block(t, il, c, other.block_rows_mut(0)) };
             for i in 0..band.order() {

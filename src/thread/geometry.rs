@@ -15,6 +15,8 @@ use std::f64::consts::PI;
 pub struct Geometry {
     /// Edge lengths `l^j = |r_{j+1} - r_j|`.
     pub len: Vec<f64>,
+    /// Inverse edge lengths `1 / l^j`.
+    pub inv_len: Vec<f64>,
     /// Edge tangents `t^j = (r_{j+1} - r_j) / l^j`.
     pub tan: Vec<Vec3>,
     /// Edge cross-section areas `A^j = V^j / l^j` (incompressibility, seed eq. (10)).
@@ -25,8 +27,8 @@ pub struct Geometry {
     pub vor: Vec<f64>,
     /// Vertex tangent (interior vertices; ends copy their edge).
     pub vtan: Vec<Vec3>,
-    /// Scratch: per edge `1 / l^j`, per vertex the squared norm of `t^{i-1} + t^i`
-    /// then its inverse norm (see [`update_at`](Self::update_at)).
+    /// Scratch: per vertex the inverse norm of `t^{i-1} + t^i` (see
+    /// [`update_at`](Self::update_at)).
     scratch: Vec<f64>,
 }
 
@@ -80,13 +82,13 @@ fn update_body(g: &mut Geometry, th: &Thread, pos: &[Vec3]) {
     for l in g.len.iter_mut() {
         *l = l.sqrt();
     }
-    g.scratch.clear();
-    g.scratch.extend(g.len.iter().map(|l| 1.0 / l));
+    g.inv_len.clear();
+    g.inv_len.extend(g.len.iter().map(|l| 1.0 / l));
     g.area.clear();
     g.area.extend(vol.iter().zip(&g.len).map(|(v, l)| v / l));
     g.inertia.clear();
     g.inertia.extend(g.area.iter().map(|a| a * a / (4.0 * PI)));
-    for (t, il) in g.tan.iter_mut().zip(&g.scratch) {
+    for (t, il) in g.tan.iter_mut().zip(&g.inv_len) {
         *t = *t * *il;
     }
     // Vertices: Voronoi lengths, and the tangents `normalise(t^{i-1} + t^i)`
@@ -145,6 +147,7 @@ mod tests {
             let e = th.pos[j + 1] - th.pos[j];
             let l = e.norm();
             g.len.push(l);
+            g.inv_len.push(1.0 / l);
             g.tan.push(e * (1.0 / l));
             let a = th.vol[j] / l;
             g.area.push(a);
@@ -200,6 +203,11 @@ mod tests {
                     .collect::<Vec<_>>()
             };
             assert_eq!(bits(&g.len), bits(&r.len), "N = {nv}: lengths");
+            assert_eq!(
+                bits(&g.inv_len),
+                bits(&r.inv_len),
+                "N = {nv}: inverse lengths"
+            );
             assert_eq!(vbits(&g.tan), vbits(&r.tan), "N = {nv}: tangents");
             assert_eq!(bits(&g.area), bits(&r.area), "N = {nv}: areas");
             assert_eq!(bits(&g.inertia), bits(&r.inertia), "N = {nv}: inertia");
