@@ -117,33 +117,44 @@ impl TwoStepPlan {
         h_prev: f64,
         moves: impl Fn(usize) -> Option<Vec3>,
     ) {
-        self.geom.clear();
-        self.coef.clear();
-        self.prev_vel.clear();
-        self.base.clear();
+        let nv = th.n_vertices();
         let bdf2 = (h_prev > 0.0).then(|| Bdf::bdf2(h / h_prev));
-        for i in 0..th.n_vertices() {
+        // `Bdf::base` with its two factors computed once (the same products).
+        let (neg_a1, a2, inv_a0) = bdf2.map_or((0.0, 0.0, 0.0), |b| (-b.a1, b.a2, 1.0 / b.a0));
+        let euler = Bdf::EULER;
+        for v in [&mut self.geom, &mut self.prev_vel, &mut self.base] {
+            v.resize(nv, Vec3::ZERO);
+        }
+        self.coef.resize(nv, euler);
+        let rows = self
+            .geom
+            .iter_mut()
+            .zip(&mut self.coef)
+            .zip(&mut self.prev_vel)
+            .zip(&mut self.base)
+            .enumerate();
+        for (i, (((geom, coef), prev_vel), base)) in rows {
             let (r, u) = (th.pos[i], th.vel[i]);
             if let Some(v) = moves(i) {
                 let end = r + v * h;
-                self.geom.push(end);
-                self.coef.push(Bdf::EULER);
-                self.prev_vel.push(u);
+                *geom = end;
+                *coef = euler;
+                *prev_vel = u;
                 // With the velocity unknown u, `base + h u` is the end position.
-                self.base.push(end - u * h);
+                *base = end - u * h;
                 continue;
             }
-            self.geom.push(r + u * h);
+            *geom = r + u * h;
             match (bdf2, th.prev.get(i).copied().flatten()) {
                 (Some(b), Some(p)) => {
-                    self.coef.push(b);
-                    self.prev_vel.push(p.vel);
-                    self.base.push(b.base(r, p.pos));
+                    *coef = b;
+                    *prev_vel = p.vel;
+                    *base = (r * neg_a1 - p.pos * a2) * inv_a0;
                 }
                 _ => {
-                    self.coef.push(Bdf::EULER);
-                    self.prev_vel.push(u);
-                    self.base.push(r);
+                    *coef = euler;
+                    *prev_vel = u;
+                    *base = r;
                 }
             }
         }
@@ -523,7 +534,7 @@ impl Stepper {
         self.factor_valid = true;
         self.factor_ps = ps;
         self.band.solve_in_place(&mut self.rhs);
-        if let Some(p) = self.rhs.iter().position(|v| !v.is_finite()) {
+        if let Some(p) = first_non_finite(&self.rhs) {
             return Err(SolveError::NonFinite { unknown: d.name(p) });
         }
         th.unpack_q(&self.rhs);
@@ -578,7 +589,7 @@ impl Stepper {
                 source,
             }
         })?;
-        if let Some(p) = self.rhs.iter().position(|v| !v.is_finite()) {
+        if let Some(p) = first_non_finite(&self.rhs) {
             return Err(SolveError::NonFinite { unknown: d.name(p) });
         }
         th.unpack_q(&self.rhs);
@@ -649,10 +660,55 @@ impl Stepper {
     }
 }
 
+/// The index of the first entry of `v` that is not finite: sums of `x * 0` in
+/// eight independent lanes first (zero, but NaN where any `x` is infinite or NaN;
+/// vector instructions), the search only when one is not zero.
+fn first_non_finite(v: &[f64]) -> Option<usize> {
+    let mut acc = [0.0f64; 8];
+    let chunks = v.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for k in 0..8 {
+            acc[k] += c[k] * 0.0;
+        }
+    }
+    for (a, x) in acc.iter_mut().zip(rest) {
+        *a += x * 0.0;
+    }
+    if acc.iter().all(|a| *a == 0.0) {
+        return None;
+    }
+    v.iter().position(|x| !x.is_finite())
+}
+
 /// `r_i += h u_i` for every vertex in `range`.
 pub fn advance_positions(th: &mut Thread, h: f64, range: std::ops::Range<usize>) {
     for i in range {
         let u = th.vel[i];
         th.pos[i] += u * h;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_non_finite;
+
+    /// The first infinite or NaN entry is found wherever it sits (in the eight
+    /// lanes or the remainder); none in a finite vector, zeros and negative zeros
+    /// included.
+    #[test]
+    fn the_first_non_finite_entry_is_found() {
+        let finite: Vec<f64> = (0..37).map(|k| (k as f64 - 18.0) * 1e300).collect();
+        assert_eq!(first_non_finite(&finite), None);
+        assert_eq!(
+            first_non_finite(&[0.0, -0.0, f64::MAX, -f64::MIN_POSITIVE]),
+            None
+        );
+        for (at, bad) in [(0, f64::NAN), (13, f64::INFINITY), (35, f64::NEG_INFINITY)] {
+            let mut v = finite.clone();
+            v[at] = bad;
+            v[36] = f64::NAN;
+            assert_eq!(first_non_finite(&v), Some(at));
+        }
     }
 }
