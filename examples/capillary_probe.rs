@@ -49,7 +49,11 @@ fn step_matrix(sim: &Simulation, cap: u8, h: f64) -> SymBanded {
             th,
             &g,
             h,
-            cap == 2,
+            if cap == 2 {
+                stitch::model::surface_tension::Part::Full
+            } else {
+                stitch::model::surface_tension::Part::Transverse
+            },
             &mut b,
         );
     }

@@ -25,6 +25,7 @@ const GRAVITY_FORCE_TOL: f64 = 2e-8;
 /// Total weight against rho g V: 1.1e-16 (x90).
 const WEIGHT_TOL: f64 = 1e-14;
 use stitch::linalg::SymBanded;
+use stitch::model::surface_tension::Part;
 use stitch::model::{CapillaryArea, bend_twist, gravity, stretch, surface_tension};
 use stitch::thread::{DofMap, Geometry, Thread};
 
@@ -168,14 +169,24 @@ fn lumpy_thread(n: usize, seed: u64) -> Thread {
 #[test]
 fn surface_tension_force_is_minus_energy_gradient_and_stiffness_its_jacobian() {
     let gamma = 0.8;
-    for area in [CapillaryArea::Cylinders, CapillaryArea::Frustums] {
-        let mut worst = [0.0f64; 3];
-        for (case, n) in [2usize, 3, 5, 20, 50].into_iter().enumerate() {
-            let th = if case % 2 == 0 {
+    for area in [
+        CapillaryArea::Cylinders,
+        CapillaryArea::Frustums,
+        CapillaryArea::FrustumsCentred,
+        CapillaryArea::FrustumsRadius,
+    ] {
+        let mut worst = [0.0f64; 4];
+        for (case, n) in [2usize, 3, 5, 20, 50, 8, 20].into_iter().enumerate() {
+            let mut th = if case % 2 == 0 {
                 random_thread(n, 300 + case as u64)
             } else {
                 lumpy_thread(n, 300 + case as u64)
             };
+            if case >= 5 {
+                // Thick threads (radius about the edge length, as below the
+                // nozzle): the spans of `FrustumsRadius` reach their floor.
+                th.vol.iter_mut().for_each(|v| *v *= 60.0);
+            }
             let e = check_surface_tension(gamma, area, &th);
             for (w, e) in worst.iter_mut().zip(e) {
                 *w = w.max(e);
@@ -196,13 +207,19 @@ fn surface_tension_force_is_minus_energy_gradient_and_stiffness_its_jacobian() {
             worst[2],
             PSD_TOL,
         );
+        within(
+            &format!("surface tension {area:?}: -(smallest eigenvalue) / largest of K_s"),
+            worst[3],
+            PSD_TOL,
+        );
     }
 }
 
 /// Surface-tension force against -dE/dr, full stiffness against -dF/dr (relative
 /// to its largest diagonal entry) and -(smallest eigenvalue)/largest of the
-/// transverse part, which must be positive semi-definite (dense, nalgebra).
-fn check_surface_tension(gamma: f64, area: CapillaryArea, th: &Thread) -> [f64; 3] {
+/// transverse and the stable parts, which must be positive semi-definite (dense,
+/// nalgebra).
+fn check_surface_tension(gamma: f64, area: CapillaryArea, th: &Thread) -> [f64; 4] {
     let n = th.n_vertices();
     let d = th.dofs();
     let nd = d.len();
@@ -236,7 +253,7 @@ fn check_surface_tension(gamma: f64, area: CapillaryArea, th: &Thread) -> [f64; 
     // Full stiffness (h = 1) equals -dF/dr.
     let g0 = Geometry::new(th);
     let mut band = SymBanded::new(nd, DofMap::BANDWIDTH);
-    surface_tension::add_stiffness(gamma, area, th, &g0, 1.0, true, &mut band);
+    surface_tension::add_stiffness(gamma, area, th, &g0, 1.0, Part::Full, &mut band);
     let scale = (0..nd).map(|a| band.get(a, a).abs()).fold(0.0, f64::max);
     let mut stiff_err = 0.0f64;
     for i in 0..n {
@@ -253,15 +270,22 @@ fn check_surface_tension(gamma: f64, area: CapillaryArea, th: &Thread) -> [f64; 
             }
         }
     }
-    let mut tb = SymBanded::new(nd, DofMap::BANDWIDTH);
-    surface_tension::add_stiffness(gamma, area, th, &g0, 1.0, false, &mut tb);
-    let dense = nalgebra::DMatrix::from_fn(nd, nd, |a, b| tb.get(a, b));
-    let eig = dense.symmetric_eigen().eigenvalues;
-    let (lo, hi) = (eig.min(), eig.max());
-    eprintln!(
-        "  {area:?} N = {n}: force {force_err:.2e}, stiffness {stiff_err:.2e}, K_t eigenvalues in [{lo:.3e}, {hi:.3e}]"
-    );
-    [force_err, stiff_err, (-lo / hi).max(0.0)]
+    let definiteness = |part: Part| {
+        let mut tb = SymBanded::new(nd, DofMap::BANDWIDTH);
+        surface_tension::add_stiffness(gamma, area, th, &g0, 1.0, part, &mut tb);
+        let dense = nalgebra::DMatrix::from_fn(nd, nd, |a, b| tb.get(a, b));
+        let eig = dense.symmetric_eigen().eigenvalues;
+        let (lo, hi) = (eig.min(), eig.max());
+        eprintln!("  {area:?} N = {n}: {part:?} eigenvalues in [{lo:.3e}, {hi:.3e}]");
+        (-lo / hi).max(0.0)
+    };
+    eprintln!("  {area:?} N = {n}: force {force_err:.2e}, stiffness {stiff_err:.2e}");
+    [
+        force_err,
+        stiff_err,
+        definiteness(Part::Transverse),
+        definiteness(Part::Stable),
+    ]
 }
 
 #[test]
@@ -338,8 +362,8 @@ fn gravity_force_is_minus_energy_gradient() {
 }
 
 /// The two-step scheme's capillary product `c K x` (`surface_tension::
-/// add_stiffness_product`) equals the matrix of `add_stiffness` times `x`, full and
-/// transverse, for both areas, on lumpy random threads. MEASURED: 1e-16 of the
+/// add_stiffness_product`) equals the matrix of `add_stiffness` times `x`, for every
+/// part and area, on lumpy random threads. MEASURED: 1e-16 of the
 /// largest entry of the product (rounding; asserted below 1e-12).
 #[test]
 fn capillary_stiffness_product_is_the_matrix_times_the_vector() {
@@ -366,15 +390,20 @@ fn capillary_stiffness_product_is_the_matrix_times_the_vector() {
                 xf[d.u(i, k)] = v.0[k];
             }
         }
-        for area in [CapillaryArea::Cylinders, CapillaryArea::Frustums] {
-            for full in [false, true] {
+        for area in [
+            CapillaryArea::Cylinders,
+            CapillaryArea::Frustums,
+            CapillaryArea::FrustumsCentred,
+            CapillaryArea::FrustumsRadius,
+        ] {
+            for part in [Part::Transverse, Part::Stable, Part::Full] {
                 let c = 0.37;
                 let mut band = SymBanded::new(nd, DofMap::BANDWIDTH);
-                surface_tension::add_stiffness(1.3, area, &th, &g, c, full, &mut band);
+                surface_tension::add_stiffness(1.3, area, &th, &g, c, part, &mut band);
                 let mut want = vec![0.0; nd];
                 band.mul_vec(&xf, &mut want);
                 let mut got = vec![0.0; nd];
-                surface_tension::add_stiffness_product(1.3, area, &th, &g, c, full, &x, &mut got);
+                surface_tension::add_stiffness_product(1.3, area, &th, &g, c, part, &x, &mut got);
                 let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 let err = want
                     .iter()

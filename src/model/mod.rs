@@ -32,6 +32,24 @@ pub enum CapillaryMode {
     TransverseImplicit,
     /// The whole capillary Hessian is treated implicitly (may lose definiteness).
     FullImplicit,
+    /// The transverse part as in `TransverseImplicit` plus the positive
+    /// semi-definite part of each frustum transition's axial Hessian (the axial
+    /// curvature's stiffness) implicit, the cylinders' destabilising axial part
+    /// explicit: positive semi-definite (docs/model.md, External forces: Surface
+    /// tension).
+    StableImplicit,
+}
+
+impl CapillaryMode {
+    /// The part of the capillary Hessian treated implicitly (`None`: explicit).
+    fn implicit_part(self) -> Option<surface_tension::Part> {
+        match self {
+            CapillaryMode::Explicit => None,
+            CapillaryMode::TransverseImplicit => Some(surface_tension::Part::Transverse),
+            CapillaryMode::StableImplicit => Some(surface_tension::Part::Stable),
+            CapillaryMode::FullImplicit => Some(surface_tension::Part::Full),
+        }
+    }
 }
 
 /// The twisting model of the thread (`numerics.twist`).
@@ -174,26 +192,8 @@ impl Model {
         if self.gamma == 0.0 {
             return;
         }
-        match self.capillary {
-            CapillaryMode::Explicit => {}
-            CapillaryMode::TransverseImplicit => surface_tension::add_stiffness(
-                self.gamma,
-                self.capillary_area,
-                th,
-                g,
-                h,
-                false,
-                band,
-            ),
-            CapillaryMode::FullImplicit => surface_tension::add_stiffness(
-                self.gamma,
-                self.capillary_area,
-                th,
-                g,
-                h,
-                true,
-                band,
-            ),
+        if let Some(part) = self.capillary.implicit_part() {
+            surface_tension::add_stiffness(self.gamma, self.capillary_area, th, g, h, part, band);
         }
     }
 
@@ -211,28 +211,17 @@ impl Model {
         if self.gamma == 0.0 {
             return;
         }
-        match self.capillary {
-            CapillaryMode::Explicit => {}
-            CapillaryMode::TransverseImplicit => surface_tension::add_stiffness_product(
+        if let Some(part) = self.capillary.implicit_part() {
+            surface_tension::add_stiffness_product(
                 self.gamma,
                 self.capillary_area,
                 th,
                 g,
                 c,
-                false,
+                part,
                 x,
                 f,
-            ),
-            CapillaryMode::FullImplicit => surface_tension::add_stiffness_product(
-                self.gamma,
-                self.capillary_area,
-                th,
-                g,
-                c,
-                true,
-                x,
-                f,
-            ),
+            );
         }
     }
 

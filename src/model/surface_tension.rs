@@ -57,6 +57,55 @@ pub enum CapillaryArea {
     /// Cylinders joined by conical transitions (adds the axial curvature).
     #[default]
     Frustums,
+    /// Frustums over the distance between edge midpoints, and from the exit to the
+    /// inflow edge's midpoint at the nozzle (see the module doc).
+    FrustumsCentred,
+    /// As `FrustumsCentred`, with every span at least the mean radius of the two
+    /// edges (see the module doc).
+    FrustumsRadius,
+}
+
+/// Over which length a transition between two edges is taken.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Span {
+    /// `beta = 2 l_p l_q / (l_p + l_q)`.
+    Harmonic,
+    /// `beta = (l_p + l_q) / 2`, capped at `CAP` times the shorter edge.
+    Centred,
+    /// `beta = l_q / 2`: the upper edge is the nozzle's, its radius the exit's.
+    Exit,
+}
+
+/// Largest span of a centred transition, in units of the shorter edge.
+const CAP: f64 = 4.0;
+
+/// `beta(l_p, l_q)` and its derivatives `(b, b_p, b_q, b_pp, b_pq, b_qq)`.
+fn span(rule: Span, lp: f64, lq: f64) -> (f64, f64, f64, f64, f64, f64) {
+    match rule {
+        Span::Harmonic => {
+            let sum = lp + lq;
+            let sum3 = sum * sum * sum;
+            (
+                2.0 * lp * lq / sum,
+                2.0 * lq * lq / (sum * sum),
+                2.0 * lp * lp / (sum * sum),
+                -4.0 * lq * lq / sum3,
+                4.0 * lp * lq / sum3,
+                -4.0 * lp * lp / sum3,
+            )
+        }
+        Span::Centred => {
+            let mid = 0.5 * (lp + lq);
+            if mid <= CAP * lp.min(lq) {
+                (mid, 0.5, 0.5, 0.0, 0.0, 0.0)
+            } else if lp < lq {
+                (CAP * lp, CAP, 0.0, 0.0, 0.0, 0.0)
+            } else {
+                (CAP * lq, 0.0, CAP, 0.0, 0.0, 0.0)
+            }
+        }
+        Span::Exit => (0.5 * lq, 0.0, 0.5, 0.0, 0.0, 0.0),
+    }
 }
 
 /// Capillary tension `T_j = gamma sqrt(pi V / l)` of a cylindrical edge.
@@ -77,18 +126,20 @@ fn radius(vol: f64, len: f64) -> (f64, f64, f64) {
 /// `C = pi (a_p + a_q) (sqrt(beta^2 + D^2) - beta)`, `D = a_q - a_p`,
 /// `beta = 2 l_p l_q / (l_p + l_q)`, as a function of the two edge lengths:
 /// `(C, dC/dl_p, dC/dl_q, [d2C/dl_p^2, d2C/dl_p dl_q, d2C/dl_q^2])`.
-fn transition(vp: f64, lp: f64, vq: f64, lq: f64) -> (f64, f64, f64, [f64; 3]) {
+fn transition(
+    (rule, floor): (Span, bool),
+    vp: f64,
+    lp: f64,
+    vq: f64,
+    lq: f64,
+) -> (f64, f64, f64, [f64; 3]) {
     let (ap, ap1, ap2) = radius(vp, lp);
     let (aq, aq1, aq2) = radius(vq, lq);
-    let sum = lp + lq;
-    let lam = 2.0 * lp * lq / sum;
-    let (lam_p, lam_q) = (2.0 * lq * lq / (sum * sum), 2.0 * lp * lp / (sum * sum));
-    let sum3 = sum * sum * sum;
-    let (lam_pp, lam_pq, lam_qq) = (
-        -4.0 * lq * lq / sum3,
-        4.0 * lp * lq / sum3,
-        -4.0 * lp * lp / sum3,
-    );
+    let (mut lam, mut lam_p, mut lam_q, mut lam_pp, mut lam_pq, mut lam_qq) = span(rule, lp, lq);
+    if floor && 0.5 * (ap + aq) > lam {
+        (lam, lam_p, lam_q) = (0.5 * (ap + aq), 0.5 * ap1, 0.5 * aq1);
+        (lam_pp, lam_pq, lam_qq) = (0.5 * ap2, 0.0, 0.5 * aq2);
+    }
     let d = aq - ap;
     let sg = (lam * lam + d * d).sqrt();
     // sigma - beta and sigma_beta - 1 without cancellation.
@@ -160,22 +211,115 @@ fn area_and_derivatives(
         half_cylinder(j, t, hd);
         half_cylinder(j, t, hd);
     }
-    match area {
-        CapillaryArea::Cylinders => {}
-        CapillaryArea::Frustums => {
-            for i in 1..ne {
-                let (p, q) = (i - 1, i);
-                let (e, dp, dq, h) = transition(th.vol[p], g.len[p], th.vol[q], g.len[q]);
-                s += e;
-                t[p] += dp;
-                t[q] += dq;
-                hd[p] += h[0];
-                ho[p] += h[1];
-                hd[q] += h[2];
+    for i in 1..ne {
+        let Some(rule) = span_rule(area, i) else {
+            break;
+        };
+        let (p, q) = (i - 1, i);
+        let (e, dp, dq, h) = transition(rule, th.vol[p], g.len[p], th.vol[q], g.len[q]);
+        s += e;
+        t[p] += dp;
+        t[q] += dq;
+        hd[p] += h[0];
+        ho[p] += h[1];
+        hd[q] += h[2];
+    }
+    s
+}
+
+/// The span rule of the transition at vertex `i` (between edges `i - 1` and `i`),
+/// `None` for the cylinders (no transitions).
+fn span_rule(area: CapillaryArea, i: usize) -> Option<(Span, bool)> {
+    let floor = area == CapillaryArea::FrustumsRadius;
+    match (area, i) {
+        (CapillaryArea::Cylinders, _) => None,
+        (CapillaryArea::Frustums, _) => Some((Span::Harmonic, false)),
+        (_, 1) => Some((Span::Exit, floor)),
+        _ => Some((Span::Centred, floor)),
+    }
+}
+
+/// The positive semi-definite part `sum_k max(lambda_k, 0) v_k v_k^T` of the
+/// symmetric 2x2 matrix `[[m0, m1], [m1, m2]]`, in the same layout.
+fn psd_part(m: [f64; 3]) -> [f64; 3] {
+    let half_tr = 0.5 * (m[0] + m[2]);
+    let rad = (0.25 * (m[0] - m[2]) * (m[0] - m[2]) + m[1] * m[1]).sqrt();
+    let (hi, lo) = (half_tr + rad, half_tr - rad);
+    if lo >= 0.0 {
+        m
+    } else if hi <= 0.0 {
+        [0.0; 3]
+    } else {
+        // m = hi P + lo (1 - P): the projector on the positive eigenvector is
+        // P = (m - lo 1) / (hi - lo).
+        let f = hi / (hi - lo);
+        [f * (m[0] - lo), f * m[1], f * (m[2] - lo)]
+    }
+}
+
+/// The stabilising axial stiffness: the positive semi-definite part of each
+/// transition's Hessian in its two edge lengths (zero for the cylinders, whose
+/// axial Hessian is negative), as diagonal (`hd`) and neighbour (`ho`) terms like
+/// those of [`area_and_derivatives`].
+fn stable_axial(
+    area: CapillaryArea,
+    th: &Thread,
+    g: &Geometry,
+    hd: &mut Vec<f64>,
+    ho: &mut Vec<f64>,
+) {
+    let ne = th.n_edges();
+    hd.clear();
+    hd.resize(ne, 0.0);
+    ho.clear();
+    ho.resize(ne.saturating_sub(1), 0.0);
+    for i in 1..ne {
+        let Some(rule) = span_rule(area, i) else {
+            break;
+        };
+        let (p, q) = (i - 1, i);
+        let h = psd_part(transition(rule, th.vol[p], g.len[p], th.vol[q], g.len[q]).3);
+        hd[p] += h[0];
+        ho[p] += h[1];
+        hd[q] += h[2];
+    }
+}
+
+/// Which part of the capillary Hessian [`add_stiffness`] holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// The transverse part with the tensions clipped at zero (positive
+    /// semi-definite).
+    Transverse,
+    /// The transverse part as above plus the positive semi-definite part of each
+    /// transition's axial Hessian (positive semi-definite; the cylinders' negative
+    /// axial part left out).
+    Stable,
+    /// The exact Hessian (may be indefinite).
+    Full,
+}
+
+/// The coefficients of the stiffness of `part`: per edge the tension (`t`) and
+/// axial (`hd`) factors, per pair of neighbouring edges the axial coupling (`ho`),
+/// all still to be multiplied by `gamma`; and whether there is an axial part.
+fn stiffness_coefficients(
+    area: CapillaryArea,
+    part: Part,
+    th: &Thread,
+    g: &Geometry,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>, bool) {
+    let (mut t, mut hd, mut ho) = (Vec::new(), Vec::new(), Vec::new());
+    area_and_derivatives(area, th, g, &mut t, &mut hd, &mut ho);
+    match part {
+        Part::Full => {}
+        Part::Transverse | Part::Stable => {
+            t.iter_mut().for_each(|v| *v = v.max(0.0));
+            if part == Part::Stable {
+                stable_axial(area, th, g, &mut hd, &mut ho);
             }
         }
     }
-    s
+    (t, hd, ho, part != Part::Transverse)
 }
 
 /// Surface energy `E_gamma = gamma S`.
@@ -204,27 +348,25 @@ pub fn add_force(gamma: f64, area: CapillaryArea, th: &Thread, g: &Geometry, f: 
     }
 }
 
-/// Add `h * d^2 E_gamma / dr^2` to `band`: its transverse part only, with the
-/// tensions clipped at zero so that it stays positive semi-definite, unless `full`
-/// (the exact Hessian, which may be indefinite).
+/// Add `h` times the stiffness of `part` (the capillary Hessian `d^2 E_gamma / dr^2`
+/// or a part of it, [`Part`]) to `band`.
 pub fn add_stiffness(
     gamma: f64,
     area: CapillaryArea,
     th: &Thread,
     g: &Geometry,
     h: f64,
-    full: bool,
+    part: Part,
     band: &mut SymBanded,
 ) {
     let d = th.dofs();
-    let (mut t, mut hd, mut ho) = (Vec::new(), Vec::new(), Vec::new());
-    area_and_derivatives(area, th, g, &mut t, &mut hd, &mut ho);
+    let (t, hd, ho, with_axial) = stiffness_coefficients(area, part, th, g);
     let ne = th.n_edges();
     // Vertex blocks (r_j, r_{j+1}) of edge j: [[K, -K], [-K, K]].
     for j in 0..ne {
         let l = g.len[j];
-        let tj = gamma * if full { t[j] } else { t[j].max(0.0) };
-        let axial = if full { gamma * hd[j] } else { 0.0 };
+        let tj = gamma * t[j];
+        let axial = if with_axial { gamma * hd[j] } else { 0.0 };
         let tv = g.tan[j];
         let mut k = [[0.0; 3]; 3];
         for r in 0..3 {
@@ -248,7 +390,7 @@ pub fn add_stiffness(
             }
         }
     }
-    if !full {
+    if !with_axial {
         return;
     }
     // Axial coupling of neighbouring edges p = j, q = j + 1:
@@ -281,12 +423,12 @@ pub fn add_stiffness(
     }
 }
 
-/// Add `c K x` to `f`, `K` the stiffness of [`add_stiffness`] (transverse part with
-/// clipped tensions unless `full`) and `x` one vector per vertex: per edge `j`,
-/// `c K_j (x_j - x_{j+1})` on `r_j` and its opposite on `r_{j+1}`, and with `full`
-/// the axial coupling `c gamma d2E/dl_p dl_q (a_p (a_q . x) + a_q (a_p . x))` of
-/// neighbouring edges. The product of [`add_stiffness`]'s matrix, without forming it
-/// (the two-step scheme's right-hand side, docs/model.md, Time step).
+/// Add `c K x` to `f`, `K` the stiffness of `part` ([`add_stiffness`]) and `x` one
+/// vector per vertex: per edge `j`, `c K_j (x_j - x_{j+1})` on `r_j` and its
+/// opposite on `r_{j+1}`, and with an axial part the coupling
+/// `c gamma d2E/dl_p dl_q (a_p (a_q . x) + a_q (a_p . x))` of neighbouring edges.
+/// The product of [`add_stiffness`]'s matrix, without forming it (the two-step
+/// scheme's right-hand side, docs/model.md, Time step).
 #[allow(clippy::too_many_arguments)]
 pub fn add_stiffness_product(
     gamma: f64,
@@ -294,18 +436,17 @@ pub fn add_stiffness_product(
     th: &Thread,
     g: &Geometry,
     c: f64,
-    full: bool,
+    part: Part,
     x: &[crate::math::Vec3],
     f: &mut [f64],
 ) {
     let d = th.dofs();
-    let (mut t, mut hd, mut ho) = (Vec::new(), Vec::new(), Vec::new());
-    area_and_derivatives(area, th, g, &mut t, &mut hd, &mut ho);
+    let (t, hd, ho, with_axial) = stiffness_coefficients(area, part, th, g);
     let ne = th.n_edges();
     for j in 0..ne {
         let l = g.len[j];
-        let tj = gamma * if full { t[j] } else { t[j].max(0.0) };
-        let axial = if full { gamma * hd[j] } else { 0.0 };
+        let tj = gamma * t[j];
+        let axial = if with_axial { gamma * hd[j] } else { 0.0 };
         let tv = g.tan[j];
         let dx = x[j] - x[j + 1];
         let along = tv.dot(dx);
@@ -315,7 +456,7 @@ pub fn add_stiffness_product(
             f[d.u(j + 1, k)] -= v;
         }
     }
-    if !full {
+    if !with_axial {
         return;
     }
     for j in 0..ne.saturating_sub(1) {
@@ -331,6 +472,90 @@ pub fn add_stiffness_product(
             f[d.u(j, k)] += cc * (-tp.0[k]) * aq_x;
             f[d.u(j + 1, k)] += cc * (tp.0[k] * aq_x - tq.0[k] * ap_x);
             f[d.u(j + 2, k)] += cc * tq.0[k] * ap_x;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec3;
+
+    /// A straight vertical thread meshed as below the nozzle: the nozzle edge (length
+    /// `le`, radius `a0`), the inflow edge (`3.5 le`) and emitted edges (`le`), with
+    /// the radius falling linearly from the exit, `a = a0 + slope s` at each edge's
+    /// midpoint (the nozzle edge keeps `a0`). The tensions of the inflow edge and the
+    /// first emitted edge over the slender thread's `pi gamma a`.
+    fn exit_tensions(area: CapillaryArea, le: f64) -> (f64, f64) {
+        let (a0, slope) = (0.0934, -0.5);
+        let lens: Vec<f64> = [le, 3.5 * le].into_iter().chain([le; 40]).collect();
+        let mut pos = vec![Vec3::new(0.0, 0.0, le)];
+        let mut z = le;
+        for l in &lens {
+            z -= l;
+            pos.push(Vec3::new(0.0, 0.0, z));
+        }
+        let mut th = Thread::from_polyline(pos, 1.0);
+        let mut s = 0.0;
+        for (j, l) in lens.iter().enumerate() {
+            let a = if j == 0 {
+                a0
+            } else {
+                a0 + slope * (s + 0.5 * l)
+            };
+            if j > 0 {
+                s += l;
+            }
+            th.vol[j] = PI * a * a * l;
+        }
+        let g = Geometry::new(&th);
+        let t = tensions(1.0, area, &th, &g);
+        let ratio = |j: usize| t[j] / (PI * (th.vol[j] / (PI * g.len[j])).sqrt());
+        (ratio(1), ratio(2))
+    }
+
+    /// On a smooth profile the centred spans give tensions near the exit that do
+    /// not depend on the emission length, and the harmonic spans (`frustums`) a
+    /// tension on the first emitted edge growing as `1 / l_e`. MEASURED: centred
+    /// (0.850, 0.959) at every `l_e` to 1e-3; harmonic first emitted edge 5.54,
+    /// 10.73, 21.10 at `l_e` = 0.0025, 0.00125, 0.000625.
+    #[test]
+    fn centred_spans_converge_in_the_emission_length_and_harmonic_ones_do_not() {
+        let les = [0.0025, 0.00125, 0.000625];
+        let c: Vec<(f64, f64)> = les
+            .iter()
+            .map(|&le| exit_tensions(CapillaryArea::FrustumsCentred, le))
+            .collect();
+        for w in c.windows(2) {
+            assert!((w[1].0 - w[0].0).abs() < 2e-3, "inflow edge {c:?}");
+            assert!((w[1].1 - w[0].1).abs() < 2e-3, "first emitted edge {c:?}");
+        }
+        // The exact tension of a straight frustum of slope -0.5 is 1/sqrt(1.25)
+        // = 0.894 of pi gamma a; near the exit it stays of that order.
+        assert!(
+            c.iter()
+                .all(|&(a, b)| (0.8..1.0).contains(&a) && (0.9..1.0).contains(&b))
+        );
+        let h: Vec<f64> = les
+            .iter()
+            .map(|&le| exit_tensions(CapillaryArea::Frustums, le).1)
+            .collect();
+        for w in h.windows(2) {
+            let r = (w[1] - 1.0) / (w[0] - 1.0);
+            assert!((1.9..2.2).contains(&r), "harmonic first emitted edge {h:?}");
+        }
+    }
+
+    /// `psd_part` keeps positive semi-definite matrices, zeroes negative ones and
+    /// clips an indefinite one to its positive eigenpair.
+    #[test]
+    fn the_positive_part_of_a_two_by_two_matrix() {
+        assert_eq!(psd_part([2.0, 1.0, 3.0]), [2.0, 1.0, 3.0]);
+        assert_eq!(psd_part([-2.0, 1.0, -3.0]), [0.0; 3]);
+        // [[1, 2], [2, 1]]: eigenvalues 3 (v = (1, 1)/sqrt 2) and -1.
+        let m = psd_part([1.0, 2.0, 1.0]);
+        for (got, want) in m.iter().zip([1.5, 1.5, 1.5]) {
+            assert!((got - want).abs() < 1e-14, "{m:?}");
         }
     }
 }
