@@ -71,7 +71,7 @@ fn main() {
             min_l = min_l.min(l);
             let b = EDGES.partition_point(|&e| e <= mid) - 1;
             let a = (th.vol[j] / (PI * l)).sqrt();
-            let u = -g.tan[j].dot((th.vel[j] + th.vel[j + 1]) * 0.5);
+            let u = g.tan[j].dot((th.vel[j] + th.vel[j + 1]) * 0.5);
             let ratio = if gamma > 0.0 {
                 tens[j] / (PI * gamma * a)
             } else {

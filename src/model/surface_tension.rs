@@ -41,6 +41,17 @@
 //!   With it a thread started vertical reaches steady coiling where the cylinders'
 //!   area sheds periodic bulges from the nozzle region (docs/model.md, External
 //!   forces: Surface tension).
+//! - **Centred frustums** (`FrustumsCentred`, an option): `beta_i = (l^{i-1} + l^i) / 2`,
+//!   the distance between the edges' midpoints, capped at `4 min(l^{i-1}, l^i)` (a
+//!   thin filament next to a short thick edge keeps its tension), and at the exit
+//!   (vertex 1: the nozzle edge's radius is the exit's) `beta_1 = l^1 / 2`. Then
+//!   `D_i / beta_i` is the slope of a smooth profile on any mesh; with the harmonic
+//!   mean it is so only between edges of one length, and the tension of an edge next
+//!   to one of another length (the first emitted edge below the inflow edge) carries
+//!   a term of order `gamma a^2 a' / l` that grows as the edges shrink.
+//! - **Radius-floored frustums** (`FrustumsRadius`, an option): the centred spans,
+//!   each at least the mean radius `(a^{i-1} + a^i) / 2` of its edges, which caps the
+//!   transitions' stiffness where the edges are much shorter than the radius.
 
 use crate::linalg::SymBanded;
 use crate::linalg::banded::block_slot;
