@@ -174,7 +174,7 @@ fn confusion_matrix() {
 }
 
 /// Margins: twice the specified perturbations (4 % frequency, 40 % amplitude jitter,
-/// 10 % noise). MEASURED: 86–94 % of each preset right (side kicks 86 %, catenary
+/// 10 % noise). MEASURED: 88–94 % of each preset right (side kicks, catenary
 /// and disorder 100 %), the misses going to `unclassified` except between double meanders and
 /// the W pattern (14 and 10 of 200), whose amplitude ranges then overlap. Asserted:
 /// at least 85 % right, no other confusion, at most 10 % between those two.
@@ -323,4 +323,141 @@ fn contact_at_rest_is_catenary() {
         rec.y.iter_mut().for_each(|y| *y += y0);
         assert_eq!(label_of(&rec, oc), Label::Catenary);
     }
+}
+
+/// Translated coiling whose loop is not a circle: the preset (specified perturbations)
+/// with a third harmonic on x and y, each of a random amplitude in `amp` times the
+/// fundamental's and a random phase (the model's coils at H^ ~ 1.6 and the slowest
+/// belts show 0.17-0.19). Labels of `DRAWS` draws.
+fn coils_with_a_third_harmonic(amp: (f64, f64), seed: u64) -> Vec<Label> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..DRAWS)
+        .map(|_| {
+            let p = stitch::analysis::preset("translated_coiling").unwrap();
+            let omega_c = rng.random_range(0.5..2.5);
+            let mut ms = p.modes(omega_c).jittered(&mut rng, SPEC.freq, SPEC.amp);
+            let (wx, wy) = (ms.x[0], ms.y[0]);
+            for (axis, f) in [(&mut ms.x, wx), (&mut ms.y, wy)] {
+                axis.push(Mode {
+                    omega: 3.0 * f.omega,
+                    amplitude: rng.random_range(amp.0..amp.1) * f.amplitude,
+                    phase: rng.random_range(-PI..PI),
+                });
+            }
+            let t_offset = rng.random_range(0.0..12.0 * PI / omega_c);
+            let noise = SPEC.noise * ms.max_amplitude();
+            let v = rng.random_range(0.0..1.5);
+            let rec = ms.record(
+                WINDOW,
+                default_dt(omega_c),
+                t_offset,
+                1.0,
+                v,
+                noise,
+                &mut rng,
+            );
+            label_of(&rec, omega_c)
+        })
+        .collect()
+}
+
+/// A third harmonic of up to 0.25 of the fundamental keeps a coil a coil; one of
+/// 0.4-0.6 (beyond the signature's 0.3) is no longer translated coiling.
+/// MEASURED: 200 of 200 translated coiling (without the signature's harmonic 3, 9
+/// of 200); 0 of 200.
+#[test]
+fn translated_coiling_with_a_third_harmonic() {
+    let with = coils_with_a_third_harmonic((0.1, 0.25), 41);
+    let n = with
+        .iter()
+        .filter(|&&l| l == Label::TranslatedCoiling)
+        .count();
+    common::between(
+        "third harmonic 0.1-0.25: fraction translated coiling",
+        n as f64 / DRAWS as f64,
+        0.98,
+        1.0,
+    );
+    let strong = coils_with_a_third_harmonic((0.4, 0.6), 43);
+    let n = strong
+        .iter()
+        .filter(|&&l| l == Label::TranslatedCoiling)
+        .count();
+    assert_eq!(
+        n, 0,
+        "third harmonic 0.4-0.6: {n} of {DRAWS} translated coiling"
+    );
+}
+
+/// Side kicks whose fold frequency jumps within the window, as the model's do under a
+/// ramp (at H^ = 1.72-1.79, V^ = 0.1 from 2.25 to 2.72 over a few windows): the
+/// preset's fold at `omega_1` up to a random time `t_s` (0.3-0.7 of the window), then
+/// at `(1 + c) omega_1`, `|c|` in `jump`, its phase continuous; or, with `doubled`, the
+/// fixed fold with a period doubling (a term at `omega_1 / 2` of 0.2-0.4 of the
+/// fundamental). Sampled as the model is, `dt = 0.1` with `Omega^_c` in [3.5, 4.5]
+/// (the fold at ~2.4, 75 periods a window: a jump of 4 % is 3 bins). Planar
+/// (transverse noise 1e-4), folding (belt speed 0-0.8 times the fundamental's
+/// speed). Labels of `DRAWS` draws.
+fn jumping_folds(jump: (f64, f64), doubled: bool, seed: u64) -> Vec<Label> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..DRAWS)
+        .map(|_| {
+            let p = stitch::analysis::preset("side_kicks").unwrap();
+            let omega_c = rng.random_range(3.5..4.5);
+            let ms = p.modes(omega_c).jittered(&mut rng, SPEC.freq, SPEC.amp);
+            let w1 = ms.x[0].omega;
+            let dt = 0.1;
+            let t_s = rng.random_range(0.3..0.7) * WINDOW as f64 * dt;
+            let c = if doubled {
+                0.0
+            } else {
+                rng.random_range(jump.0..jump.1) * if rng.random::<bool>() { 1.0 } else { -1.0 }
+            };
+            let sub = rng.random_range(0.2..0.4) * ms.x[0].amplitude;
+            let sub_phase = rng.random_range(-PI..PI);
+            let t0 = rng.random_range(0.0..12.0 * PI / omega_c);
+            let a = ms.max_amplitude();
+            let v = rng.random_range(0.0..0.8) * ms.x[0].amplitude * w1;
+            let mut rec = ContactRecord::default();
+            for i in 0..WINDOW {
+                let t = i as f64 * dt;
+                let phase = w1 * (t0 + t.min(t_s) + (1.0 + c) * (t - t_s).max(0.0));
+                let mut x: f64 =
+                    ms.x.iter()
+                        .map(|q| q.amplitude * ((q.omega / w1) * phase + q.phase).cos())
+                        .sum();
+                if doubled {
+                    x += sub * (0.5 * phase + sub_phase).cos();
+                }
+                x += SPEC.noise * a * gaussian(&mut rng);
+                rec.push(t, x, 1e-4 * a * gaussian(&mut rng), 1.0, v);
+            }
+            label_of(&rec, omega_c)
+        })
+        .collect()
+}
+
+/// A fold whose frequency jumps by 4-10 % within the window is side kicks (its
+/// lines split into neighbouring peaks within the signature's spread); a doubled
+/// fold is not. MEASURED: 184 of 200 side kicks, the others unclassified (without
+/// the spread, 81 of 200); 0 of 200 doubled folds. Asserted: at least 88 %, nothing
+/// but side kicks or unclassified.
+#[test]
+fn side_kicks_whose_frequency_jumps() {
+    let jumping = jumping_folds((0.04, 0.10), false, 47);
+    let n = jumping.iter().filter(|&&l| l == Label::SideKicks).count();
+    common::between(
+        "fold jumping by 4-10 %: fraction side kicks",
+        n as f64 / DRAWS as f64,
+        0.88,
+        1.0,
+    );
+    assert!(
+        jumping
+            .iter()
+            .all(|&l| l == Label::SideKicks || l == Label::Unclassified)
+    );
+    let doubled = jumping_folds((0.0, 0.0), true, 53);
+    let n = doubled.iter().filter(|&&l| l == Label::SideKicks).count();
+    assert_eq!(n, 0, "doubled fold: {n} of {DRAWS} side kicks");
 }

@@ -16,7 +16,9 @@
 //!    * for every expected mode the largest peak of its axis within
 //!      `max(freq_tol * ratio * omega_0, min_tol_bins * d_omega)` of `ratio * omega_0`
 //!      has a relative amplitude `a / A_max` in `[min, max]` (no peak counts as 0);
-//!    * no peak with `a / A_max >= extra_max` is left unexplained by the expected modes;
+//!    * no peak with `a / A_max >= extra_max` is left unexplained by the expected modes
+//!      (a peak within the signature's `spread * ratio * omega_0` of a mode is that
+//!      mode's modulation: side kicks);
 //!    * if the signature asks for quadrature, the x and y peaks at that ratio (when both
 //!      exist and lie within half a bin of each other) satisfy
 //!      `|sin(phi_x - phi_y)| >= quadrature_min_sin`;
@@ -197,14 +199,28 @@ pub fn classify(w: &WindowFeatures, omega_c: &[f64], rules: &Rules) -> Classific
             ..none
         };
     }
+    let kind = match kind::kind_of(w, rules) {
+        _ if only_with_lines => Kind::EmissionLine,
+        Kind::NearlyPlanar if folds_but_for_planar(w, rules, &lines) => Kind::NearlyPlanarFold,
+        k => k,
+    };
     Classification {
-        kind: Some(if only_with_lines {
-            Kind::EmissionLine
-        } else {
-            kind::kind_of(w, rules)
-        }),
+        kind: Some(kind),
         ..none
     }
+}
+
+/// Whether the side-kicks signature matches `w` once its planar criterion is
+/// dropped (the fold in x, the transverse motion above the planar threshold).
+fn folds_but_for_planar(w: &WindowFeatures, rules: &Rules, lines: &EmissionLines) -> bool {
+    let any_planar = Rules {
+        planar_transverse: f64::INFINITY,
+        ..*rules
+    };
+    SIGNATURES
+        .iter()
+        .filter(|s| s.planar)
+        .any(|s| match_with(s, w, None, &any_planar, lines, Lines::NotModes).is_some())
 }
 
 /// Try one signature; `Some((score, omega_0))` when it matches. The window's emission
@@ -293,7 +309,13 @@ fn match_with(
             if p.amplitude / a_max < rules.extra_max || lines.is_line(axis, i) {
                 continue;
             }
-            let explained = sig.modes.iter().any(|s| s.axis == axis && near(p, s.ratio));
+            // A mode explains the peaks within its tolerance and, for a signature
+            // with a spread (side kicks), those of its modulation.
+            let explained = sig.modes.iter().any(|s| {
+                s.axis == axis
+                    && (near(p, s.ratio)
+                        || (p.omega - s.ratio * omega0).abs() <= sig.spread * s.ratio * omega0)
+            });
             if !explained {
                 return None;
             }

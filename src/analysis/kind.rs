@@ -14,8 +14,11 @@
 //!    drifts within the window under a ramp, or is modulated, or doubled: sidebands
 //!    `omega_1 +- delta`, `omega_1 / 2`); `planar_other` otherwise (a harmonic fold
 //!    outside the side-kicks amplitudes);
-//! 3. `nearly_planar` — no y peak but std(y) above `planar_transverse` std(x):
-//!    transverse motion without a spectral line (decaying, or broadband);
+//! 3. `nearly_planar_fold` — no y peak but std(y) above `planar_transverse` std(x),
+//!    and the side-kicks signature matches but for its planar criterion: the fold in
+//!    x with transverse motion that has no spectral line (a transient into or out of
+//!    the planar fold, or a fold with a weak broadband transverse wander);
+//!    `nearly_planar` — the same without the fold;
 //! 4. `transverse_only` — y peaks and no x peak;
 //! 5. by the number of distinct fundamental frequencies among the significant peaks
 //!    (relative amplitude >= `extra_max`, emission lines left out, both axes; peaks
@@ -30,10 +33,16 @@
 //! 6. `transition` replaces the kinds of step 5 when the windows overlapping this one
 //!    carry two different labels (set by [`mark_transitions`]): the window straddles
 //!    a boundary between two patterns.
+//!
+//! Before step 6, a window of kind `several_frequencies` whose overlapping labelled
+//! windows are all `disorder` is itself `disorder`, and one of kind
+//! `nearly_planar_fold` whose overlapping labelled windows are all `side_kicks` is
+//! side kicks ([`persistent_patterns`], [`PERSISTENT`]): they are no longer
+//! unclassified.
 
 use super::classify::WindowFeatures;
 use super::emission::EmissionLines;
-use super::signature::{Axis, Label, Rules};
+use super::signature::{Axis, Label, Rules, SIGNATURES};
 use super::spectrum::Peak;
 use serde::{Deserialize, Serialize};
 
@@ -49,6 +58,8 @@ pub enum Kind {
     PlanarModulated,
     /// Planar, one harmonic series that folds, outside the side-kicks amplitudes.
     PlanarOther,
+    /// No y peak, transverse motion above the planar threshold, x the side-kicks fold.
+    NearlyPlanarFold,
     /// No y peak, transverse motion above the planar threshold.
     NearlyPlanar,
     /// y peaks, no x peak.
@@ -67,11 +78,12 @@ pub enum Kind {
 
 impl Kind {
     /// Every kind, in the order of the decision.
-    pub const ALL: [Kind; 11] = [
+    pub const ALL: [Kind; 12] = [
         Kind::EmissionLine,
         Kind::PlanarNotFolding,
         Kind::PlanarModulated,
         Kind::PlanarOther,
+        Kind::NearlyPlanarFold,
         Kind::NearlyPlanar,
         Kind::TransverseOnly,
         Kind::OneFrequency,
@@ -88,6 +100,7 @@ impl Kind {
             Kind::PlanarNotFolding => "planar_not_folding",
             Kind::PlanarModulated => "planar_modulated",
             Kind::PlanarOther => "planar_other",
+            Kind::NearlyPlanarFold => "nearly_planar_fold",
             Kind::NearlyPlanar => "nearly_planar",
             Kind::TransverseOnly => "transverse_only",
             Kind::OneFrequency => "one_frequency",
@@ -149,10 +162,15 @@ pub fn kind_of(w: &WindowFeatures, rules: &Rules) -> Kind {
         let Some(top) = top else {
             return Kind::PlanarModulated;
         };
-        // The side-kicks signature's tolerance on its harmonics k omega_1.
+        // The side-kicks signature's tolerance on its harmonics k omega_1, with its
+        // spread (a fold whose frequency drifts within the window).
+        let spread = SIGNATURES
+            .iter()
+            .find(|s| s.label == Label::SideKicks)
+            .map_or(0.0, |s| s.spread);
         let on_harmonic = |p: &Peak, k: f64| {
             (p.omega - k * top.omega).abs()
-                <= (rules.freq_tol * k * top.omega).max(rules.min_tol_bins * w.d_omega)
+                <= (rules.freq_tol.max(spread) * k * top.omega).max(rules.min_tol_bins * w.d_omega)
         };
         let series = xs.iter().all(|p| (1..=6).any(|k| on_harmonic(p, k as f64)));
         if !series {
@@ -202,6 +220,59 @@ pub fn kind_of(w: &WindowFeatures, rules: &Rules) -> Kind {
         }
         _ => Kind::SeveralFrequencies,
     }
+}
+
+/// The patterns that persist through windows that fall short of their signature:
+/// `(kind, label)`, an unclassified window of that kind becoming that label
+/// ([`persistent_patterns`]).
+///
+/// * `several_frequencies` among `disorder`: the paper defines disorder by a rich
+///   spectrum whose amplitudes are "strongly time-dependent" and by its persistence
+///   ("the aperiodic behavior persists indefinitely in time"); within a disordered
+///   stretch the count of comparable peaks of one window rises and falls about the
+///   criterion's five, and a window with three or more incommensurate fundamentals
+///   (no single period) that shares its samples only with disordered windows is the
+///   same state.
+/// * `nearly_planar_fold` among `side_kicks`: the side-kicks fold in x (the signature
+///   matches but for the planar criterion) with transverse motion that shows no
+///   spectral line, next to planar side kicks: the transient into or out of the
+///   planar fold, dominated by the fold.
+pub const PERSISTENT: [(Kind, Label); 2] = [
+    (Kind::SeveralFrequencies, Label::Disorder),
+    (Kind::NearlyPlanarFold, Label::SideKicks),
+];
+
+/// Relabel the unclassified windows of one record whose kind is one of
+/// [`PERSISTENT`] and whose overlapping windows (the `overlap` windows before and
+/// after) carry at least one label other than `unclassified`, all of them the
+/// pattern's: the window takes that label (its kind cleared). `labels` are read as
+/// they were before any window is relabelled (one pass, no propagation). Returns
+/// the number of windows relabelled.
+pub fn persistent_patterns(
+    labels: &mut [Label],
+    kinds: &mut [Option<Kind>],
+    overlap: usize,
+) -> usize {
+    let n = labels.len();
+    let marks: Vec<Option<Label>> = (0..n)
+        .map(|i| {
+            let (_, label) = PERSISTENT.iter().find(|(k, _)| kinds[i] == Some(*k))?;
+            let (a, b) = (i.saturating_sub(overlap), (i + overlap + 1).min(n));
+            let mut near = labels[a..b].iter().filter(|&&l| l != Label::Unclassified);
+            let persists = labels[i] == Label::Unclassified
+                && near.clone().next().is_some()
+                && near.all(|l| l == label);
+            persists.then_some(*label)
+        })
+        .collect();
+    let mut count = 0;
+    for ((l, k), m) in labels.iter_mut().zip(kinds.iter_mut()).zip(marks) {
+        if let Some(m) = m {
+            (*l, *k) = (m, None);
+            count += 1;
+        }
+    }
+    count
 }
 
 /// Replace the spectrum-only kinds ([`Kind::by_spectrum_only`]) of the unclassified
@@ -276,6 +347,57 @@ mod tests {
         for k in Kind::ALL {
             assert_eq!(Kind::from_name(k.name()), Some(k));
         }
+    }
+
+    #[test]
+    fn patterns_persist_over_windows_that_fall_short() {
+        use Label::*;
+        let labels = [
+            Disorder,
+            Unclassified,
+            Unclassified,
+            Unclassified,
+            Unclassified,
+            Unclassified,
+            TranslatedCoiling,
+            Unclassified,
+            SideKicks,
+        ];
+        let mut l = labels;
+        let mut kinds = [
+            None,
+            Some(Kind::SeveralFrequencies),
+            Some(Kind::TwoFrequencies),
+            Some(Kind::SeveralFrequencies),
+            Some(Kind::SeveralFrequencies),
+            Some(Kind::NearlyPlanarFold),
+            None,
+            Some(Kind::NearlyPlanarFold),
+            None,
+        ];
+        assert_eq!(persistent_patterns(&mut l, &mut kinds, 2), 1);
+        // Window 1 overlaps only the disorder window; 2 has two frequencies (a
+        // quasi-periodic state); 3 overlaps no labelled window (window 1 is read as
+        // it was); 4 and 5 overlap the coil, 7 the coil and the side kicks.
+        assert_eq!((l[1], kinds[1]), (Disorder, None));
+        assert_eq!(&l[2..], &labels[2..]);
+        assert_eq!(kinds[3], Some(Kind::SeveralFrequencies));
+        assert_eq!(kinds[7], Some(Kind::NearlyPlanarFold));
+        // Without the coil, the fold next to side kicks is side kicks.
+        l[6] = Unclassified;
+        // (and window 3 now overlaps window 1, relabelled by the first pass).
+        assert_eq!(persistent_patterns(&mut l, &mut kinds, 2), 2);
+        assert_eq!(
+            &l[3..],
+            &[
+                Disorder,
+                Unclassified,
+                Unclassified,
+                Unclassified,
+                SideKicks,
+                SideKicks
+            ]
+        );
     }
 
     #[test]

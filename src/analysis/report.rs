@@ -16,7 +16,7 @@
 
 use super::classify::{WindowFeatures, classify};
 use super::coiling::OmegaC;
-use super::kind::{Kind, mark_transitions};
+use super::kind::{Kind, mark_transitions, persistent_patterns};
 use super::record::ContactRecord;
 use super::signature::{Label, Rules};
 use super::spectrum::{Peak, SpectrumAnalyzer, relative_phases};
@@ -444,12 +444,14 @@ pub fn analyze(
         spectra.windows.push((sx.amplitudes, sy.amplitudes));
         start += params.hop;
     }
-    let labels: Vec<Label> = windows.iter().map(|w| w.label).collect();
+    let mut labels: Vec<Label> = windows.iter().map(|w| w.label).collect();
     let mut kinds: Vec<Option<Kind>> = windows.iter().map(|w| w.kind).collect();
-    mark_transitions(&labels, &mut kinds, (params.window - 1) / params.hop);
+    let overlap = (params.window - 1) / params.hop;
+    persistent_patterns(&mut labels, &mut kinds, overlap);
+    mark_transitions(&labels, &mut kinds, overlap);
     let mut kind_counts: BTreeMap<String, usize> = BTreeMap::new();
-    for (w, k) in windows.iter_mut().zip(kinds) {
-        w.kind = k;
+    for ((w, k), l) in windows.iter_mut().zip(kinds).zip(labels) {
+        (w.label, w.kind) = (l, k);
         if let Some(k) = k {
             *kind_counts.entry(k.name().to_string()).or_default() += 1;
         }

@@ -138,6 +138,14 @@ pub struct Signature {
     /// so that the thread lays a heap each period instead of a wavy line (the trace
     /// `X = x(t*) + (t - t*) V` folds back where `dx/dt(t*) > V`).
     pub folds: bool,
+    /// Relative frequency spread of the modes: a peak within `spread * ratio *
+    /// omega_0` of a mode's frequency is that mode's modulation (its frequency drifting
+    /// within the window, which splits its line into neighbouring peaks; a drift
+    /// `delta` of the fundamental spreads harmonic `k` by `k delta`) and rejects no
+    /// match (0: only the matching tolerance `freq_tol`). Side kicks 0.1: a fold whose
+    /// period varies by up to 10 % within a window still lays heaps along a straight
+    /// trace.
+    pub spread: f64,
 }
 
 const fn x(ratio: f64, nominal: f64, min: f64, max: f64) -> ModeSpec {
@@ -167,14 +175,14 @@ const T: f64 = 1.0 / 3.0;
 ///
 /// | pattern | anchor | peaks (axis@ratio: [min, max]) | lock |
 /// |---|---|---|---|
-/// | translated coiling | y@1 | x@1 [0.55,1], y@1 [0.55,1], harmonics @2 [0,0.3]; quadrature at 1 | 0.7–1.3 |
+/// | translated coiling | y@1 | x@1 [0.55,1], y@1 [0.55,1], harmonics @2, @3 [0,0.3]; quadrature at 1 | 0.7–1.3 |
 /// | meanders | y@1 | y@1 [0.95,1], x@2 [0.03,0.6], harmonics x@4, y@3 [0,0.3] | 0.5–1.5 |
 /// | alternating loops | x@2/3 | x@2/3 [0.95,1], y@1/3 [0.2,0.95], y@1 [0.2,0.95], x@4/3, y@5/3 [0,0.6] | 0.75–1.25 |
 /// | double coiling | y@1 | x@1 [0.55,1], y@1 [0.55,1], x@1/2 [0.12,0.8], y@1/2 [0,0.6], harmonics [0,0.3]; quadrature at 1 | 0.75–1.25 |
 /// | double meanders | y@1 | y@1 [0.87,1], x@1/2 [0.25,1], x@1 [0,0.4], y@1/2 [0,0.4] | 0.75–1.25 |
 /// | stretched coiling | x@1/2 | x@1/2 [0.95,1], y@1/2 [0.15,0.95], y@1 [0,0.22], x@1 [0,0.4] | 0.75–1.25 |
 /// | W pattern | x@1/2 | x@1/2 [0.95,1], y@1 [0.22,0.87], y@1/2 [0,0.6], x@1 [0,0.5] | 0.75–1.25 |
-/// | side kicks | x@1 | x@1 [0.95,1], x@2 [0,0.8], x@3 [0,0.6], x@4 [0,0.4], x@5, x@6 [0,0.3]; planar; folds | none |
+/// | side kicks | x@1 | x@1 [0.95,1], x@2 [0,0.8], x@3 [0,0.6], x@4 [0,0.4], x@5, x@6 [0,0.3]; planar; folds; spread 0.1 | none |
 ///
 /// Side kicks are not in the paper's table: the seed mentions them (after
 /// Chiu-Webster & Lister) as heaps along a straight trace. Their frequency `omega_1` is
@@ -190,10 +198,13 @@ pub const SIGNATURES: &[Signature] = &[
             y(1.0, 1.0, 0.55, 1.0),
             x(2.0, 0.0, 0.0, 0.3),
             y(2.0, 0.0, 0.0, 0.3),
+            x(3.0, 0.0, 0.0, 0.3),
+            y(3.0, 0.0, 0.0, 0.3),
         ],
         quadrature: Some(1.0),
         planar: false,
         folds: false,
+        spread: 0.0,
     },
     Signature {
         label: Label::Meanders,
@@ -208,6 +219,7 @@ pub const SIGNATURES: &[Signature] = &[
         quadrature: None,
         planar: false,
         folds: false,
+        spread: 0.0,
     },
     Signature {
         label: Label::AlternatingLoops,
@@ -223,6 +235,7 @@ pub const SIGNATURES: &[Signature] = &[
         quadrature: None,
         planar: false,
         folds: false,
+        spread: 0.0,
     },
     Signature {
         label: Label::DoubleCoiling,
@@ -241,6 +254,7 @@ pub const SIGNATURES: &[Signature] = &[
         quadrature: Some(1.0),
         planar: false,
         folds: false,
+        spread: 0.0,
     },
     Signature {
         label: Label::DoubleMeanders,
@@ -257,6 +271,7 @@ pub const SIGNATURES: &[Signature] = &[
         quadrature: None,
         planar: false,
         folds: false,
+        spread: 0.0,
     },
     Signature {
         label: Label::StretchedCoiling,
@@ -273,6 +288,7 @@ pub const SIGNATURES: &[Signature] = &[
         quadrature: None,
         planar: false,
         folds: false,
+        spread: 0.0,
     },
     Signature {
         label: Label::WPattern,
@@ -289,6 +305,7 @@ pub const SIGNATURES: &[Signature] = &[
         quadrature: None,
         planar: false,
         folds: false,
+        spread: 0.0,
     },
     Signature {
         label: Label::SideKicks,
@@ -305,6 +322,7 @@ pub const SIGNATURES: &[Signature] = &[
         quadrature: None,
         planar: true,
         folds: true,
+        spread: 0.1,
     },
 ];
 
