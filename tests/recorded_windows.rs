@@ -8,8 +8,8 @@
 //! with `landings_per_substep = 2`); docs/validation.md, Labels for what is there.
 
 use serde_json::Value;
-use stitch::analysis::spectrum::Peak;
 use stitch::analysis::kind::{mark_transitions, persistent_patterns};
+use stitch::analysis::spectrum::Peak;
 use stitch::analysis::{Label, Rules, WindowFeatures, classify};
 
 fn peaks(v: &Value) -> Vec<Peak> {
@@ -106,7 +106,11 @@ fn recorded_runs_keep_their_labels() {
         let n = persistent_patterns(&mut labels, &mut kinds, overlap);
         mark_transitions(&labels, &mut kinds, overlap);
         let after: String = labels.iter().map(|&l| letter(l)).collect();
-        assert_eq!(after, r["expect"].as_str().unwrap(), "{name} (before: {before})");
+        assert_eq!(
+            after,
+            r["expect"].as_str().unwrap(),
+            "{name} (before: {before})"
+        );
         // The persistence relabels some windows, and only unclassified ones.
         assert!(n > 0, "{name}");
         for (b, a) in before.chars().zip(after.chars()) {
