@@ -98,7 +98,7 @@ impl AnalysisParams {
         {
             return Err(StitchError::invalid(
                 "emission_omega",
-                format!("{w} must be positive"),
+                format!("{w} must be finite and positive"),
             ));
         }
         let pr = self.rules.planar_rest_amplitude;
@@ -208,7 +208,7 @@ pub fn omega_c_source(
             if !(w.is_finite() && w > 0.0) {
                 return Err(StitchError::invalid(
                     "--omega-c",
-                    format!("{w} must be positive"),
+                    format!("{w} must be finite and positive"),
                 ));
             }
             info.source = "constant".into();
