@@ -52,8 +52,11 @@ def test_an_exception_in_the_callback_stops_the_run(tmp_path):
     assert s["stats"]["steps"] == 200
 
 
+# The child installs Python's own SIGINT handler: a process started in the background
+# by a non-interactive shell inherits SIGINT ignored, and Python then keeps it so.
 CHILD = r"""
-import json, sys, stitch
+import json, signal, sys, stitch
+signal.signal(signal.SIGINT, signal.default_int_handler)
 out = sys.argv[1]
 def cb(done, total, msg):
     if done >= 200:
