@@ -119,3 +119,12 @@ pub fn skew(a: Vec3) -> [[f64; 3]; 3] {
     let [x, y, z] = a.0;
     [[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]]
 }
+
+/// Seeded uniform numbers on `[-1, 1)` for the unit tests' random inputs (ChaCha8, so
+/// every test sees the same numbers on every machine).
+#[cfg(test)]
+pub(crate) fn test_uniform(seed: u64) -> impl FnMut() -> f64 {
+    use rand::{Rng, SeedableRng};
+    let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    move || r.random_range(-1.0..1.0)
+}

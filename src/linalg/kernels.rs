@@ -435,13 +435,8 @@ mod tests {
     fn vector_and_portable_kernels_agree_bit_for_bit() {
         let n = 203;
         let mut data = vec![0.0; n * S];
-        let mut seed = 11u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut uniform = crate::math::test_uniform(11);
+        let mut rnd = || 0.5 * uniform();
         for i in 0..n {
             for o in W.saturating_sub(i)..W {
                 data[i * S + o] = rnd();

@@ -293,13 +293,7 @@ mod tests {
     /// geometries (unit tangents at any angle, lengths over two decades).
     #[test]
     fn closed_form_block_matches_the_jacobian_product() {
-        let mut seed = 7u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rnd = crate::math::test_uniform(7);
         let mut worst: f64 = 0.0;
         for _ in 0..200 {
             let ta = Vec3::new(rnd(), rnd(), rnd()).normalized();

@@ -197,14 +197,7 @@ mod tests {
     use super::*;
     use crate::linalg::simd::has_avx;
 
-    fn rng(mut seed: u64) -> impl FnMut() -> f64 {
-        move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        }
-    }
+    use crate::math::test_uniform as rng;
 
     /// The AVX vertex block adds the same bits as the portable one, into band rows
     /// holding earlier sums (positive and negative, and zeros).

@@ -173,13 +173,7 @@ mod tests {
     /// tangent sum), into a geometry holding a larger thread's values.
     #[test]
     fn the_update_gives_the_bits_of_the_definitions() {
-        let mut seed = 3u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rnd = crate::math::test_uniform(3);
         let mut g = Geometry::default();
         for nv in [40, 1, 2, 3, 5, 17, 33] {
             let mut pos: Vec<Vec3> = (0..nv)
