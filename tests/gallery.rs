@@ -262,18 +262,17 @@ fn a_case_not_classified_as_its_label_fails_and_the_index_shows_it() {
 fn the_shipped_gallery_has_a_case_for_every_label_stitch_produces() {
     let g = stitch::gallery::GalleryConfig::shipped().unwrap();
     let labels: Vec<&str> = g.cases.iter().map(|c| c.label.name()).collect();
-    // The labels of 0.2's Pi3 = 0 diagram, whose points the gallery holds
-    // (docs/validation.md, docs/gallery.md); double coiling and double meanders do
-    // not appear there.
+    // The labels of the Pi3 = 0 diagram with a point the thread holds under the
+    // default numerics (docs/gallery.md, Points); stretched coiling (a few ramp windows
+    // only), double coiling and double meanders have none.
     for l in [
         "translated_coiling",
         "meanders",
         "alternating_loops",
-        "stretched_coiling",
         "w_pattern",
         "catenary",
         "disorder",
-        "unclassified",
+        "side_kicks",
     ] {
         assert!(labels.contains(&l), "no case for {l}");
     }
