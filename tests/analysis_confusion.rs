@@ -461,3 +461,61 @@ fn side_kicks_whose_frequency_jumps() {
     let n = doubled.iter().filter(|&&l| l == Label::SideKicks).count();
     assert_eq!(n, 0, "doubled fold: {n} of {DRAWS} side kicks");
 }
+
+/// Label of the single window of `rec` with the thread's radius `a` at the contact
+/// point known (a coiling curve at `Omega_c` with `a1 = a`).
+fn label_with_radius(rec: &ContactRecord, omega_c: f64, a: f64) -> Label {
+    let csv = format!("h,omega,a1\n0.1,{omega_c},{a}\n10,{omega_c},{a}\n");
+    let c = stitch::analysis::coiling::CoilingCurve::from_reader(csv.as_bytes(), "c").unwrap();
+    let params = AnalysisParams::default();
+    let (r, _) = analyze(rec, &params, &OmegaC::Curve(c), info(), "test").unwrap();
+    assert_eq!(r.windows.len(), 1);
+    r.windows[0].label
+}
+
+/// The side-kicks preset (specified perturbations, folding) with transverse motion
+/// well above `planar_transverse`: a line at the fold's frequency of 1-3 % of the
+/// fold (a flattened loop, below the peak threshold) and noise of 1-3 %. With the
+/// thread's radius at the contact point known, it is side kicks when the transverse
+/// amplitude `sqrt(2) std(y)` is 0.3-0.9 of the radius (the laid thread strays by
+/// less than its width) and never when it is 1.2-3 times the radius. Labels of
+/// `DRAWS` draws for a ratio range.
+fn folds_with_transverse_motion(ratio: (f64, f64), seed: u64) -> Vec<Label> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..DRAWS)
+        .map(|_| {
+            let (mut rec, oc) = draw_preset("side_kicks", &mut rng, SPEC);
+            let a = rec.x.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let (line, noise) = (rng.random_range(0.01..0.03), rng.random_range(0.01..0.03));
+            let w1 = 0.6 * oc;
+            let phase = rng.random_range(-PI..PI);
+            for (y, t) in rec.y.iter_mut().zip(&rec.t) {
+                *y = a * (line * (w1 * t + phase).cos() + noise * gaussian(&mut rng));
+            }
+            let std_y = stitch::analysis::report::detrended_std(&rec.y);
+            let radius = std::f64::consts::SQRT_2 * std_y / rng.random_range(ratio.0..ratio.1);
+            label_with_radius(&rec, oc, radius)
+        })
+        .collect()
+}
+
+/// MEASURED: 200 of 200 side kicks within the radius, 0 of 200 beyond it (and
+/// 0 of 200 without a radius: the test above).
+#[test]
+fn folds_straying_less_than_the_thread_radius_are_side_kicks() {
+    let within = folds_with_transverse_motion((0.3, 0.9), 61);
+    let n = within.iter().filter(|&&l| l == Label::SideKicks).count();
+    eprintln!("within the radius: {n} of {DRAWS} side kicks");
+    common::between(
+        "transverse amplitude 0.3-0.9 of the radius: fraction side kicks",
+        n as f64 / DRAWS as f64,
+        0.98,
+        1.0,
+    );
+    let beyond = folds_with_transverse_motion((1.2, 3.0), 67);
+    let n = beyond.iter().filter(|&&l| l == Label::SideKicks).count();
+    assert_eq!(
+        n, 0,
+        "transverse amplitude 1.2-3 radii: {n} of {DRAWS} side kicks"
+    );
+}

@@ -36,7 +36,7 @@ fn outcome(c: &stitch::analysis::Classification) -> String {
 fn recorded_windows_keep_their_labels() {
     let text = include_str!("data/recorded_windows.json");
     let cases: Vec<Value> = serde_json::from_str(text).unwrap();
-    assert_eq!(cases.len(), 10);
+    assert_eq!(cases.len(), 12);
     for c in &cases {
         let (x, y) = (peaks(&c["x"]), peaks(&c["y"]));
         let mut w = WindowFeatures {
@@ -47,6 +47,7 @@ fn recorded_windows_keep_their_labels() {
             std_y: c["std_y"].as_f64().unwrap(),
             belt_speed: c["v"].as_f64().unwrap(),
             emission_omega: c["emission_omega"].as_f64(),
+            thread_radius: c["thread_radius"].as_f64(),
         };
         let oc: Vec<f64> = c["omega_c"].as_f64().into_iter().collect();
         let name = c["name"].as_str().unwrap();
@@ -95,6 +96,7 @@ fn recorded_runs_keep_their_labels() {
                 std_y: w["std_y"].as_f64().unwrap(),
                 belt_speed: w["v"].as_f64().unwrap(),
                 emission_omega: r["emission_omega"].as_f64(),
+                thread_radius: w["thread_radius"].as_f64(),
             };
             let oc: Vec<f64> = w["omega_c"].as_f64().into_iter().collect();
             let c = classify(&f, &oc, &Rules::default());

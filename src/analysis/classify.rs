@@ -72,6 +72,11 @@ pub struct WindowFeatures<'a> {
     pub belt_speed: f64,
     /// Emission frequency `omega_e` of the run, if known ([`mod@super::emission`]).
     pub emission_omega: Option<f64>,
+    /// The thread's radius at the contact point, if known (the coiling curve's `a1`
+    /// at the window's `H^`, [`super::coiling::OmegaC::contact_radius`]): the width
+    /// of the laid thread, against which the planar criterion measures the
+    /// transverse motion ([`is_planar`]).
+    pub thread_radius: Option<f64>,
 }
 
 impl WindowFeatures<'_> {
@@ -124,6 +129,7 @@ impl WindowFeatures<'_> {
 ///     std_y: detrended_std(&rec.y),
 ///     belt_speed: 0.1,
 ///     emission_omega: None,
+///     thread_radius: None,
 /// };
 /// let c = classify(&window, &[omega_c], &Rules::default());
 /// assert_eq!(c.label, Label::AlternatingLoops);
@@ -272,7 +278,7 @@ fn match_with(
             return None;
         }
     }
-    if sig.planar && (w.std_y > rules.planar_transverse * w.std_x || w.std_y.is_nan()) {
+    if sig.planar && !is_planar(w, rules) {
         return None;
     }
     let tol = |ratio: f64| (rules.freq_tol * ratio * omega0).max(rules.min_tol_bins * w.d_omega);
@@ -352,6 +358,22 @@ fn match_with(
     Some((score, omega0))
 }
 
+/// Whether the contact point's motion is planar for the planar signatures (side
+/// kicks): its transverse standard deviation is below [`Rules::planar_transverse`]
+/// times the longitudinal one, or, when the thread's radius `a` at the contact point
+/// is known, the transverse amplitude `sqrt(2) std(y)` (that of a sinusoid of that
+/// standard deviation) is below [`Rules::planar_radius`] times `a`: the laid thread
+/// then strays sideways by less than its own radius, and its trace is a straight
+/// band of the thread's width (docs/guide/analysis.md, Classifier).
+pub fn is_planar(w: &WindowFeatures, rules: &Rules) -> bool {
+    if w.std_y.is_nan() {
+        return false;
+    }
+    w.std_y <= rules.planar_transverse * w.std_x
+        || w.thread_radius
+            .is_some_and(|a| std::f64::consts::SQRT_2 * w.std_y <= rules.planar_radius * a)
+}
+
 /// Largest forward speed `max_t dx/dt` of `x(t) = sum_j a_j cos(omega_j t + phi_j)`
 /// (the `peaks`, phases at one time origin), sampled at 256 points over one period
 /// of `omega_0`: `dx/dt = -sum_j a_j omega_j sin(omega_j t + phi_j)`. With the
@@ -395,6 +417,7 @@ mod tests {
             std_y: 1.0,
             belt_speed: 0.1,
             emission_omega: None,
+            thread_radius: None,
         }
     }
 
@@ -555,6 +578,42 @@ mod tests {
         // Transverse motion above 1e-3 of the longitudinal: not planar.
         assert_eq!(planar(0.0701e-3, 0.05, &x, &[]), Label::Unclassified);
         assert_eq!(planar(0.0699e-3, 0.05, &x, &[]), Label::SideKicks);
+        // ... unless the transverse amplitude sqrt(2) std(y) is within the thread's
+        // radius at the contact point (a straight band of the thread's width).
+        let within = |std_y: f64, a: Option<f64>| {
+            let f = WindowFeatures {
+                std_x: 0.07,
+                std_y,
+                belt_speed: 0.05,
+                thread_radius: a,
+                ..feats(&x, &[])
+            };
+            classify(&f, &[1.0], &r).label
+        };
+        let a = 0.0065;
+        let edge = a / std::f64::consts::SQRT_2;
+        assert_eq!(within(0.999 * edge, Some(a)), Label::SideKicks);
+        assert_eq!(within(1.001 * edge, Some(a)), Label::Unclassified);
+        assert_eq!(within(0.999 * edge, None), Label::Unclassified);
+        let wider = Rules {
+            planar_radius: 2.0,
+            ..r
+        };
+        let f = WindowFeatures {
+            std_x: 0.07,
+            std_y: 1.5 * edge,
+            belt_speed: 0.05,
+            thread_radius: Some(a),
+            ..feats(&x, &[])
+        };
+        assert_eq!(classify(&f, &[1.0], &wider).label, Label::SideKicks);
+        assert!(!is_planar(
+            &WindowFeatures {
+                std_y: f64::NAN,
+                ..f
+            },
+            &wider
+        ));
         // A y peak, or an x peak that is no harmonic (a period doubling), rejects it.
         assert_eq!(
             planar(1e-7, 0.05, &x, &[pk(0.45, 0.02, 0.0)]),

@@ -148,6 +148,7 @@ mod tests {
             std_y: 1.0,
             belt_speed: 0.02,
             emission_omega: Some(1.27),
+            thread_radius: None,
         };
         let r = Rules::default();
         let l = EmissionLines::find(&w, &r);

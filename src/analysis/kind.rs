@@ -323,6 +323,7 @@ mod tests {
             std_y,
             belt_speed: v,
             emission_omega: None,
+            thread_radius: None,
         };
         kind_of(&w, &Rules::default())
     }

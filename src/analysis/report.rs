@@ -400,6 +400,7 @@ pub fn analyze(
             std_y: detrended_std(&rec.y[r.clone()]),
             belt_speed: mean(&rec.v[r.clone()]),
             emission_omega: params.emission_omega,
+            thread_radius: omega_c.contact_radius(h),
         };
         let cands = omega_c.candidates(h);
         let c = classify(&feats, &cands, &params.rules);

@@ -360,6 +360,12 @@ pub struct Rules {
     /// 1e-7–1e-4, its 3D states above 1e-2: docs/validation.md, Planar folding).
     #[serde(default = "default_planar_transverse")]
     pub planar_transverse: f64,
+    /// Planar signatures (side kicks), when the thread's radius `a` at the contact
+    /// point is known (a coiling curve with `a1`): the motion is also planar when its
+    /// transverse amplitude `sqrt(2) std(y)` is below this times `a` (default 1: the
+    /// laid thread strays sideways by less than its own radius, a straight trace).
+    #[serde(default = "default_planar_radius")]
+    pub planar_radius: f64,
     /// Emission lines (`analysis::emission`) lie within this many bins of
     /// `omega_e` or of a sideband `|Omega -+ omega_e|` (default 1).
     #[serde(default = "default_emission_tol_bins")]
@@ -374,6 +380,10 @@ fn default_planar_transverse() -> f64 {
     1e-3
 }
 
+fn default_planar_radius() -> f64 {
+    1.0
+}
+
 impl Default for Rules {
     fn default() -> Self {
         Rules {
@@ -386,6 +396,7 @@ impl Default for Rules {
             rest_amplitude: 1e-3,
             planar_rest_amplitude: 5e-3,
             planar_transverse: default_planar_transverse(),
+            planar_radius: default_planar_radius(),
             emission_tol_bins: default_emission_tol_bins(),
         }
     }
