@@ -174,8 +174,8 @@ fn confusion_matrix() {
 }
 
 /// Margins: twice the specified perturbations (4 % frequency, 40 % amplitude jitter,
-/// 10 % noise). MEASURED: 88–94 % of each preset right (side kicks, catenary
-/// and disorder 100 %), the misses going to `unclassified` except between double meanders and
+/// 10 % noise). MEASURED: 88–94 % of each preset right (translated coiling, side
+/// kicks, catenary and disorder 100 %), the misses going to `unclassified` except between double meanders and
 /// the W pattern (14 and 10 of 200), whose amplitude ranges then overlap. Asserted:
 /// at least 85 % right, no other confusion, at most 10 % between those two.
 #[test]
@@ -517,5 +517,67 @@ fn folds_straying_less_than_the_thread_radius_are_side_kicks() {
     assert_eq!(
         n, 0,
         "transverse amplitude 1.2-3 radii: {n} of {DRAWS} side kicks"
+    );
+}
+
+/// Translated coiling whose loop is an ellipse: the preset (specified perturbations)
+/// with the amplitude of one axis (x or y at random) scaled by a factor drawn in
+/// `minor`. Labels of `DRAWS` draws.
+fn elliptic_coils(minor: (f64, f64), seed: u64) -> Vec<Label> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..DRAWS)
+        .map(|_| {
+            let p = stitch::analysis::preset("translated_coiling").unwrap();
+            let omega_c = rng.random_range(0.5..2.5);
+            let mut ms = p.modes(omega_c).jittered(&mut rng, SPEC.freq, SPEC.amp);
+            let f = rng.random_range(minor.0..minor.1);
+            if rng.random::<bool>() {
+                ms.x[0].amplitude *= f;
+            } else {
+                ms.y[0].amplitude *= f;
+            }
+            let t_offset = rng.random_range(0.0..12.0 * PI / omega_c);
+            let noise = SPEC.noise * ms.max_amplitude();
+            let v = rng.random_range(0.0..1.5);
+            let rec = ms.record(
+                WINDOW,
+                default_dt(omega_c),
+                t_offset,
+                1.0,
+                v,
+                noise,
+                &mut rng,
+            );
+            label_of(&rec, omega_c)
+        })
+        .collect()
+}
+
+/// An elliptic coil (axes 1 : 0.2-0.5, the model's coils at H^ = 1.5-1.65 and the
+/// slowest belts have 0.15-0.5) is translated coiling; one flattened to 1 : 0.03-0.08
+/// (its minor line below `extra_max` after the amplitude jitter) is not.
+/// MEASURED: 200 of 200; 0 of 200.
+#[test]
+fn elliptic_coils_are_translated_coiling() {
+    let open = elliptic_coils((0.2, 0.5), 71);
+    let n = open
+        .iter()
+        .filter(|&&l| l == Label::TranslatedCoiling)
+        .count();
+    eprintln!("elliptic coils 1 : 0.2-0.5: {n} of {DRAWS} translated coiling");
+    common::between(
+        "elliptic coils 1 : 0.2-0.5: fraction translated coiling",
+        n as f64 / DRAWS as f64,
+        0.98,
+        1.0,
+    );
+    let flat = elliptic_coils((0.03, 0.08), 73);
+    let n = flat
+        .iter()
+        .filter(|&&l| l == Label::TranslatedCoiling)
+        .count();
+    assert_eq!(
+        n, 0,
+        "flattened coils 1 : 0.03-0.08: {n} of {DRAWS} translated coiling"
     );
 }

@@ -434,6 +434,19 @@ mod tests {
             c(&[pk(1.0, 1.0, 0.0)], &[pk(1.0, 1.0, 0.0)]),
             Label::Unclassified
         );
+        // An elliptic loop is a coil while its minor axis is a significant line
+        // (at least extra_max of the major one), elongated along or across the belt.
+        for (ax, ay) in [(1.0, 0.13), (0.13, 1.0), (1.0, 0.5)] {
+            assert_eq!(
+                c(&[pk(1.0, ax, FRAC_PI_2)], &[pk(1.0, ay, 0.0)]),
+                Label::TranslatedCoiling,
+                "{ax} {ay}"
+            );
+        }
+        assert_eq!(
+            c(&[pk(1.0, 1.0, FRAC_PI_2)], &[pk(1.0, 0.11, 0.0)]),
+            Label::Unclassified
+        );
         assert_eq!(
             c(&[pk(2.0, 0.2, 0.0)], &[pk(1.0, 1.0, 0.0)]),
             Label::Meanders

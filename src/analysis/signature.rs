@@ -175,7 +175,7 @@ const T: f64 = 1.0 / 3.0;
 ///
 /// | pattern | anchor | peaks (axis@ratio: [min, max]) | lock |
 /// |---|---|---|---|
-/// | translated coiling | y@1 | x@1 [0.55,1], y@1 [0.55,1], harmonics @2, @3 [0,0.3]; quadrature at 1 | 0.7–1.3 |
+/// | translated coiling | y@1 | x@1 [0.12,1], y@1 [0.12,1], harmonics @2, @3 [0,0.3]; quadrature at 1 | 0.7–1.3 |
 /// | meanders | y@1 | y@1 [0.95,1], x@2 [0.03,0.6], harmonics x@4, y@3 [0,0.3] | 0.5–1.5 |
 /// | alternating loops | x@2/3 | x@2/3 [0.95,1], y@1/3 [0.2,0.95], y@1 [0.2,0.95], x@4/3, y@5/3 [0,0.6] | 0.75–1.25 |
 /// | double coiling | y@1 | x@1 [0.55,1], y@1 [0.55,1], x@1/2 [0.12,0.8], y@1/2 [0,0.6], harmonics [0,0.3]; quadrature at 1 | 0.75–1.25 |
@@ -183,6 +183,11 @@ const T: f64 = 1.0 / 3.0;
 /// | stretched coiling | x@1/2 | x@1/2 [0.95,1], y@1/2 [0.15,0.95], y@1 [0,0.22], x@1 [0,0.4] | 0.75–1.25 |
 /// | W pattern | x@1/2 | x@1/2 [0.95,1], y@1 [0.22,0.87], y@1/2 [0,0.6], x@1 [0,0.5] | 0.75–1.25 |
 /// | side kicks | x@1 | x@1 [0.95,1], x@2 [0,0.8], x@3 [0,0.6], x@4 [0,0.4], x@5, x@6 [0,0.3]; planar; folds; spread 0.1 | none |
+///
+/// Translated coiling's loop may be an ellipse: the smaller of x@1 and y@1 need only
+/// be a significant line (`Rules::extra_max`, 0.12, of the larger), elongated along
+/// or across the belt (the paper's table draws a circle; the model's coils at
+/// H^ = 1.5–1.65 on the slowest belts and at 2.4 have axes 1 : 0.15–0.55).
 ///
 /// Side kicks are not in the paper's table: the seed mentions them (after
 /// Chiu-Webster & Lister) as heaps along a straight trace. Their frequency `omega_1` is
@@ -194,8 +199,8 @@ pub const SIGNATURES: &[Signature] = &[
         anchor: 1,
         lock: (0.7, 1.3),
         modes: &[
-            x(1.0, 1.0, 0.55, 1.0),
-            y(1.0, 1.0, 0.55, 1.0),
+            x(1.0, 1.0, 0.12, 1.0),
+            y(1.0, 1.0, 0.12, 1.0),
             x(2.0, 0.0, 0.0, 0.3),
             y(2.0, 0.0, 0.0, 0.3),
             x(3.0, 0.0, 0.0, 0.3),
