@@ -439,7 +439,7 @@ fn jumping_folds(jump: (f64, f64), doubled: bool, seed: u64) -> Vec<Label> {
 
 /// A fold whose frequency jumps by 4-10 % within the window is side kicks (its
 /// lines split into neighbouring peaks within the signature's spread); a doubled
-/// fold is not. MEASURED: 184 of 200 side kicks, the others unclassified (without
+/// fold is not. MEASURED: 188 of 200 side kicks (184 before the fold's speed was rebuilt from all its split lines over the window), the others unclassified (without
 /// the spread, 81 of 200); 0 of 200 doubled folds. Asserted: at least 88 %, nothing
 /// but side kicks or unclassified.
 #[test]

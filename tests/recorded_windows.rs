@@ -36,7 +36,7 @@ fn outcome(c: &stitch::analysis::Classification) -> String {
 fn recorded_windows_keep_their_labels() {
     let text = include_str!("data/recorded_windows.json");
     let cases: Vec<Value> = serde_json::from_str(text).unwrap();
-    assert_eq!(cases.len(), 14);
+    assert_eq!(cases.len(), 15);
     for c in &cases {
         let (x, y) = (peaks(&c["x"]), peaks(&c["y"]));
         let mut w = WindowFeatures {

@@ -22,10 +22,12 @@
 //!    * if the signature asks for quadrature, the x and y peaks at that ratio (when both
 //!      exist and lie within half a bin of each other) satisfy
 //!      `|sin(phi_x - phi_y)| >= quadrature_min_sin`;
-//!    * if the signature is planar (side kicks), `std_y <= planar_transverse * std_x`;
-//!    * if it folds (side kicks), the contact point outruns the belt:
-//!      `max_t dx/dt > V^` with `x(t)` rebuilt from the matched x peaks
-//!      ([`max_forward_speed`]);
+//!    * if the signature is planar (side kicks), [`is_planar`]: `std_y <=
+//!      planar_transverse * std_x`, or `sqrt(2) std_y` within the thread's radius;
+//!    * if it folds (side kicks), the contact point outruns the belt,
+//!      `max dx/dt > V^`, in at least half of the periods of `omega_0` in the
+//!      window, with `x(t)` rebuilt from the x peaks its modes and their spread
+//!      explain ([`folding_fraction`]);
 //!
 //!    among matching signatures the one with the smallest score
 //!    `sum_modes ln((a/A_max + 0.02) / (nominal + 0.02))^2` wins;
@@ -343,19 +345,69 @@ fn match_with(
         }
     }
     if sig.folds {
-        let xs: Vec<Peak> = sig
-            .modes
-            .iter()
-            .zip(&matched)
-            .filter(|(s, _)| s.axis == Axis::X)
-            .filter_map(|(_, m)| *m)
-            .collect();
-        let speed = max_forward_speed(&xs, omega0);
-        if speed <= w.belt_speed || speed.is_nan() {
+        let folds = if sig.spread > 0.0 {
+            // A drifting fold's line is split into neighbouring peaks: x(t) is
+            // rebuilt from all the peaks its modes explain, over the whole window.
+            let xs: Vec<Peak> =
+                w.x.iter()
+                    .enumerate()
+                    .filter(|(i, p)| {
+                        !lines.is_line(Axis::X, *i)
+                            && sig.modes.iter().any(|s| {
+                                s.axis == Axis::X
+                                    && (near(p, s.ratio)
+                                        || (p.omega - s.ratio * omega0).abs()
+                                            <= sig.spread * s.ratio * omega0)
+                            })
+                    })
+                    .map(|(_, p)| *p)
+                    .collect();
+            let duration = 2.0 * std::f64::consts::PI / w.d_omega;
+            folding_fraction(&xs, omega0, duration, w.belt_speed) >= 0.5
+        } else {
+            let xs: Vec<Peak> = sig
+                .modes
+                .iter()
+                .zip(&matched)
+                .filter(|(s, _)| s.axis == Axis::X)
+                .filter_map(|(_, m)| *m)
+                .collect();
+            let speed = max_forward_speed(&xs, omega0);
+            speed > w.belt_speed
+        };
+        if !folds {
             return None;
         }
     }
     Some((score, omega0))
+}
+
+/// Fraction of the periods `2 pi / omega_0` within `[0, duration)` in which the
+/// contact point outruns the belt, `max dx/dt > v` with `x(t) = sum_j a_j cos(omega_j
+/// t + phi_j)` (the `peaks`, phases at the window's start), sampled 64 times a period.
+/// With the exact harmonics of one fold every period is alike (the fraction is 0 or
+/// 1, as [`max_forward_speed`] says); with a fold whose frequency drifts within the
+/// window, its lines split into neighbouring peaks that beat, and the fraction says
+/// in how many periods it lays a heap. 0 for no peak or a bad `omega_0`.
+pub fn folding_fraction(peaks: &[Peak], omega0: f64, duration: f64, v: f64) -> f64 {
+    let period = 2.0 * std::f64::consts::PI / omega0;
+    if peaks.is_empty() || !(period > 0.0 && period.is_finite() && duration >= period) {
+        return 0.0;
+    }
+    let n = (duration / period).floor() as usize;
+    let folding = (0..n)
+        .filter(|&k| {
+            (0..64).any(|i| {
+                let t = period * (k as f64 + i as f64 / 64.0);
+                let speed = -peaks
+                    .iter()
+                    .map(|p| p.amplitude * p.omega * (p.omega * t + p.phase).sin())
+                    .sum::<f64>();
+                speed > v
+            })
+        })
+        .count();
+    folding as f64 / n as f64
 }
 
 /// Whether the contact point's motion is planar for the planar signatures (side
@@ -575,6 +627,20 @@ mod tests {
             pk(1.8, 0.006, -FRAC_PI_2),
         ];
         assert!((max_forward_speed(&x, 0.6) - 0.0948).abs() < 1e-12);
+        let d = 200.0;
+        assert_eq!(folding_fraction(&x, 0.6, d, 0.094), 1.0);
+        assert_eq!(folding_fraction(&x, 0.6, d, 0.095), 0.0);
+        // A fold split into two lines 0.03 apart (a drift within the window) beats
+        // with a period of 2 pi / 0.03: where the two are in phase it folds, not
+        // where they cancel; its speed's envelope is about 0.0492 |cos(dphi / 2)|,
+        // above 0.03 over 2 acos(0.61) / pi = 58 % of a beat.
+        let split = [pk(0.6, 0.04, 0.0), pk(0.63, 0.04, 0.0)];
+        let beats = 2.0 * 2.0 * std::f64::consts::PI / 0.03;
+        let f = folding_fraction(&split, 0.6, beats, 0.03);
+        assert!((f - 0.58).abs() < 0.04, "{f}");
+        assert_eq!(folding_fraction(&split, 0.6, d, 0.05), 0.0);
+        assert_eq!(folding_fraction(&[], 0.6, d, 0.0), 0.0);
+        assert_eq!(folding_fraction(&split, 0.0, d, 0.0), 0.0);
         let planar = |std_y: f64, v: f64, x: &[Peak], y: &[Peak]| {
             let f = WindowFeatures {
                 std_x: 0.07,

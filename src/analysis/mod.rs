@@ -30,7 +30,7 @@ pub mod signature;
 pub mod spectrum;
 pub mod trace;
 
-pub use classify::{Classification, WindowFeatures, classify};
+pub use classify::{Classification, WindowFeatures, classify, folding_fraction};
 pub use coiling::{CoilingCurve, OmegaC};
 pub use kind::Kind;
 pub use kinematic::{ModeSet, PRESETS, Preset, preset};
