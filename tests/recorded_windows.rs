@@ -5,7 +5,9 @@
 //! side kicks (`analysis::kind::persistent_patterns`). The line AB windows come from
 //! `stitch line-ab --preset paper --coiling data/coiling_pi3_0.csv`, the others from
 //! the default Pi3 = 0 diagram at Pi1 = 670 (`sweeps/pi3_0_pi1_670.toml`, recorded
-//! with `landings_per_substep = 2`); docs/validation.md, Labels for what is there.
+//! with `landings_per_substep = 2`, or with three where the name says so; those
+//! give the thread's radius at the contact point, the coiling curve's `a1`);
+//! docs/validation.md, Labels for what is there.
 
 use serde_json::Value;
 use stitch::analysis::kind::{mark_transitions, persistent_patterns};
@@ -81,7 +83,7 @@ fn letter(l: Label) -> char {
 fn recorded_runs_keep_their_labels() {
     let text = include_str!("data/recorded_runs.json");
     let runs: Vec<Value> = serde_json::from_str(text).unwrap();
-    assert_eq!(runs.len(), 2);
+    assert_eq!(runs.len(), 3);
     for r in &runs {
         let name = r["name"].as_str().unwrap();
         let mut labels = Vec::new();
