@@ -174,8 +174,8 @@ fn confusion_matrix() {
 }
 
 /// Margins: twice the specified perturbations (4 % frequency, 40 % amplitude jitter,
-/// 10 % noise). MEASURED: 88–94 % of each preset right (side kicks, catenary
-/// and disorder 100 %), the misses going to `unclassified` except between double meanders and
+/// 10 % noise). MEASURED: 88–94 % of each preset right (translated coiling, side
+/// kicks, catenary and disorder 100 %), the misses going to `unclassified` except between double meanders and
 /// the W pattern (14 and 10 of 200), whose amplitude ranges then overlap. Asserted:
 /// at least 85 % right, no other confusion, at most 10 % between those two.
 #[test]
@@ -439,7 +439,7 @@ fn jumping_folds(jump: (f64, f64), doubled: bool, seed: u64) -> Vec<Label> {
 
 /// A fold whose frequency jumps by 4-10 % within the window is side kicks (its
 /// lines split into neighbouring peaks within the signature's spread); a doubled
-/// fold is not. MEASURED: 184 of 200 side kicks, the others unclassified (without
+/// fold is not. MEASURED: 188 of 200 side kicks (184 before the fold's speed was rebuilt from all its split lines over the window), the others unclassified (without
 /// the spread, 81 of 200); 0 of 200 doubled folds. Asserted: at least 88 %, nothing
 /// but side kicks or unclassified.
 #[test]
@@ -460,4 +460,124 @@ fn side_kicks_whose_frequency_jumps() {
     let doubled = jumping_folds((0.0, 0.0), true, 53);
     let n = doubled.iter().filter(|&&l| l == Label::SideKicks).count();
     assert_eq!(n, 0, "doubled fold: {n} of {DRAWS} side kicks");
+}
+
+/// Label of the single window of `rec` with the thread's radius `a` at the contact
+/// point known (a coiling curve at `Omega_c` with `a1 = a`).
+fn label_with_radius(rec: &ContactRecord, omega_c: f64, a: f64) -> Label {
+    let csv = format!("h,omega,a1\n0.1,{omega_c},{a}\n10,{omega_c},{a}\n");
+    let c = stitch::analysis::coiling::CoilingCurve::from_reader(csv.as_bytes(), "c").unwrap();
+    let params = AnalysisParams::default();
+    let (r, _) = analyze(rec, &params, &OmegaC::Curve(c), info(), "test").unwrap();
+    assert_eq!(r.windows.len(), 1);
+    r.windows[0].label
+}
+
+/// The side-kicks preset (specified perturbations, folding) with transverse motion
+/// well above `planar_transverse`: a line at the fold's frequency of 1-3 % of the
+/// fold (a flattened loop, below the peak threshold) and noise of 1-3 %. With the
+/// thread's radius at the contact point known, it is side kicks when the transverse
+/// amplitude `sqrt(2) std(y)` is 0.3-0.9 of the radius (the laid thread strays by
+/// less than its width) and never when it is 1.2-3 times the radius. Labels of
+/// `DRAWS` draws for a ratio range.
+fn folds_with_transverse_motion(ratio: (f64, f64), seed: u64) -> Vec<Label> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..DRAWS)
+        .map(|_| {
+            let (mut rec, oc) = draw_preset("side_kicks", &mut rng, SPEC);
+            let a = rec.x.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let (line, noise) = (rng.random_range(0.01..0.03), rng.random_range(0.01..0.03));
+            let w1 = 0.6 * oc;
+            let phase = rng.random_range(-PI..PI);
+            for (y, t) in rec.y.iter_mut().zip(&rec.t) {
+                *y = a * (line * (w1 * t + phase).cos() + noise * gaussian(&mut rng));
+            }
+            let std_y = stitch::analysis::report::detrended_std(&rec.y);
+            let radius = std::f64::consts::SQRT_2 * std_y / rng.random_range(ratio.0..ratio.1);
+            label_with_radius(&rec, oc, radius)
+        })
+        .collect()
+}
+
+/// MEASURED: 200 of 200 side kicks within the radius, 0 of 200 beyond it (and
+/// 0 of 200 without a radius: the test above).
+#[test]
+fn folds_straying_less_than_the_thread_radius_are_side_kicks() {
+    let within = folds_with_transverse_motion((0.3, 0.9), 61);
+    let n = within.iter().filter(|&&l| l == Label::SideKicks).count();
+    eprintln!("within the radius: {n} of {DRAWS} side kicks");
+    common::between(
+        "transverse amplitude 0.3-0.9 of the radius: fraction side kicks",
+        n as f64 / DRAWS as f64,
+        0.98,
+        1.0,
+    );
+    let beyond = folds_with_transverse_motion((1.2, 3.0), 67);
+    let n = beyond.iter().filter(|&&l| l == Label::SideKicks).count();
+    assert_eq!(
+        n, 0,
+        "transverse amplitude 1.2-3 radii: {n} of {DRAWS} side kicks"
+    );
+}
+
+/// Translated coiling whose loop is an ellipse: the preset (specified perturbations)
+/// with the amplitude of one axis (x or y at random) scaled by a factor drawn in
+/// `minor`. Labels of `DRAWS` draws.
+fn elliptic_coils(minor: (f64, f64), seed: u64) -> Vec<Label> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..DRAWS)
+        .map(|_| {
+            let p = stitch::analysis::preset("translated_coiling").unwrap();
+            let omega_c = rng.random_range(0.5..2.5);
+            let mut ms = p.modes(omega_c).jittered(&mut rng, SPEC.freq, SPEC.amp);
+            let f = rng.random_range(minor.0..minor.1);
+            if rng.random::<bool>() {
+                ms.x[0].amplitude *= f;
+            } else {
+                ms.y[0].amplitude *= f;
+            }
+            let t_offset = rng.random_range(0.0..12.0 * PI / omega_c);
+            let noise = SPEC.noise * ms.max_amplitude();
+            let v = rng.random_range(0.0..1.5);
+            let rec = ms.record(
+                WINDOW,
+                default_dt(omega_c),
+                t_offset,
+                1.0,
+                v,
+                noise,
+                &mut rng,
+            );
+            label_of(&rec, omega_c)
+        })
+        .collect()
+}
+
+/// An elliptic coil (axes 1 : 0.2-0.5, the model's coils at H^ = 1.5-1.65 and the
+/// slowest belts have 0.15-0.5) is translated coiling; one flattened to 1 : 0.03-0.08
+/// (its minor line below `extra_max` after the amplitude jitter) is not.
+/// MEASURED: 200 of 200; 0 of 200.
+#[test]
+fn elliptic_coils_are_translated_coiling() {
+    let open = elliptic_coils((0.2, 0.5), 71);
+    let n = open
+        .iter()
+        .filter(|&&l| l == Label::TranslatedCoiling)
+        .count();
+    eprintln!("elliptic coils 1 : 0.2-0.5: {n} of {DRAWS} translated coiling");
+    common::between(
+        "elliptic coils 1 : 0.2-0.5: fraction translated coiling",
+        n as f64 / DRAWS as f64,
+        0.98,
+        1.0,
+    );
+    let flat = elliptic_coils((0.03, 0.08), 73);
+    let n = flat
+        .iter()
+        .filter(|&&l| l == Label::TranslatedCoiling)
+        .count();
+    assert_eq!(
+        n, 0,
+        "flattened coils 1 : 0.03-0.08: {n} of {DRAWS} translated coiling"
+    );
 }

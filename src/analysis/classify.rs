@@ -22,10 +22,12 @@
 //!    * if the signature asks for quadrature, the x and y peaks at that ratio (when both
 //!      exist and lie within half a bin of each other) satisfy
 //!      `|sin(phi_x - phi_y)| >= quadrature_min_sin`;
-//!    * if the signature is planar (side kicks), `std_y <= planar_transverse * std_x`;
-//!    * if it folds (side kicks), the contact point outruns the belt:
-//!      `max_t dx/dt > V^` with `x(t)` rebuilt from the matched x peaks
-//!      ([`max_forward_speed`]);
+//!    * if the signature is planar (side kicks), [`is_planar`]: `std_y <=
+//!      planar_transverse * std_x`, or `sqrt(2) std_y` within the thread's radius;
+//!    * if it folds (side kicks), the contact point outruns the belt,
+//!      `max dx/dt > V^`, in at least half of the periods of `omega_0` in the
+//!      window, with `x(t)` rebuilt from the x peaks its modes and their spread
+//!      explain ([`folding_fraction`]);
 //!
 //!    among matching signatures the one with the smallest score
 //!    `sum_modes ln((a/A_max + 0.02) / (nominal + 0.02))^2` wins;
@@ -72,6 +74,11 @@ pub struct WindowFeatures<'a> {
     pub belt_speed: f64,
     /// Emission frequency `omega_e` of the run, if known ([`mod@super::emission`]).
     pub emission_omega: Option<f64>,
+    /// The thread's radius at the contact point, if known (the coiling curve's `a1`
+    /// at the window's `H^`, [`super::coiling::OmegaC::contact_radius`]): the width
+    /// of the laid thread, against which the planar criterion measures the
+    /// transverse motion ([`is_planar`]).
+    pub thread_radius: Option<f64>,
 }
 
 impl WindowFeatures<'_> {
@@ -124,6 +131,7 @@ impl WindowFeatures<'_> {
 ///     std_y: detrended_std(&rec.y),
 ///     belt_speed: 0.1,
 ///     emission_omega: None,
+///     thread_radius: None,
 /// };
 /// let c = classify(&window, &[omega_c], &Rules::default());
 /// assert_eq!(c.label, Label::AlternatingLoops);
@@ -272,7 +280,7 @@ fn match_with(
             return None;
         }
     }
-    if sig.planar && (w.std_y > rules.planar_transverse * w.std_x || w.std_y.is_nan()) {
+    if sig.planar && !is_planar(w, rules) {
         return None;
     }
     let tol = |ratio: f64| (rules.freq_tol * ratio * omega0).max(rules.min_tol_bins * w.d_omega);
@@ -337,19 +345,85 @@ fn match_with(
         }
     }
     if sig.folds {
-        let xs: Vec<Peak> = sig
-            .modes
-            .iter()
-            .zip(&matched)
-            .filter(|(s, _)| s.axis == Axis::X)
-            .filter_map(|(_, m)| *m)
-            .collect();
-        let speed = max_forward_speed(&xs, omega0);
-        if speed <= w.belt_speed || speed.is_nan() {
+        let folds = if sig.spread > 0.0 {
+            // A drifting fold's line is split into neighbouring peaks: x(t) is
+            // rebuilt from all the peaks its modes explain, over the whole window.
+            let xs: Vec<Peak> =
+                w.x.iter()
+                    .enumerate()
+                    .filter(|(i, p)| {
+                        !lines.is_line(Axis::X, *i)
+                            && sig.modes.iter().any(|s| {
+                                s.axis == Axis::X
+                                    && (near(p, s.ratio)
+                                        || (p.omega - s.ratio * omega0).abs()
+                                            <= sig.spread * s.ratio * omega0)
+                            })
+                    })
+                    .map(|(_, p)| *p)
+                    .collect();
+            let duration = 2.0 * std::f64::consts::PI / w.d_omega;
+            folding_fraction(&xs, omega0, duration, w.belt_speed) >= 0.5
+        } else {
+            let xs: Vec<Peak> = sig
+                .modes
+                .iter()
+                .zip(&matched)
+                .filter(|(s, _)| s.axis == Axis::X)
+                .filter_map(|(_, m)| *m)
+                .collect();
+            let speed = max_forward_speed(&xs, omega0);
+            speed > w.belt_speed
+        };
+        if !folds {
             return None;
         }
     }
     Some((score, omega0))
+}
+
+/// Fraction of the periods `2 pi / omega_0` within `[0, duration)` in which the
+/// contact point outruns the belt, `max dx/dt > v` with `x(t) = sum_j a_j cos(omega_j
+/// t + phi_j)` (the `peaks`, phases at the window's start), sampled 64 times a period.
+/// With the exact harmonics of one fold every period is alike (the fraction is 0 or
+/// 1, as [`max_forward_speed`] says); with a fold whose frequency drifts within the
+/// window, its lines split into neighbouring peaks that beat, and the fraction says
+/// in how many periods it lays a heap. 0 for no peak or a bad `omega_0`.
+pub fn folding_fraction(peaks: &[Peak], omega0: f64, duration: f64, v: f64) -> f64 {
+    let period = 2.0 * std::f64::consts::PI / omega0;
+    if peaks.is_empty() || !(period > 0.0 && period.is_finite() && duration >= period) {
+        return 0.0;
+    }
+    let n = (duration / period).floor() as usize;
+    let folding = (0..n)
+        .filter(|&k| {
+            (0..64).any(|i| {
+                let t = period * (k as f64 + i as f64 / 64.0);
+                let speed = -peaks
+                    .iter()
+                    .map(|p| p.amplitude * p.omega * (p.omega * t + p.phase).sin())
+                    .sum::<f64>();
+                speed > v
+            })
+        })
+        .count();
+    folding as f64 / n as f64
+}
+
+/// Whether the contact point's motion is planar for the planar signatures (side
+/// kicks): its transverse standard deviation is below [`Rules::planar_transverse`]
+/// times the longitudinal one, or, when the thread's radius `a` at the contact point
+/// is known, the transverse amplitude `sqrt(2) std(y)` (that of a sinusoid of that
+/// standard deviation) is below [`Rules::planar_radius`] times `a`: the laid thread
+/// then strays sideways by less than its own radius, and its trace is a straight
+/// band of the thread's width (docs/guide/analysis.md, Classifier).
+pub fn is_planar(w: &WindowFeatures, rules: &Rules) -> bool {
+    if w.std_y.is_nan() {
+        return false;
+    }
+    w.std_y <= rules.planar_transverse * w.std_x
+        || w.thread_radius
+            .is_some_and(|a| std::f64::consts::SQRT_2 * w.std_y <= rules.planar_radius * a)
 }
 
 /// Largest forward speed `max_t dx/dt` of `x(t) = sum_j a_j cos(omega_j t + phi_j)`
@@ -395,6 +469,7 @@ mod tests {
             std_y: 1.0,
             belt_speed: 0.1,
             emission_omega: None,
+            thread_radius: None,
         }
     }
 
@@ -409,6 +484,19 @@ mod tests {
         // A segment (x, y in phase) is not a coil.
         assert_eq!(
             c(&[pk(1.0, 1.0, 0.0)], &[pk(1.0, 1.0, 0.0)]),
+            Label::Unclassified
+        );
+        // An elliptic loop is a coil while its minor axis is a significant line
+        // (at least extra_max of the major one), elongated along or across the belt.
+        for (ax, ay) in [(1.0, 0.13), (0.13, 1.0), (1.0, 0.5)] {
+            assert_eq!(
+                c(&[pk(1.0, ax, FRAC_PI_2)], &[pk(1.0, ay, 0.0)]),
+                Label::TranslatedCoiling,
+                "{ax} {ay}"
+            );
+        }
+        assert_eq!(
+            c(&[pk(1.0, 1.0, FRAC_PI_2)], &[pk(1.0, 0.11, 0.0)]),
             Label::Unclassified
         );
         assert_eq!(
@@ -539,6 +627,20 @@ mod tests {
             pk(1.8, 0.006, -FRAC_PI_2),
         ];
         assert!((max_forward_speed(&x, 0.6) - 0.0948).abs() < 1e-12);
+        let d = 200.0;
+        assert_eq!(folding_fraction(&x, 0.6, d, 0.094), 1.0);
+        assert_eq!(folding_fraction(&x, 0.6, d, 0.095), 0.0);
+        // A fold split into two lines 0.03 apart (a drift within the window) beats
+        // with a period of 2 pi / 0.03: where the two are in phase it folds, not
+        // where they cancel; its speed's envelope is about 0.0492 |cos(dphi / 2)|,
+        // above 0.03 over 2 acos(0.61) / pi = 58 % of a beat.
+        let split = [pk(0.6, 0.04, 0.0), pk(0.63, 0.04, 0.0)];
+        let beats = 2.0 * 2.0 * std::f64::consts::PI / 0.03;
+        let f = folding_fraction(&split, 0.6, beats, 0.03);
+        assert!((f - 0.58).abs() < 0.04, "{f}");
+        assert_eq!(folding_fraction(&split, 0.6, d, 0.05), 0.0);
+        assert_eq!(folding_fraction(&[], 0.6, d, 0.0), 0.0);
+        assert_eq!(folding_fraction(&split, 0.0, d, 0.0), 0.0);
         let planar = |std_y: f64, v: f64, x: &[Peak], y: &[Peak]| {
             let f = WindowFeatures {
                 std_x: 0.07,
@@ -555,6 +657,42 @@ mod tests {
         // Transverse motion above 1e-3 of the longitudinal: not planar.
         assert_eq!(planar(0.0701e-3, 0.05, &x, &[]), Label::Unclassified);
         assert_eq!(planar(0.0699e-3, 0.05, &x, &[]), Label::SideKicks);
+        // ... unless the transverse amplitude sqrt(2) std(y) is within the thread's
+        // radius at the contact point (a straight band of the thread's width).
+        let within = |std_y: f64, a: Option<f64>| {
+            let f = WindowFeatures {
+                std_x: 0.07,
+                std_y,
+                belt_speed: 0.05,
+                thread_radius: a,
+                ..feats(&x, &[])
+            };
+            classify(&f, &[1.0], &r).label
+        };
+        let a = 0.0065;
+        let edge = a / std::f64::consts::SQRT_2;
+        assert_eq!(within(0.999 * edge, Some(a)), Label::SideKicks);
+        assert_eq!(within(1.001 * edge, Some(a)), Label::Unclassified);
+        assert_eq!(within(0.999 * edge, None), Label::Unclassified);
+        let wider = Rules {
+            planar_radius: 2.0,
+            ..r
+        };
+        let f = WindowFeatures {
+            std_x: 0.07,
+            std_y: 1.5 * edge,
+            belt_speed: 0.05,
+            thread_radius: Some(a),
+            ..feats(&x, &[])
+        };
+        assert_eq!(classify(&f, &[1.0], &wider).label, Label::SideKicks);
+        assert!(!is_planar(
+            &WindowFeatures {
+                std_y: f64::NAN,
+                ..f
+            },
+            &wider
+        ));
         // A y peak, or an x peak that is no harmonic (a period doubling), rejects it.
         assert_eq!(
             planar(1e-7, 0.05, &x, &[pk(0.45, 0.02, 0.0)]),
