@@ -177,6 +177,18 @@ fn options_without_effect_are_refused() {
             "[numerics.refine]\nl_far = 0.01\nl_near = 0.005\ndecay = 0.1",
             "numerics.refine",
         ),
+        ("substep_margin = 1.0", "numerics.substep_margin"),
+        ("substep_margin = -0.1", "numerics.substep_margin"),
+        // An unknown rate: the parse error at its line lists the accepted ones.
+        ("substep_rate = \"length\"", "captures` or `landed_length"),
+        (
+            "landings_per_substep = 0.0\nsubstep_rate = \"landed_length\"",
+            "numerics.substep_rate",
+        ),
+        (
+            "landings_per_substep = 0.0\nsubstep_margin = 0.1",
+            "numerics.substep_margin",
+        ),
     ] {
         let toml = format!("[setup]\nheight = 0.5\nduration = 1.0\n[numerics]\n{numerics}\n");
         assert_refused(numerics, run_scenario(&dir, "bad", &toml), field);

@@ -36,7 +36,7 @@ pub mod numerics;
 pub mod start;
 
 pub use numerics::{
-    Capture, Landing, Numerics, Preset, Scheme, deserialize_with_preset, parse_toml,
+    Capture, Landing, Numerics, Preset, Scheme, SubstepRate, deserialize_with_preset, parse_toml,
 };
 
 use crate::adapt;
@@ -60,6 +60,9 @@ pub struct StepReport {
     pub rollbacks: u32,
     /// Vertices captured by the belt.
     pub captures: u32,
+    /// Thread length laid on the belt: the length of every edge whose second end
+    /// landed in the step, measured as it lands.
+    pub landed_length: f64,
     /// Edges split by refinement.
     pub splits: u32,
     /// Vertices removed by coarsening (merges).
@@ -76,6 +79,20 @@ pub struct StepReport {
     pub max_low_acceleration: f64,
     /// Largest vertical acceleration among the same vertices.
     pub max_low_vertical_acceleration: f64,
+}
+
+/// Length of the edges at vertex `i`, just landed, whose other end had landed: the
+/// thread length it lays on the belt (each edge counted once, when its second end
+/// lands).
+fn landed_edge_length(th: &Thread, i: usize) -> f64 {
+    let mut l = 0.0;
+    if i > 0 && th.landed[i - 1] {
+        l += (th.pos[i] - th.pos[i - 1]).norm();
+    }
+    if i + 1 < th.n_vertices() && th.landed[i + 1] {
+        l += (th.pos[i + 1] - th.pos[i]).norm();
+    }
+    l
 }
 
 /// Free vertices nearest the belt whose accelerations [`StepReport`] reports.
@@ -106,8 +123,10 @@ pub struct Simulation {
     cons: Constraints,
     #[serde(skip)]
     landing_h: f64,
-    /// Running mean of the landing rate (captures per unit time), which sets the
-    /// sub-steps of a step (see [`Numerics::landings_per_substep`]).
+    /// Running mean of the landing rate (captures per unit time, or with
+    /// `substep_rate = "landed_length"` the landed length per unit time over
+    /// `l_near`), which sets the sub-steps of a step (see
+    /// [`Numerics::landings_per_substep`]).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub landing_rate: f64,
     /// Sub-steps of the last step.
@@ -223,9 +242,13 @@ impl Simulation {
         }
         self.last_substeps = m;
         if self.numerics.landings_per_substep > 0.0 {
-            // Running mean of the landing rate (captures per unit time) over about
-            // five steps.
-            let rate = rep.captures as f64 / h;
+            // Running mean of the landing rate over about five steps: captures per
+            // unit time, or the landed length per unit time in nominal belt edges
+            // (docs/model.md, Time step).
+            let rate = match self.numerics.substep_rate {
+                SubstepRate::Captures => rep.captures as f64 / h,
+                SubstepRate::LandedLength => rep.landed_length / self.numerics.l_near / h,
+            };
             self.landing_rate += 0.2 * (rate - self.landing_rate);
         }
         self.low_accelerations(&low, h, &mut rep);
@@ -263,18 +286,25 @@ impl Simulation {
     }
 
     /// Sub-steps of the coming step: enough to keep the running landing rate at
-    /// most `landings_per_substep` captures per sub-step, at most `max_substeps`,
+    /// most `landings_per_substep` landings per sub-step (the demand
+    /// `d = rate h / landings_per_substep`, `m = ceil(d)`), at most `max_substeps`,
     /// and at least half those of the last step (the two-step scheme's step ratio
-    /// stays at most 2); one when `landings_per_substep` is 0.
+    /// stays at most 2); one when `landings_per_substep` is 0. With a
+    /// `substep_margin` `b > 0` the count rises at once but falls from the last
+    /// step's `m` to `m' < m` only when `d <= m' (1 - b)`.
     fn substeps_due(&self) -> u32 {
         let n = &self.numerics;
         if n.landings_per_substep <= 0.0 {
             return 1;
         }
         let cap = n.max_substeps.max(1);
-        let want = (self.landing_rate * n.h / n.landings_per_substep)
-            .ceil()
-            .clamp(1.0, cap as f64) as u32;
+        let demand = self.landing_rate * n.h / n.landings_per_substep;
+        let mut want = demand.ceil().clamp(1.0, cap as f64) as u32;
+        if n.substep_margin > 0.0 && want < self.last_substeps {
+            want = (demand / (1.0 - n.substep_margin))
+                .ceil()
+                .clamp(want as f64, self.last_substeps as f64) as u32;
+        }
         want.max(self.last_substeps.div_ceil(2)).min(cap)
     }
 
@@ -609,6 +639,7 @@ impl Simulation {
             }
             th.landed[i] = true;
             rep.captures += 1;
+            rep.landed_length += landed_edge_length(th, i);
         }
     }
 
@@ -621,6 +652,7 @@ impl Simulation {
                 th.pos[i] = Vec3::new(th.pos[i].x(), th.pos[i].y(), 0.0);
                 th.landed[i] = true;
                 rep.captures += 1;
+                rep.landed_length += landed_edge_length(th, i);
             }
         }
     }
@@ -741,6 +773,36 @@ mod tests {
             )) && line.ends_with(&format!("at row {row}")),
             "{line}"
         );
+    }
+
+    /// docs/model.md, Time step: `m = ceil(d)` with `d = rate h / landings`; with a
+    /// margin `b` the count rises at once and falls from `m'` to `m` only when
+    /// `d <= m (1 - b)`; never below half the last count.
+    #[test]
+    fn the_sub_step_count_rises_at_once_and_falls_past_the_margin() {
+        let mut s = sim();
+        s.numerics.landings_per_substep = 3.0;
+        let due = |s: &mut Simulation, per_step: f64, last: u32| {
+            s.landing_rate = per_step / s.numerics.h;
+            s.last_substeps = last;
+            s.substeps_due()
+        };
+        // No margin: ceil(d), whatever the last count (down to half of it).
+        assert_eq!(due(&mut s, 3.3, 1), 2);
+        assert_eq!(due(&mut s, 2.9, 2), 1);
+        assert_eq!(due(&mut s, 2.9, 8), 4);
+        s.numerics.substep_margin = 0.2;
+        assert_eq!(due(&mut s, 3.3, 1), 2);
+        assert_eq!(due(&mut s, 7.0, 1), 3);
+        // From 2: d = 0.9, 0.81 stay (above 1 - b = 0.8), 0.78 falls.
+        assert_eq!(due(&mut s, 2.7, 2), 2);
+        assert_eq!(due(&mut s, 2.43, 2), 2);
+        assert_eq!(due(&mut s, 2.34, 2), 1);
+        // From 3: d = 1.7 stays at 3 (> 2 x 0.8), 1.5 falls to 2, 0.6 to 1.
+        assert_eq!(due(&mut s, 5.1, 3), 3);
+        assert_eq!(due(&mut s, 4.5, 3), 2);
+        assert_eq!(due(&mut s, 1.8, 3), 2);
+        assert_eq!(due(&mut s, 1.8, 2), 1);
     }
 
     #[test]

@@ -102,6 +102,29 @@ pub enum Landing {
     Project,
 }
 
+/// What the running landing rate that sets the sub-steps counts
+/// ([`Numerics::substep_rate`]; docs/model.md, Time step).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SubstepRate {
+    /// Vertices captured per unit time.
+    #[default]
+    Captures,
+    /// Thread length laid on the belt per unit time (each edge counted when its
+    /// second end lands) over the nominal edge length at the belt, `l_near`.
+    LandedLength,
+}
+
+impl SubstepRate {
+    fn is_captures(&self) -> bool {
+        *self == SubstepRate::Captures
+    }
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
 /// How a vertex caught by roll-back is constrained in the redone step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -188,6 +211,17 @@ pub struct Numerics {
     /// (a running mean of the captures) at most this many vertices per sub-step
     /// (default 3; 0: the step is not divided, but for roll-back halvings).
     pub landings_per_substep: f64,
+    /// What the landing rate of `landings_per_substep` counts (default `captures`:
+    /// the vertices landed per unit time; `landed_length`: the thread length laid on
+    /// the belt per unit time in nominal belt edges, `l_near`, which does not depend
+    /// on the sub-steps taken; docs/model.md, Time step).
+    #[serde(skip_serializing_if = "SubstepRate::is_captures")]
+    pub substep_rate: SubstepRate,
+    /// Hysteresis of the sub-step count (default 0: none; below 1): the count rises
+    /// as soon as the landing rate needs it, and falls from `m` to `m' < m` only
+    /// when the rate needs at most `m' (1 - substep_margin)` sub-steps.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub substep_margin: f64,
     /// Most sub-steps per step from the landing rate (default 16).
     pub max_substeps: u32,
     /// Nominal edge length far from the belt (default 0: twice the emission length,
@@ -254,6 +288,8 @@ impl Default for Numerics {
             max_captures: 3,
             max_halvings: 5,
             landings_per_substep: 3.0,
+            substep_rate: SubstepRate::Captures,
+            substep_margin: 0.0,
             max_substeps: 16,
             l_far: 0.0,
             l_near: 0.005,
@@ -398,6 +434,26 @@ impl Numerics {
         require_positive(&f("max_speed"), self.max_speed)?;
         require_non_negative(&f("jitter"), self.jitter)?;
         require_non_negative(&f("landings_per_substep"), self.landings_per_substep)?;
+        require_non_negative(&f("substep_margin"), self.substep_margin)?;
+        if self.substep_margin >= 1.0 {
+            return Err(StitchError::invalid(
+                f("substep_margin"),
+                format!("must be below 1, got {}", self.substep_margin),
+            ));
+        }
+        if self.landings_per_substep == 0.0 {
+            for (field, set) in [
+                ("substep_rate", self.substep_rate != SubstepRate::Captures),
+                ("substep_margin", self.substep_margin != 0.0),
+            ] {
+                if set {
+                    return Err(StitchError::invalid(
+                        f(field),
+                        "has no effect with landings_per_substep = 0 (no sub-steps): remove it",
+                    ));
+                }
+            }
+        }
         if self.max_substeps == 0 {
             return Err(StitchError::invalid(
                 f("max_substeps"),
