@@ -8,7 +8,10 @@ use stitch::drive::runner;
 use stitch::scenario::Scenario;
 
 fn main() {
-    let extra = std::env::args().nth(1).unwrap_or_default().replace(';', "\n");
+    let extra = std::env::args()
+        .nth(1)
+        .unwrap_or_default()
+        .replace(';', "\n");
     let sc = Scenario::from_toml(
         &format!(
             "[fluid]\npi1 = 670.0\n[setup]\nheight = 1.0\nbelt_speed = 0.09\nduration = 1000.0\n\
@@ -44,7 +47,11 @@ fn main() {
         }
         let n = t.len() as f64;
         let (mt, mx) = (t.iter().sum::<f64>() / n, x.iter().sum::<f64>() / n);
-        let b = t.iter().zip(&x).map(|(a, c)| (a - mt) * (c - mx)).sum::<f64>()
+        let b = t
+            .iter()
+            .zip(&x)
+            .map(|(a, c)| (a - mt) * (c - mx))
+            .sum::<f64>()
             / t.iter().map(|a| (a - mt).powi(2)).sum::<f64>();
         let var = t
             .iter()
