@@ -64,15 +64,8 @@ fn main() {
         }
     }
     let m = coil::measure(&t, &x, &y).expect("a coil");
-    let period = 2.0 * std::f64::consts::PI / m.omega;
-    let win = (10.0 * period / sim.numerics.h) as usize;
-    let mut k = 0;
-    let mut scatters = Vec::new();
-    while k + win <= t.len() {
-        let w = coil::measure(&t[k..k + win], &x[k..k + win], &y[k..k + win]).unwrap();
-        scatters.push(w.radius_scatter);
-        k += win / 2;
-    }
+    let scatters = coil::window_scatters(&t, &x, &y, m.omega, 10.0, sim.numerics.h)
+        .expect("a coil in every window");
     let mean = scatters.iter().sum::<f64>() / scatters.len() as f64;
     let max = scatters.iter().cloned().fold(0.0, f64::max);
     println!(

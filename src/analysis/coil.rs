@@ -41,6 +41,28 @@ pub fn measure_last_third(rec: &ContactRecord) -> Option<CoilMeasure> {
     measure(&rec.t[i0..], &rec.x[i0..], &rec.y[i0..])
 }
 
+/// Radius scatter of the coil over windows of `periods` coil periods of `2 pi / omega`
+/// (samples `dt` apart), every half window: how steady a circle stays. `None` when a
+/// window is shorter than [`measure`] needs or its contact point does not move.
+pub fn window_scatters(
+    t: &[f64],
+    x: &[f64],
+    y: &[f64],
+    omega: f64,
+    periods: f64,
+    dt: f64,
+) -> Option<Vec<f64>> {
+    let win = (periods * 2.0 * std::f64::consts::PI / omega / dt) as usize;
+    let n = t.len().min(x.len()).min(y.len());
+    let mut out = Vec::new();
+    let mut k = 0;
+    while k + win <= n {
+        out.push(measure(&t[k..k + win], &x[k..k + win], &y[k..k + win])?.radius_scatter);
+        k += (win / 2).max(1);
+    }
+    Some(out)
+}
+
 /// Measure the coil over the samples `(t, x, y)`; `None` for fewer than 8 samples or
 /// a contact point that does not move.
 pub fn measure(t: &[f64], x: &[f64], y: &[f64]) -> Option<CoilMeasure> {
@@ -189,6 +211,30 @@ mod tests {
         let x: Vec<f64> = phase.iter().map(|p| p.cos()).collect();
         let y: Vec<f64> = phase.iter().map(|p| p.sin()).collect();
         assert!(steady(&t, &x, &y, 5.0, 0.01).is_none());
+    }
+
+    /// Half-overlapping 10-period windows: a clean circle scatters by its window's
+    /// fraction of a period only, a
+    /// circle whose radius jumps scatters in the windows that hold the jump only, and a
+    /// point at rest has no coil.
+    #[test]
+    fn window_scatters_find_where_a_circle_is_not_steady() {
+        let (t, mut x, mut y) = circle(1.0, 0.1, 20000, 0.1);
+        let s = window_scatters(&t, &x, &y, 1.0, 10.0, 0.1).unwrap();
+        assert_eq!(s.len(), (20000 - 628) / 314 + 1);
+        // MEASURED 3.59e-4 in every window: 628 samples are 0.05% short of ten
+        // periods, which moves the mean centre (bound x1.4).
+        assert!(s.iter().all(|&v| v < 5e-4), "{s:?}");
+        for i in 10000..20000 {
+            x[i] *= 1.1;
+            y[i] *= 1.1;
+        }
+        let s = window_scatters(&t, &x, &y, 1.0, 10.0, 0.1).unwrap();
+        let jumped = s.iter().filter(|&&v| v > 5e-3).count();
+        assert!((1..=2).contains(&jumped), "{jumped} of {s:?}");
+        assert!(
+            window_scatters(&t, &vec![0.0; 20000], &vec![0.0; 20000], 1.0, 10.0, 0.1).is_none()
+        );
     }
 
     #[test]
